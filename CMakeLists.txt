@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(kinsweep VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(KINSWEEP_BUILD_TESTS "Build the test suite" ON)
+option(KINSWEEP_BUILD_CLI "Build the kinsweep command-line tool" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(assimp REQUIRED)
+
+file(GLOB_RECURSE KINSWEEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(kinsweep ${KINSWEEP_SOURCES})
+add_library(kinsweep::kinsweep ALIAS kinsweep)
+target_include_directories(kinsweep PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(kinsweep PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(kinsweep
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp nlohmann_json::nlohmann_json
+          Qhull::qhull_r assimp::assimp)
+set_target_properties(kinsweep PROPERTIES EXPORT_NAME kinsweep)
+
+if(KINSWEEP_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+
+if(KINSWEEP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+
+# Installed CMake package: find_package(kinsweep) gives kinsweep::kinsweep.
+include(CMakePackageConfigHelpers)
+install(TARGETS kinsweep EXPORT kinsweepTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/kinsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT kinsweepTargets NAMESPACE kinsweep:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinsweep)
+configure_package_config_file(cmake/kinsweepConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/kinsweepConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinsweep)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/kinsweepConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/kinsweepConfig.cmake ${PROJECT_BINARY_DIR}/kinsweepConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinsweep)

@@ -1,0 +1,36 @@
+// The motion set Q of one abstract joint for one cycle (Sec. III-A, eq. (4)).
+#pragma once
+
+#include "kinsweep/core/types.hpp"
+
+namespace kinsweep {
+
+/// What a joint may do during one cycle. Each operation reads only the fields of
+/// its kind; the others keep their defaults. All values are finite (the monitor
+/// validates them before any operation runs).
+struct JointMotion {
+  /// Revolute [rad] or prismatic [m]: the joint coordinate stays in q (lo <= hi).
+  Interval q;
+
+  /// Location joint (Trans3D): nominal translation t of the child in the joint
+  /// frame, and the radius Δ [m] of the ball the true translation lies in.
+  Vec3 translation = Vec3::Zero();
+  double position_error = 0.0;
+
+  /// Orientation joint (Rot3D): nominal rotation R of the child in the joint frame,
+  /// and the bound β [rad] on the angle between nominal and true orientation.
+  Mat3 rotation = Mat3::Identity();
+  double angle_error = 0.0;
+
+  /// Vehicle joint: signed braking arc length s [m] in [s.lo, s.hi] and heading
+  /// change α [rad] in [alpha.lo, alpha.hi]; the motion is eq. (21):
+  /// {X_veh(λ s', λ α') : λ ∈ [0,1], s' ∈ s, α' ∈ alpha}.
+  Interval s;
+  Interval alpha;
+  /// Omnidirectional vehicles: direction φ [rad] of travel relative to the
+  /// vehicle's x axis, in [phi.lo, phi.hi] (eq. (23)). Ignored by the
+  /// non-omnidirectional operations.
+  Interval phi;
+};
+
+}  // namespace kinsweep

@@ -1,0 +1,184 @@
+// The immutable kinematic tree: frames, abstract joints, bodies and the checked pairs.
+// Built once by ModelBuilder; the real-time cycle only reads it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "kinsweep/core/types.hpp"
+#include "kinsweep/geometry/ssch.hpp"
+#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/monitor/braking.hpp"
+
+namespace kinsweep {
+
+/// What kind of motion an abstract joint has; selects which JointMotion fields it reads.
+enum class JointKind { Fixed, Revolute, Prismatic, Location, Orientation, Vehicle, Custom };
+
+const char* to_string(JointKind kind);
+
+/// A frame C_k of the tree. Frame 0 is the root.
+struct Frame {
+  std::string name;
+  int parent = -1;        ///< parent frame, -1 for the root
+  int parent_joint = -1;  ///< joint whose child this frame is, -1 for the root
+  int depth = 0;          ///< 0 for the root
+  /// False for the intermediate frames of an expanded planar or floating joint;
+  /// link adjacency (pair filtering) looks through them.
+  bool is_link = true;
+};
+
+/// An abstract joint J_i between parent frame C_j and child frame C_i (eq. (4)):
+///   T_{j<-i}(q) = X_parent_joint · X(a, q).
+struct Joint {
+  std::string name;
+  JointKind kind = JointKind::Fixed;
+  int parent_frame = -1;
+  int child_frame = -1;
+  Isometry X_parent_joint = Isometry::Identity();  ///< T_{j<-i*}
+  Vec3 axis = Vec3::UnitZ();  ///< unit axis in the joint frame (revolute, prismatic)
+  std::optional<Interval> limits;  ///< joint-coordinate limits (1-DOF joints)
+  JointOperationPtr op;            ///< null for fixed joints
+  /// The model input that drives this joint, -1 for fixed joints. A 1-DOF joint's
+  /// coordinate is multiplier·x + offset of the input's coordinate x (mimic joints).
+  int input = -1;
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+
+/// A user-facing joint: what STATE.json names. A planar URDF joint is one input that
+/// drives three abstract joints (location, orientation, vehicle; Fig. 4).
+enum class InputKind { OneDof, Planar, Floating };
+
+struct Input {
+  std::string name;
+  InputKind kind = InputKind::OneDof;
+  std::vector<int> joints;          ///< abstract joints it drives
+  std::optional<Interval> limits;   ///< 1-DOF coordinate limits
+  JointBraking braking;             ///< 1-DOF braking model
+  VehicleBraking vehicle_braking;   ///< planar braking model
+};
+
+/// A collision body: one SSCH rigidly attached to a frame.
+struct Body {
+  std::string name;   ///< "<link>" or "<link>#<k>"
+  int frame = -1;     ///< the frame it is attached to (its link)
+  Ssch shape;         ///< V_i^i, in that frame
+};
+
+/// A checked pair, compared in the lowest common frame of the two bodies' links.
+struct BodyPair {
+  int a = -1;
+  int b = -1;
+  int frame = -1;
+};
+
+class ModelBuilder;
+
+class Model {
+ public:
+  const std::string& name() const { return name_; }
+  std::span<const Frame> frames() const { return frames_; }
+  std::span<const Joint> joints() const { return joints_; }
+  std::span<const Input> inputs() const { return inputs_; }
+  std::span<const Body> bodies() const { return bodies_; }
+  std::span<const BodyPair> pairs() const { return pairs_; }
+  double safety_distance() const { return safety_distance_; }
+
+  /// Frames from the body's own frame down to the root (inclusive).
+  std::span<const int> body_path(int body) const;
+
+  /// Index by name, or -1.
+  int find_frame(const std::string& name) const;
+  int find_joint(const std::string& name) const;
+  int find_input(const std::string& name) const;
+  int find_body(const std::string& name) const;
+
+  /// Lowest common ancestor of two frames.
+  int common_frame(int frame_a, int frame_b) const;
+
+  /// Nearest proper ancestor of `frame` that is a link (skips intermediate frames), -1 at the root.
+  int parent_link(int frame) const;
+
+  /// Largest number of points one operation writes for one point (scratch size).
+  int max_operation_points() const;
+
+ private:
+  friend class ModelBuilder;
+  std::string name_;
+  std::vector<Frame> frames_;
+  std::vector<Joint> joints_;
+  std::vector<Input> inputs_;
+  std::vector<Body> bodies_;
+  std::vector<BodyPair> pairs_;
+  std::vector<int> path_frames_;    // concatenated body paths
+  std::vector<int> path_offset_;    // body -> first index in path_frames_, size bodies+1
+  double safety_distance_ = 0.0;
+  std::unordered_map<std::string, int> frame_index_, joint_index_, input_index_, body_index_;
+};
+
+/// Which body pairs are checked. Names may be body names or link (frame) names.
+struct PairFilter {
+  bool skip_adjacent = true;  ///< skip parent-child link pairs (links joined by one joint)
+  /// Pairs never checked (SRDF disable_collisions, user deny list).
+  std::vector<std::pair<std::string, std::string>> disabled;
+  /// Pairs always checked, even when adjacent or disabled (user allow list).
+  std::vector<std::pair<std::string, std::string>> allowed;
+};
+
+/// Builds a Model. Frames are created by joints: add_joint(spec) creates spec's child
+/// frame. Throws Error with the offending name on any inconsistency.
+class ModelBuilder {
+ public:
+  explicit ModelBuilder(std::string root_frame, std::string model_name = "");
+
+  struct JointSpec {
+    std::string name;
+    JointKind kind = JointKind::Fixed;
+    std::string parent;   ///< existing frame
+    std::string child;    ///< new frame
+    Isometry X_parent_joint = Isometry::Identity();
+    Vec3 axis = Vec3::UnitZ();
+    std::optional<Interval> limits;
+    JointOperationPtr op;  ///< required unless kind == Fixed
+    bool child_is_link = true;  ///< false for intermediate frames (Frame::is_link)
+  };
+  /// Returns the joint index.
+  int add_joint(const JointSpec& spec);
+
+  /// Adds an input driving the given joints (by name). For 1-DOF inputs the first
+  /// joint is the master; further joints are mimics with their multiplier/offset.
+  struct Drive {
+    std::string joint;
+    double multiplier = 1.0;
+    double offset = 0.0;
+  };
+  int add_input(const std::string& name, InputKind kind, const std::vector<Drive>& drives,
+                std::optional<Interval> limits = std::nullopt, JointBraking braking = {},
+                VehicleBraking vehicle_braking = {});
+
+  int add_body(const std::string& name, const std::string& frame, Ssch shape);
+
+  /// Moves a body's SSCH (e.g. after fitting); points in the body's frame.
+  void set_body_shape(const std::string& name, Ssch shape);
+  void set_safety_distance(double d);
+  void set_pair_filter(PairFilter filter);
+  /// Replaces the operation of an existing joint (per-joint operation choice).
+  void set_operation(const std::string& joint, JointOperationPtr op);
+
+  bool has_frame(const std::string& name) const;
+  /// Read access while building (loaders look names up).
+  const Model& peek() const { return model_; }
+
+  Model build();
+
+ private:
+  Model model_;
+  PairFilter filter_;
+};
+
+}  // namespace kinsweep

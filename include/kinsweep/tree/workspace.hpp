@@ -1,0 +1,76 @@
+// The preallocated, mutable workspace of one monitor: every swept volume and the
+// pair table. Created once per model (set-up); the cycle never allocates.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "kinsweep/core/types.hpp"
+#include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/geometry/ssch.hpp"
+#include "kinsweep/joints/joint_motion.hpp"
+
+namespace kinsweep {
+
+class Model;
+
+/// Result of one checked pair in its common frame.
+struct PairResult {
+  DistanceResult distance;
+  DistanceCache cache;  ///< warm start kept across cycles
+};
+
+struct WorkspaceOptions {
+  /// Most points a swept volume keeps. Larger sets are reduced conservatively
+  /// (reduce_points: extreme points kept, radius grown to cover the rest). 0: no cap.
+  std::size_t max_points_per_volume = 32;
+  /// Refuse models whose worst case needs more points than this in total.
+  std::size_t max_total_points = 20'000'000;
+};
+
+class Workspace {
+ public:
+  /// Sizes every buffer for the worst case of `model`. Throws Error when the worst
+  /// case exceeds options.max_total_points (points multiply along chains).
+  explicit Workspace(const Model& model, const WorkspaceOptions& options = {});
+
+  /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
+  /// valid after sweep().
+  SschView volume(int body, int level) const;
+  int levels(int body) const;
+
+  std::span<JointMotion> motions() { return motions_; }
+  std::span<const JointMotion> motions() const { return motions_; }
+  std::span<PairResult> pairs() { return pairs_; }
+  std::span<const PairResult> pairs() const { return pairs_; }
+  /// Level of the pair's common frame in the path of body a / body b.
+  int pair_level_a(int pair) const { return pair_level_a_[pair]; }
+  int pair_level_b(int pair) const { return pair_level_b_[pair]; }
+
+  std::size_t point_capacity() const { return pool_.size(); }
+
+ private:
+  friend void sweep(const Model&, Workspace&);
+  struct Slot {
+    std::size_t offset = 0;
+    std::size_t capacity = 0;
+    std::size_t count = 0;
+    double radius = 0.0;
+  };
+  std::vector<Vec3> pool_;
+  std::vector<Slot> slots_;
+  std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
+  std::vector<Vec3> scratch_;    // one operation's output
+  std::vector<unsigned char> flags_;  // reduce_points scratch
+  std::vector<Vec3> directions_;      // reduce_points directions, size = cap (0: no cap)
+  std::vector<JointMotion> motions_;
+  std::vector<PairResult> pairs_;
+  std::vector<int> pair_level_a_, pair_level_b_;
+};
+
+/// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
+/// composing joint operations by eq. (7), from ws.motions(). Never allocates.
+void sweep(const Model& model, Workspace& ws);
+
+}  // namespace kinsweep

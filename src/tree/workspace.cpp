@@ -1,0 +1,80 @@
+#include "kinsweep/tree/workspace.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/tree/model.hpp"
+
+namespace kinsweep {
+
+Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
+  const std::size_t max_total_points = options.max_total_points;
+  const std::size_t cap = options.max_points_per_volume;
+  if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
+  directions_ = reduction_directions(cap);
+  const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
+  std::size_t largest = 0;
+  const auto bodies = model.bodies();
+  const auto frames = model.frames();
+  const auto joints = model.joints();
+  std::size_t total = 0;
+  slot_begin_.assign(1, 0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const auto path = model.body_path(static_cast<int>(b));
+    std::size_t capacity = bodies[b].shape.points.size();  // level 0 may exceed the cap before reduction
+    for (std::size_t level = 0; level < path.size(); ++level) {
+      if (level > 0) {
+        const Joint& j = joints[frames[path[level - 1]].parent_joint];
+        const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
+        // Points multiply along the chain: refuse up front rather than explode.
+        if (kept(capacity) > max_total_points / std::max<std::size_t>(factor, 1))
+          throw Error("body '" + bodies[b].name + "': its swept volume in frame '" + frames[path[level]].name +
+                      "' could need more than " + std::to_string(max_total_points) +
+                      " points; use cheaper operations (circ1, trans1) or fewer points per body");
+        capacity = kept(capacity) * factor;
+      }
+      largest = std::max(largest, capacity);
+      slots_.push_back(Slot{total, capacity, 0, 0.0});
+      total += capacity;
+      if (total > max_total_points)
+        throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
+                    " points in total (at body '" + bodies[b].name + "')");
+    }
+    slot_begin_.push_back(static_cast<int>(slots_.size()));
+  }
+  pool_.assign(total, Vec3::Zero());
+  flags_.assign(largest, 0);
+  // Level 0 is the static shape: constant, so stored (and reduced) once here.
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b])];
+    const Ssch& shape = bodies[b].shape;
+    std::copy(shape.points.begin(), shape.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
+    double growth = 0.0;
+    s.count = cap == 0 ? shape.points.size()
+                       : reduce_points(pool_.data() + s.offset, shape.points.size(), directions_, flags_.data(), &growth);
+    s.radius = shape.radius + growth;
+  }
+  scratch_.assign(static_cast<std::size_t>(model.max_operation_points()), Vec3::Zero());
+  motions_.assign(joints.size(), JointMotion{});
+  pairs_.assign(model.pairs().size(), PairResult{});
+  const auto pairs = model.pairs();
+  for (const BodyPair& p : pairs) {
+    const auto level_of = [&](int body) {
+      const auto path = model.body_path(body);
+      return static_cast<int>(std::find(path.begin(), path.end(), p.frame) - path.begin());
+    };
+    pair_level_a_.push_back(level_of(p.a));
+    pair_level_b_.push_back(level_of(p.b));
+  }
+}
+
+SschView Workspace::volume(int body, int level) const {
+  const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
+  return SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius};
+}
+
+int Workspace::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }
+
+}  // namespace kinsweep

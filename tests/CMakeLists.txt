@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test support: reference geometry and sampling helpers shared by all suites.
+file(GLOB KINSWEEP_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(kinsweep_test_support STATIC ${KINSWEEP_TEST_SUPPORT})
+target_link_libraries(kinsweep_test_support PUBLIC kinsweep::kinsweep GTest::gtest)
+target_include_directories(kinsweep_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(kinsweep_test_support PUBLIC
+  KINSWEEP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One executable per source module, mirroring src/.
+foreach(module core geometry joints tree distance monitor io cli)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(sources)
+    add_executable(test_${module} ${sources})
+    target_link_libraries(test_${module} PRIVATE kinsweep_test_support GTest::gtest_main
+                          nlohmann_json::nlohmann_json)
+    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
+endforeach()
+if(TARGET test_cli AND TARGET kinsweep_cli)
+  target_compile_definitions(test_cli PRIVATE KINSWEEP_CLI="$<TARGET_FILE:kinsweep_cli>")
+  add_dependencies(test_cli kinsweep_cli)
+endif()

@@ -1,0 +1,29 @@
+#include "support/models.hpp"
+
+#include "kinsweep/joints/operation_factory.hpp"
+
+namespace kinsweep::testing {
+
+Ssch cube(double h) {
+  Ssch s;
+  for (int i = 0; i < 8; ++i) s.points.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
+  return s;
+}
+
+ModelBuilder small_arm(PairFilter filter) {
+  ModelBuilder b("world", "arm");
+  const Interval limits{-2, 2};
+  const auto circ2 = make_operation(OperationSpec{"circ2"}, Vec3::UnitZ(), limits);
+  const Isometry up(Eigen::Translation3d(0, 0, 1));
+  b.add_joint({"j1", JointKind::Revolute, "world", "link1", Isometry::Identity(), Vec3::UnitZ(), limits, circ2});
+  b.add_joint({"j2", JointKind::Revolute, "link1", "link2", up, Vec3::UnitZ(), limits, circ2});
+  b.add_joint({"j3", JointKind::Revolute, "link2", "link3", up, Vec3::UnitZ(), limits, circ2});
+  b.add_joint({"world_to_table", JointKind::Fixed, "world", "table", Isometry(Eigen::Translation3d(2, 0, 0))});
+  b.add_input("j1", InputKind::OneDof, {{"j1"}});
+  b.add_input("j2", InputKind::OneDof, {{"j2"}, {"j3", -2.0, 0.5}});
+  for (const char* link : {"link1", "link2", "link3", "table"}) b.add_body(link, link, cube(0.1));
+  b.set_pair_filter(std::move(filter));
+  return b;
+}
+
+}  // namespace kinsweep::testing

@@ -1,0 +1,16 @@
+// Small hand-built models shared by the test suites.
+#pragma once
+
+#include "kinsweep/tree/model.hpp"
+
+namespace kinsweep::testing {
+
+/// Axis-aligned cube of half-size h centred at the origin, r = 0.
+Ssch cube(double h);
+
+/// world -j1-> link1 -j2-> link2 -j3-> link3 (revolute about z, Circ2, 1 m apart),
+/// plus a fixed "table" 2 m along x. Input j2 also drives j3 as a mimic (×-2, +0.5).
+/// One cube body per link.
+ModelBuilder small_arm(PairFilter filter = {});
+
+}  // namespace kinsweep::testing
