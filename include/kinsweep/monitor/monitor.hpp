@@ -1,0 +1,37 @@
+// One monitor cycle (Sec. III-B): intervals -> swept volumes -> pair distances -> verdict.
+#pragma once
+
+#include <string>
+
+#include "kinsweep/monitor/state.hpp"
+#include "kinsweep/tree/model.hpp"
+#include "kinsweep/tree/workspace.hpp"
+
+namespace kinsweep {
+
+enum class Verdict { Safe, Stop };
+
+/// Why the state could not be used; the verdict is then Stop.
+enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, WrongSize };
+
+struct CycleResult {
+  Verdict verdict = Verdict::Stop;
+  StateError error = StateError::None;
+  int error_input = -1;          ///< input index the error refers to
+  int closest_pair = -1;         ///< pair with the smallest distance, -1 if none
+  double min_distance = 0.0;     ///< smallest pair distance (infinity when no pair)
+  int pairs_converged = 0;       ///< pairs with an exact distance
+  int pairs_bounded = 0;         ///< pairs with only a certified lower bound
+};
+
+/// Human-readable description of a cycle error, naming the input.
+std::string describe_error(const Model& model, const CycleResult& result);
+
+/// Step 1: fills ws.motions() from the state. Returns the error (None on success);
+/// never throws, never allocates.
+StateError compute_motions(const Model& model, const State& state, Workspace& ws, int* error_input);
+
+/// A full cycle. Never throws, never allocates. Any invalid state gives Stop.
+CycleResult run_cycle(const Model& model, const State& state, Workspace& ws);
+
+}  // namespace kinsweep

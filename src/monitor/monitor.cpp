@@ -1,0 +1,208 @@
+#include "kinsweep/monitor/monitor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "kinsweep/monitor/braking.hpp"
+
+namespace kinsweep {
+
+State State::null(const Model& model) {
+  State s;
+  s.inputs.assign(model.inputs().size(), InputState{});
+  return s;
+}
+
+namespace {
+
+bool finite(double x) { return std::isfinite(x); }
+bool valid(const Interval& i) { return finite(i.lo) && finite(i.hi) && i.lo <= i.hi; }
+
+Mat3 rotation_rpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+// Checks one input's state; the error kind, or None.
+StateError validate(const Input& input, const InputState& s) {
+  using M = InputState::Mode;
+  if (s.mode == M::Null) return StateError::None;
+  if (input.kind == InputKind::OneDof) {
+    if (s.mode == M::Interval) {
+      if (!finite(s.interval.lo) || !finite(s.interval.hi)) return StateError::NonFinite;
+      if (s.interval.lo > s.interval.hi) return StateError::InvertedInterval;
+      return StateError::None;
+    }
+    if (s.mode == M::PositionVelocity) {
+      if (!finite(s.position) || !finite(s.velocity)) return StateError::NonFinite;
+      return StateError::None;
+    }
+    return StateError::InvalidParameter;
+  }
+  if (s.mode != M::Pose) return StateError::InvalidParameter;
+  if (!s.xyz.allFinite() || !s.rpy.allFinite() || !finite(s.position_error) || !finite(s.angle_error))
+    return StateError::NonFinite;
+  if (s.position_error < 0 || s.angle_error < 0) return StateError::InvalidParameter;
+  if (input.kind == InputKind::Planar) {
+    if (s.from_velocity) {
+      if (!finite(s.linear_velocity) || !finite(s.angular_velocity)) return StateError::NonFinite;
+    } else {
+      for (const Interval* i : {&s.s, &s.alpha}) {
+        if (!finite(i->lo) || !finite(i->hi)) return StateError::NonFinite;
+        if (i->lo > i->hi) return StateError::InvertedInterval;
+      }
+    }
+    if (!finite(s.phi.lo) || !finite(s.phi.hi)) return StateError::NonFinite;
+    if (s.phi.lo > s.phi.hi) return StateError::InvertedInterval;
+  }
+  return StateError::None;
+}
+
+Interval map_interval(const Interval& x, double multiplier, double offset) {
+  double a = multiplier * x.lo + offset, b = multiplier * x.hi + offset;
+  if (a > b) std::swap(a, b);
+  return {a, b};
+}
+
+}  // namespace
+
+StateError compute_motions(const Model& model, const State& state, Workspace& ws, int* error_input) {
+  const auto inputs = model.inputs();
+  const auto joints = model.joints();
+  auto motions = ws.motions();
+  if (state.inputs.size() != inputs.size()) {
+    if (error_input) *error_input = -1;
+    return StateError::WrongSize;
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const Input& input = inputs[i];
+    const InputState& s = state.inputs[i];
+    const StateError e = validate(input, s);
+    if (e != StateError::None) {
+      if (error_input) *error_input = static_cast<int>(i);
+      return e;
+    }
+    if (input.kind == InputKind::OneDof) {
+      Interval x{0.0, 0.0};
+      if (s.mode == InputState::Mode::Interval) {
+        x = s.interval;
+      } else if (s.mode == InputState::Mode::PositionVelocity) {
+        try {
+          x = braking_interval(s.position, s.velocity, input.braking, input.limits);
+        } catch (...) {
+          if (error_input) *error_input = static_cast<int>(i);
+          return StateError::InvalidParameter;
+        }
+      }
+      for (int j : input.joints) {
+        JointMotion& m = motions[static_cast<std::size_t>(j)];
+        m = JointMotion{};
+        m.q = map_interval(x, joints[j].multiplier, joints[j].offset);
+        if (!valid(m.q)) {
+          if (error_input) *error_input = static_cast<int>(i);
+          return StateError::NonFinite;
+        }
+      }
+      continue;
+    }
+    // Planar (x, y, yaw) or floating (xyz, rpy) pose, expanded into abstract joints.
+    const bool null = s.mode == InputState::Mode::Null;
+    const bool planar = input.kind == InputKind::Planar;
+    Vec3 t = null ? Vec3::Zero() : s.xyz;
+    Vec3 rpy = null ? Vec3::Zero() : s.rpy;
+    if (planar) t.z() = 0.0, rpy.x() = 0.0, rpy.y() = 0.0;
+    Interval sv{0, 0}, av{0, 0}, phi{0, 0};
+    if (!null && planar) {
+      phi = s.phi;
+      if (s.from_velocity) {
+        try {
+          const VehicleBrakingIntervals vb =
+              vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking);
+          sv = vb.s;
+          av = vb.alpha;
+        } catch (...) {
+          if (error_input) *error_input = static_cast<int>(i);
+          return StateError::InvalidParameter;
+        }
+      } else {
+        sv = s.s;
+        av = s.alpha;
+      }
+    }
+    for (int j : input.joints) {
+      JointMotion& m = motions[static_cast<std::size_t>(j)];
+      m = JointMotion{};
+      switch (joints[j].kind) {
+        case JointKind::Location:
+          m.translation = t;
+          m.position_error = null ? 0.0 : s.position_error;
+          break;
+        case JointKind::Orientation:
+          m.rotation = rotation_rpy(rpy);
+          m.angle_error = null ? 0.0 : s.angle_error;
+          break;
+        case JointKind::Vehicle:
+          m.s = sv;
+          m.alpha = av;
+          m.phi = phi;
+          break;
+        default:
+          break;
+      }
+    }
+  }
+  if (error_input) *error_input = -1;
+  return StateError::None;
+}
+
+CycleResult run_cycle(const Model& model, const State& state, Workspace& ws) {
+  CycleResult r;
+  r.verdict = Verdict::Stop;
+  r.error = compute_motions(model, state, ws, &r.error_input);
+  if (r.error != StateError::None) return r;
+  sweep(model, ws);
+
+  const auto pairs = model.pairs();
+  auto results = ws.pairs();
+  const double safety = model.safety_distance();
+  double min_d = std::numeric_limits<double>::infinity();
+  bool stop = false;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const SschView a = ws.volume(pairs[p].a, ws.pair_level_a(static_cast<int>(p)));
+    const SschView b = ws.volume(pairs[p].b, ws.pair_level_b(static_cast<int>(p)));
+    PairResult& pr = results[p];
+    pr.distance = ssch_distance(a, b, DistanceOptions{}, &pr.cache);
+    const double d = pr.distance.status == DistanceStatus::IterationLimit ? pr.distance.lower_bound : pr.distance.distance;
+    if (pr.distance.status == DistanceStatus::IterationLimit)
+      ++r.pairs_bounded;
+    else
+      ++r.pairs_converged;
+    // `!(d > safety)` is also true for NaN: an undefined distance stops the robot.
+    if (!(d > safety)) stop = true;
+    if (d < min_d || r.closest_pair < 0) {
+      min_d = d;
+      r.closest_pair = static_cast<int>(p);
+    }
+  }
+  r.min_distance = min_d;
+  r.verdict = stop ? Verdict::Stop : Verdict::Safe;
+  return r;
+}
+
+std::string describe_error(const Model& model, const CycleResult& result) {
+  const std::string name = result.error_input >= 0 && result.error_input < static_cast<int>(model.inputs().size())
+                               ? "joint '" + model.inputs()[static_cast<std::size_t>(result.error_input)].name + "'"
+                               : std::string("state");
+  switch (result.error) {
+    case StateError::None: return "";
+    case StateError::NonFinite: return name + ": NaN or infinite value";
+    case StateError::InvertedInterval: return name + ": inverted interval (lo > hi)";
+    case StateError::InvalidParameter: return name + ": invalid value for this joint type";
+    case StateError::WrongSize: return "state: has a different number of joints than the model";
+  }
+  return name + ": invalid state";
+}
+
+}  // namespace kinsweep

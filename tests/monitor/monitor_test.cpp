@@ -1,0 +1,124 @@
+// The monitor cycle: fail-safe verdicts on hostile states, determinism, zero allocation.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <new>
+
+#include "kinsweep/monitor/monitor.hpp"
+#include "support/models.hpp"
+
+// Counts every global allocation while g_counting is set (the cycle must make none).
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace kinsweep {
+namespace {
+
+struct Fixture : ::testing::Test {
+  Model model = testing::small_arm().build();
+  Workspace ws{model};
+  State state = State::null(model);
+  void set(int input, double lo, double hi) {
+    state.inputs[input].mode = InputState::Mode::Interval;
+    state.inputs[input].interval = {lo, hi};
+  }
+};
+
+TEST_F(Fixture, NullStateIsSafeAndFar) {
+  const CycleResult r = run_cycle(model, state, ws);
+  EXPECT_EQ(r.error, StateError::None);
+  EXPECT_EQ(r.verdict, Verdict::Safe);
+  EXPECT_GT(r.min_distance, 0.5);
+}
+
+TEST_F(Fixture, HostileStatesStop) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double lo, hi;
+    StateError error;
+  } cases[] = {{nan, 0, StateError::NonFinite}, {0, inf, StateError::NonFinite}, {-inf, 0, StateError::NonFinite},
+               {0.5, 0.1, StateError::InvertedInterval}};
+  for (const Case& c : cases) {
+    State s = State::null(model);
+    s.inputs[1].mode = InputState::Mode::Interval;
+    s.inputs[1].interval = {c.lo, c.hi};
+    const CycleResult r = run_cycle(model, s, ws);
+    EXPECT_EQ(r.verdict, Verdict::Stop);
+    EXPECT_EQ(r.error, c.error);
+    EXPECT_EQ(r.error_input, 1);
+    EXPECT_NE(describe_error(model, r).find("'j2'"), std::string::npos) << describe_error(model, r);
+  }
+  State s = State::null(model);
+  s.inputs[0].mode = InputState::Mode::PositionVelocity;
+  s.inputs[0].velocity = nan;
+  EXPECT_EQ(run_cycle(model, s, ws).verdict, Verdict::Stop);
+  State wrong;
+  EXPECT_EQ(run_cycle(model, wrong, ws).error, StateError::WrongSize);
+  EXPECT_EQ(run_cycle(model, wrong, ws).verdict, Verdict::Stop);
+}
+
+TEST_F(Fixture, HugeIntervalsStayConservativeAndFinite) {
+  set(0, -1e3, 1e3);  // far more than a full turn
+  set(1, -2, 2);
+  const CycleResult r = run_cycle(model, state, ws);
+  EXPECT_EQ(r.error, StateError::None);
+  EXPECT_TRUE(std::isfinite(r.min_distance));
+}
+
+TEST_F(Fixture, StopWhenVolumesReachEachOther) {
+  // The table is 1.8 m from link1's cube: a larger safety distance must stop.
+  ModelBuilder b = testing::small_arm();
+  b.set_safety_distance(1.9);
+  const Model near = b.build();
+  Workspace w(near);
+  EXPECT_EQ(run_cycle(near, State::null(near), w).verdict, Verdict::Stop);
+}
+
+TEST_F(Fixture, DeterministicBitIdentical) {
+  set(0, 0.1, 0.4);
+  set(1, -0.3, 0.2);
+  run_cycle(model, state, ws);
+  std::vector<double> first;
+  for (const PairResult& p : ws.pairs()) first.push_back(p.distance.distance);
+  Workspace other(model);
+  run_cycle(model, state, other);
+  for (std::size_t i = 0; i < first.size(); ++i)
+    EXPECT_EQ(std::memcmp(&first[i], &other.pairs()[i].distance.distance, sizeof(double)), 0);
+}
+
+TEST_F(Fixture, CycleAllocatesNothing) {
+  set(0, 0.1, 0.4);
+  state.inputs[1].mode = InputState::Mode::PositionVelocity;
+  state.inputs[1].position = 0.2;
+  state.inputs[1].velocity = 0.5;
+  run_cycle(model, state, ws);  // warm-up
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 100; ++i) run_cycle(model, state, ws);
+  g_counting = false;
+  State bad = state;
+  bad.inputs[0].interval.lo = std::nan("");
+  g_counting = true;
+  run_cycle(model, bad, ws);  // the error path allocates nothing either
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace kinsweep
