@@ -1,0 +1,41 @@
+#include "kinsweep/io/sweep_json.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace kinsweep {
+
+nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const CycleResult& result) {
+  using json = nlohmann::json;
+  const auto frames = model.frames();
+  json bodies = json::array();
+  for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
+    const Body& body = model.bodies()[static_cast<std::size_t>(b)];
+    const auto path = model.body_path(b);
+    json volumes = json::array();
+    for (int level = 0; level < ws.levels(b); ++level) {
+      const SschView v = ws.volume(b, level);
+      json points = json::array();
+      for (const Vec3& p : v.points) points.push_back({p.x(), p.y(), p.z()});
+      volumes.push_back({{"frame", frames[path[level]].name}, {"radius", v.radius}, {"points", std::move(points)}});
+    }
+    bodies.push_back({{"name", body.name}, {"link", frames[body.frame].name}, {"volumes", std::move(volumes)}});
+  }
+  json pairs = json::array();
+  const auto model_pairs = model.pairs();
+  for (std::size_t p = 0; p < model_pairs.size(); ++p) {
+    const DistanceResult& d = ws.pairs()[p].distance;
+    json entry = {{"a", model.bodies()[model_pairs[p].a].name},
+                  {"b", model.bodies()[model_pairs[p].b].name},
+                  {"frame", frames[model_pairs[p].frame].name},
+                  {"distance", d.status == DistanceStatus::IterationLimit ? d.lower_bound : d.distance}};
+    if (d.status == DistanceStatus::IterationLimit) entry["lower_bound_only"] = true;
+    pairs.push_back(std::move(entry));
+  }
+  return json{{"root", frames[0].name},
+              {"safety_distance", model.safety_distance()},
+              {"bodies", std::move(bodies)},
+              {"pairs", std::move(pairs)},
+              {"stop", result.verdict == Verdict::Stop}};
+}
+
+}  // namespace kinsweep
