@@ -1,0 +1,78 @@
+#include "common.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <unistd.h>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/io/load_model.hpp"
+
+namespace kinsweep::cli {
+
+void add_model_options(CLI::App& app, ModelOptions& o, bool model_positional) {
+  if (model_positional)
+    app.add_option("model", o.model, "Robot model: a .urdf or a native .yaml model file")->required();
+  else
+    app.add_option("--model", o.model, "Robot model (default: the bundled justin_like)");
+  app.add_option("--srdf", o.srdf, "SRDF whose disable_collisions pairs are skipped");
+  app.add_option("--revolute-op", o.revolute_op, "Operation for every revolute joint: circ1, circ2, circn:N");
+  app.add_option("--joint-op", o.joint_ops, "Per-joint operation, JOINT=OP (repeatable)");
+  app.add_option("--vehicle-op", o.vehicle_op, "Planar joints: vehicle_circ:L, vehicle_x, vehicle_x_omni, vehicle_circ_omni:L");
+}
+
+Model load(const ModelOptions& o) {
+  LoadOptions options;
+  if (!o.srdf.empty()) options.srdf = o.srdf;
+  if (!o.revolute_op.empty()) options.revolute_op = o.revolute_op;
+  if (!o.vehicle_op.empty()) options.vehicle_op = o.vehicle_op;
+  for (const std::string& s : o.joint_ops) {
+    const auto eq = s.find('=');
+    require(eq != std::string::npos && eq > 0, "--joint-op '" + s + "': expected JOINT=OP");
+    options.joint_ops[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return load_model(o.model, options);
+}
+
+std::string bundled_model_path() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (n > 0) {
+    exe[n] = 0;
+    const fs::path dir = fs::path(exe).parent_path();
+    candidates.push_back(dir / "../share/kinsweep/models/justin_like/justin_like.urdf");
+    candidates.push_back(dir / "../models/justin_like/justin_like.urdf");
+  }
+  candidates.push_back(fs::path(KINSWEEP_SOURCE_DIR) / "models/justin_like/justin_like.urdf");
+  for (const fs::path& p : candidates)
+    if (fs::exists(p)) return fs::weakly_canonical(p).string();
+  throw Error("bundled model justin_like.urdf not found; pass --model");
+}
+
+void print_pair_table(const Model& model, const Workspace& ws, int limit) {
+  const auto pairs = model.pairs();
+  std::vector<std::size_t> order(pairs.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto value = [&](std::size_t p) {
+    const DistanceResult& d = ws.pairs()[p].distance;
+    return d.status == DistanceStatus::IterationLimit ? d.lower_bound : d.distance;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return value(x) < value(y); });
+  const std::size_t rows = limit < 0 ? order.size() : std::min(order.size(), static_cast<std::size_t>(limit));
+  std::printf("%4s  %-22s %-22s %-16s %12s  %s\n", "#", "body a", "body b", "frame", "distance [m]", "");
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::size_t p = order[r];
+    const DistanceResult& d = ws.pairs()[p].distance;
+    const double dist = value(p);
+    std::printf("%4zu  %-22s %-22s %-16s %12.6f  %s\n", r + 1, model.bodies()[pairs[p].a].name.c_str(),
+                model.bodies()[pairs[p].b].name.c_str(), model.frames()[pairs[p].frame].name.c_str(), dist,
+                d.status == DistanceStatus::IterationLimit ? "(lower bound)"
+                : dist <= model.safety_distance()      ? "<= safety distance"
+                                                       : "");
+  }
+}
+
+}  // namespace kinsweep::cli

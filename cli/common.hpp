@@ -1,0 +1,38 @@
+// Shared pieces of the kinsweep commands: model loading options, tables, exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "kinsweep/monitor/monitor.hpp"
+
+namespace kinsweep::cli {
+
+/// Exit codes of every command.
+enum Exit : int { kSafe = 0, kFailure = 1, kInputError = 2, kStop = 3 };
+
+struct ModelOptions {
+  std::string model;
+  std::string srdf;
+  std::string revolute_op;            ///< global override of the revolute operation
+  std::vector<std::string> joint_ops; ///< "joint=op" per-joint overrides
+  std::string vehicle_op;             ///< planar joints: vehicle operation
+};
+
+/// Adds MODEL and the options of ModelOptions to a subcommand.
+void add_model_options(CLI::App& app, ModelOptions& options, bool model_positional = true);
+
+/// Loads the model (URDF or native YAML) with the options applied. Throws Error.
+Model load(const ModelOptions& options);
+
+/// The bundled demo model (models/justin_like), found beside the binary or in the source tree.
+std::string bundled_model_path();
+
+/// Prints the pair table, nearest first, at most `limit` rows (all when limit < 0).
+void print_pair_table(const Model& model, const Workspace& ws, int limit);
+
+int run_demo(const ModelOptions& options, int steps, int every);
+int run_check(const ModelOptions& options, const std::string& state_path, bool json);
+
+}  // namespace kinsweep::cli

@@ -1,0 +1,56 @@
+// kinsweep: conservative continuous collision checks of kinematic trees.
+#include <cstdio>
+#include <iostream>
+
+#include "common.hpp"
+#include "kinsweep/core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace kinsweep::cli;
+  CLI::App app{"kinsweep: real-time conservative continuous collision detection for kinematic trees"};
+  app.require_subcommand(1);
+
+  ModelOptions demo_options;
+  int demo_steps = 150, demo_every = 10;
+  CLI::App* demo = app.add_subcommand("demo", "Run a scripted motion of the bundled Justin-class model, one monitor cycle per step");
+  add_model_options(*demo, demo_options, false);
+  demo->add_option("--steps", demo_steps, "Number of cycles")->check(CLI::PositiveNumber);
+  demo->add_option("--every", demo_every, "Print a row every N cycles")->check(CLI::PositiveNumber);
+
+  ModelOptions check_options;
+  std::string check_state;
+  CLI::App* check = app.add_subcommand("check", "One monitor cycle: pair table, nearest first, and the verdict (exit 0 safe, 3 stop, 2 input error)");
+  add_model_options(*check, check_options);
+  check->add_option("--state", check_state, "STATE.json")->required();
+
+  ModelOptions sweep_options;
+  std::string sweep_state;
+  bool sweep_json = false;
+  CLI::App* sweep = app.add_subcommand("sweep", "One monitor cycle, printing every swept volume and pair distance");
+  add_model_options(*sweep, sweep_options);
+  sweep->add_option("--state", sweep_state, "STATE.json")->required();
+  sweep->add_flag("--json", sweep_json, "Print the JSON contract (docs/cli.md)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kInputError;
+  }
+
+  try {
+    if (*demo) {
+      if (demo_options.model.empty()) demo_options.model = bundled_model_path();
+      return run_demo(demo_options, demo_steps, demo_every);
+    }
+    if (*check) return run_check(check_options, check_state, false);
+    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json);
+  } catch (const kinsweep::Error& e) {
+    std::cerr << "kinsweep: error: " << e.what() << "\nverdict: STOP\n";
+    return kInputError;
+  } catch (const std::exception& e) {
+    std::cerr << "kinsweep: error: " << e.what() << "\nverdict: STOP\n";
+    return kInputError;
+  }
+  return kFailure;
+}
