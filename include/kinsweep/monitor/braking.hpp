@@ -1,0 +1,60 @@
+// Braking and uncertainty intervals (Sec. III-B, step 1). Derivation and proof of
+// conservativeness: docs/braking.md.
+#pragma once
+
+#include <optional>
+
+#include "kinsweep/core/types.hpp"
+
+namespace kinsweep {
+
+/// Braking model of one 1-DOF joint. Units: s, rad (or m), rad/s (m/s), rad/s² (m/s²).
+struct JointBraking {
+  /// Time from the measurement to the moment the brake acts; the joint keeps its
+  /// velocity meanwhile.
+  double latency = 0.0;
+  /// Worst-case (smallest guaranteed) deceleration magnitude, > 0.
+  double deceleration = 1.0;
+  /// The deceleration used is deceleration / safety_factor (Sec. V uses 2). >= 1.
+  double safety_factor = 1.0;
+  /// Bounds on the measurement error of position and velocity (>= 0).
+  double position_uncertainty = 0.0;
+  double velocity_uncertainty = 0.0;
+  /// Bound on |acceleration| during the latency (>= 0). 0 is the paper's model
+  /// (constant velocity until the brake acts); a positive value also covers a
+  /// controller that keeps accelerating the joint until the brake acts.
+  double latency_acceleration = 0.0;
+};
+
+/// Braking model of a vehicle (planar) joint: circular braking, v and ω decrease
+/// proportionally so the instantaneous centre of rotation stays fixed (Sec. III-C6).
+struct VehicleBraking {
+  double latency = 0.0;
+  /// Worst-case linear [m/s²] and angular [rad/s²] deceleration magnitudes, > 0.
+  double linear_deceleration = 1.0;
+  double angular_deceleration = 1.0;
+  double safety_factor = 1.0;
+  /// Measurement error bounds on v [m/s] and ω [rad/s].
+  double linear_velocity_uncertainty = 0.0;
+  double angular_velocity_uncertainty = 0.0;
+};
+
+/// Interval of every position the joint can take from now until standstill, when
+/// braking starts after `latency` and decelerates at deceleration/safety_factor,
+/// for any true position within q ± position_uncertainty and any true velocity
+/// within v ± velocity_uncertainty; clipped to `limits` when given (an interval
+/// wholly beyond a limit is extended to that limit instead, see docs/braking.md).
+/// Throws Error naming the parameter on non-finite input or invalid parameters.
+Interval braking_interval(double q, double v, const JointBraking& braking,
+                          const std::optional<Interval>& limits = std::nullopt);
+
+/// Braking distance and heading-change intervals of a vehicle moving with linear
+/// velocity v [m/s] and yaw rate omega [rad/s], for eq. (21): every circular
+/// braking motion is λ·(s', α') with (s', α') in s × alpha.
+struct VehicleBrakingIntervals {
+  Interval s;
+  Interval alpha;
+};
+VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking);
+
+}  // namespace kinsweep

@@ -1,0 +1,167 @@
+// Braking and uncertainty intervals (Sec. III-B, step 1).
+//
+// 1-DOF joint, true start q' in q ± Δq and true velocity u in v ± Δv. Until the
+// brake acts (time L) the acceleration is bounded by A (A = 0: constant velocity);
+// afterwards |u| decreases at a rate of at least a = deceleration / safety_factor
+// until standstill. With U the largest true velocity, every position ever reached is
+// at most q' + D_hi, where
+//   P = U·L + A·L²/2,  V = U + A·L,  D_hi = max(0, P + max(0, V)²/(2a)),
+// because the displacement up to L is convex in time and bounded by U·t + A·t²/2, and
+// the remaining braking distance is at most max(0, u(L))²/(2a). D_lo is the mirror
+// image with the smallest velocity. The bound is attained (start at the position
+// bound, velocity at its bound, acceleration A, then deceleration exactly a), so the
+// interval is tight. Proof and units: docs/braking.md.
+//
+// Vehicle: circular braking, s = v·T and α = ω·T with T = L + t_b/2 and
+// t_b = max(|v|/a_lin, |ω|/a_ang). s is nondecreasing in v, and in |ω| for v >= 0
+// (nonincreasing for v <= 0); α likewise with the roles swapped. So the extremes over
+// the uncertainty box are among the corners, with ω = 0 (v = 0) added when the
+// interval straddles 0. Proof: docs/braking.md.
+#include "kinsweep/monitor/braking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "kinsweep/core/error.hpp"
+
+namespace kinsweep {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+// Outward widening per unit magnitude of the terms summed. Each result takes fewer
+// than ten rounded operations, each off by at most kEps/2 relative to the magnitude
+// of its operands, so 8·kEps bounds the accumulated rounding error.
+constexpr double kRoundingMargin = 8.0 * kEps;
+
+[[noreturn]] void fail(const char* function, const char* parameter, const char* rule, double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << function << ": " << parameter << " must be " << rule << " (got " << value << ")";
+  throw Error(os.str());
+}
+
+void require_finite(double x, const char* function, const char* parameter) {
+  if (!std::isfinite(x)) fail(function, parameter, "finite", x);
+}
+
+void require_nonnegative(double x, const char* function, const char* parameter) {
+  if (!std::isfinite(x) || x < 0.0) fail(function, parameter, "finite and >= 0", x);
+}
+
+void require_positive(double x, const char* function, const char* parameter) {
+  if (!std::isfinite(x) || x <= 0.0) fail(function, parameter, "finite and > 0", x);
+}
+
+void require_safety_factor(double x, const char* function) {
+  if (!std::isfinite(x) || x < 1.0) fail(function, "safety_factor", "finite and >= 1", x);
+}
+
+// Largest displacement in the direction of +u over the whole motion, for a true
+// start velocity of at most u: max(0, P + max(0, V)²/(2a)) with P, V as above.
+double max_displacement(double u, double latency, double latency_acceleration, double a) {
+  const double p = u * latency + 0.5 * latency_acceleration * latency * latency;
+  const double v = u + latency_acceleration * latency;
+  const double v_pos = std::max(0.0, v);
+  return std::max(0.0, p + v_pos * v_pos / (2.0 * a));
+}
+
+}  // namespace
+
+Interval braking_interval(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits) {
+  constexpr const char* fn = "braking_interval";
+  require_finite(q, fn, "position");
+  require_finite(v, fn, "velocity");
+  require_nonnegative(braking.latency, fn, "latency");
+  require_positive(braking.deceleration, fn, "deceleration");
+  require_safety_factor(braking.safety_factor, fn);
+  require_nonnegative(braking.position_uncertainty, fn, "position_uncertainty");
+  require_nonnegative(braking.velocity_uncertainty, fn, "velocity_uncertainty");
+  require_nonnegative(braking.latency_acceleration, fn, "latency_acceleration");
+  if (limits) {
+    require_finite(limits->lo, fn, "limits.lo");
+    require_finite(limits->hi, fn, "limits.hi");
+    if (limits->lo > limits->hi) fail(fn, "limits.lo", "<= limits.hi", limits->lo);
+  }
+
+  const double a = braking.deceleration / braking.safety_factor;
+  const double dq = braking.position_uncertainty;
+  const double u_hi = v + braking.velocity_uncertainty;
+  const double u_lo = v - braking.velocity_uncertainty;
+  // Motion in the negative direction is the mirror image: negate the velocity.
+  const double d_hi = max_displacement(u_hi, braking.latency, braking.latency_acceleration, a);
+  const double d_lo = max_displacement(-u_lo, braking.latency, braking.latency_acceleration, a);
+  if (!std::isfinite(d_hi)) fail(fn, "velocity", "small enough for a finite braking distance", v);
+  if (!std::isfinite(d_lo)) fail(fn, "velocity", "small enough for a finite braking distance", v);
+
+  Interval x{q - dq - d_lo, q + dq + d_hi};
+  // Nothing is rounded when there is nothing to add (joint at rest, exact state).
+  if (dq + d_lo > 0.0) x.lo -= kRoundingMargin * (std::abs(q) + dq + d_lo);
+  if (dq + d_hi > 0.0) x.hi += kRoundingMargin * (std::abs(q) + dq + d_hi);
+
+  if (limits) {
+    // The true coordinate stays within the limits, so clipping keeps every reachable
+    // position. An interval wholly beyond a limit contradicts the limits; then it is
+    // joined to that limit rather than discarded, trusting neither source alone.
+    if (x.hi < limits->lo) {
+      x.hi = limits->lo;
+    } else if (x.lo > limits->hi) {
+      x.lo = limits->hi;
+    } else {
+      x.lo = std::max(x.lo, limits->lo);
+      x.hi = std::min(x.hi, limits->hi);
+    }
+  }
+  return x;
+}
+
+VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking) {
+  constexpr const char* fn = "vehicle_braking_intervals";
+  require_finite(v, fn, "linear_velocity");
+  require_finite(omega, fn, "angular_velocity");
+  require_nonnegative(braking.latency, fn, "latency");
+  require_positive(braking.linear_deceleration, fn, "linear_deceleration");
+  require_positive(braking.angular_deceleration, fn, "angular_deceleration");
+  require_safety_factor(braking.safety_factor, fn);
+  require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
+  require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+
+  const double a_lin = braking.linear_deceleration / braking.safety_factor;
+  const double a_ang = braking.angular_deceleration / braking.safety_factor;
+
+  // Candidate velocities: the ends of each uncertainty interval, and 0 inside it.
+  double vs[3] = {v - braking.linear_velocity_uncertainty, v + braking.linear_velocity_uncertainty, 0.0};
+  double ws[3] = {omega - braking.angular_velocity_uncertainty, omega + braking.angular_velocity_uncertainty, 0.0};
+  const int nv = (vs[0] < 0.0 && vs[1] > 0.0) ? 3 : 2;
+  const int nw = (ws[0] < 0.0 && ws[1] > 0.0) ? 3 : 2;
+
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  VehicleBrakingIntervals out{{inf, -inf}, {inf, -inf}};
+  for (int i = 0; i < nv; ++i) {
+    for (int j = 0; j < nw; ++j) {
+      const double t_b = std::max(std::abs(vs[i]) / a_lin, std::abs(ws[j]) / a_ang);
+      const double t = braking.latency + 0.5 * t_b;
+      const double s = vs[i] * t;
+      const double alpha = ws[j] * t;
+      out.s.lo = std::min(out.s.lo, s);
+      out.s.hi = std::max(out.s.hi, s);
+      out.alpha.lo = std::min(out.alpha.lo, alpha);
+      out.alpha.hi = std::max(out.alpha.hi, alpha);
+    }
+  }
+  if (!std::isfinite(out.s.lo) || !std::isfinite(out.s.hi))
+    fail(fn, "linear_velocity", "small enough for a finite braking distance", v);
+  if (!std::isfinite(out.alpha.lo) || !std::isfinite(out.alpha.hi))
+    fail(fn, "angular_velocity", "small enough for a finite braking angle", omega);
+
+  // s and α are products of a few rounded terms: widen each end by its own magnitude.
+  out.s.lo -= kRoundingMargin * std::abs(out.s.lo);
+  out.s.hi += kRoundingMargin * std::abs(out.s.hi);
+  out.alpha.lo -= kRoundingMargin * std::abs(out.alpha.lo);
+  out.alpha.hi += kRoundingMargin * std::abs(out.alpha.hi);
+  return out;
+}
+
+}  // namespace kinsweep
