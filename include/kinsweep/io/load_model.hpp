@@ -1,0 +1,39 @@
+// One entry point for every model source: .urdf files and .yaml/.yml model files.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinsweep/io/urdf_import.hpp"
+#include "kinsweep/tree/model.hpp"
+
+namespace kinsweep {
+
+struct LoadOptions {
+  /// Import options for .urdf files. Model files carry their own settings.
+  UrdfImportOptions urdf;
+  /// An SRDF whose <disable_collisions> pairs are added (besides a model file's own);
+  /// unset or empty: none.
+  std::optional<std::string> srdf;
+  /// Operation for every revolute joint, replacing the file's choices, in the form of
+  /// parse_operation_spec ("circ1", "circ2", "circn:6"); empty: keep the file's.
+  std::string revolute_op;
+  /// Operation for every vehicle joint ("vehicle_circ:2", "vehicle_x", ...); empty: keep.
+  std::string vehicle_op;
+  /// Per abstract joint (e.g. "torso_j1", "vehicle/vehicle"), applied after the two
+  /// above. Throws Error for an unknown joint.
+  std::map<std::string, std::string> joint_ops;
+  /// Replaces the file's safety distance [m].
+  std::optional<double> safety_distance;
+  /// Receives non-fatal warnings (unknown SRDF links); null prints them to stderr.
+  std::vector<std::string>* warnings = nullptr;
+};
+
+/// Loads a model: ".urdf" through import_urdf, ".yaml"/".yml" through
+/// read_model_file (extension case-insensitive). Throws Error for other extensions
+/// and for every error of the loaders, naming the file.
+Model load_model(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace kinsweep

@@ -1,0 +1,623 @@
+#include "kinsweep/io/urdf_import.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/geometry/mesh_hull.hpp"
+
+namespace kinsweep {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------
+// Operations
+
+JointKind operation_joint_kind(const std::string& type) {
+  static const std::unordered_map<std::string, JointKind> kinds = {
+      {"circ1", JointKind::Revolute},          {"circ2", JointKind::Revolute},
+      {"circn", JointKind::Revolute},          {"trans1", JointKind::Prismatic},
+      {"trans2", JointKind::Prismatic},        {"trans3d1", JointKind::Location},
+      {"rot3d1", JointKind::Orientation},      {"rot3d4", JointKind::Orientation},
+      {"vehicle_x", JointKind::Vehicle},       {"vehicle_circ", JointKind::Vehicle},
+      {"vehicle_x_omni", JointKind::Vehicle},  {"vehicle_circ_omni", JointKind::Vehicle},
+  };
+  const auto it = kinds.find(type);
+  if (it == kinds.end())
+    throw Error("unknown operation type '" + type +
+                "' (known: circ1, circ2, circn, trans1, trans2, trans3d1, rot3d1, rot3d4, vehicle_x, "
+                "vehicle_circ, vehicle_x_omni, vehicle_circ_omni)");
+  return it->second;
+}
+
+JointOperationPtr make_joint_operation(const std::string& joint, JointKind kind, const OperationSpec& spec,
+                                       const Vec3& axis, std::optional<Interval> limits) {
+  const std::string where = "joint '" + joint + "' (" + to_string(kind) + ")";
+  JointKind serves;
+  try {
+    serves = operation_joint_kind(spec.type);
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+  require(serves == kind,
+          where + ": operation '" + spec.type + "' is for " + to_string(serves) + " joints");
+  JointOperationPtr op;
+  try {
+    op = make_operation(spec, axis, limits);
+  } catch (const Error& e) {
+    throw Error(where + ": operation '" + spec.type + "': " + e.what());
+  }
+  require(op != nullptr, where + ": operation '" + spec.type + "' could not be created");
+  return op;
+}
+
+// ---------------------------------------------------------------------------------
+// Reading and checking the file
+
+namespace {
+
+struct ParsedUrdf {
+  std::string path;
+  fs::path dir;
+  urdf::ModelInterfaceSharedPtr model;
+  std::vector<std::string> link_order;   // file order
+  std::vector<std::string> joint_order;  // file order
+};
+
+std::string read_text(const std::string& path) {
+  std::error_code ec;
+  require(fs::is_regular_file(path, ec), path + ": file not found");
+  std::ifstream in(path, std::ios::binary);
+  require(in.good(), path + ": cannot be opened");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Numeric attribute `attr` of `e`: `count` whitespace-separated finite numbers.
+void check_numbers(const tinyxml2::XMLElement& e, const char* attr, int count, bool non_negative,
+                   const std::string& where) {
+  const char* value = e.Attribute(attr);
+  if (value == nullptr) return;
+  const std::string text(value);
+  const std::string ctx = where + " <" + e.Name() + " " + attr + "=\"" + text + "\"> (line " +
+                          std::to_string(e.GetLineNum()) + ")";
+  const char* p = text.data();
+  const char* end = p + text.size();
+  int got = 0;
+  while (true) {
+    while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
+    if (p == end) break;
+    double x = 0.0;
+    // from_chars rejects a leading '+', which XML number attributes may carry.
+    const char* start = (*p == '+') ? p + 1 : p;
+    const auto [next, ec] = std::from_chars(start, end, x);
+    require(ec == std::errc() && (next == end || std::isspace(static_cast<unsigned char>(*next))),
+            ctx + ": not a number");
+    require(std::isfinite(x), ctx + ": non-finite value");
+    require(!non_negative || x >= 0.0, ctx + ": must be >= 0");
+    ++got;
+    p = next;
+  }
+  require(got == count, ctx + ": expected " + std::to_string(count) + " number" + (count > 1 ? "s" : ""));
+}
+
+/// Checks every number under a <link> or <joint> element, recursively.
+void check_element_numbers(const tinyxml2::XMLElement& e, const std::string& where) {
+  const std::string name = e.Name();
+  if (name == "origin") {
+    check_numbers(e, "xyz", 3, false, where);
+    check_numbers(e, "rpy", 3, false, where);
+  } else if (name == "axis") {
+    check_numbers(e, "xyz", 3, false, where);
+  } else if (name == "limit") {
+    for (const char* a : {"lower", "upper"}) check_numbers(e, a, 1, false, where);
+    for (const char* a : {"effort", "velocity"}) check_numbers(e, a, 1, true, where);
+  } else if (name == "mimic") {
+    for (const char* a : {"multiplier", "offset"}) check_numbers(e, a, 1, false, where);
+  } else if (name == "box") {
+    check_numbers(e, "size", 3, true, where);
+  } else if (name == "sphere") {
+    check_numbers(e, "radius", 1, true, where);
+  } else if (name == "cylinder") {
+    check_numbers(e, "radius", 1, true, where);
+    check_numbers(e, "length", 1, true, where);
+  } else if (name == "mesh") {
+    check_numbers(e, "scale", 3, false, where);
+  } else if (name == "dynamics") {
+    for (const char* a : {"damping", "friction"}) check_numbers(e, a, 1, false, where);
+  } else if (name == "safety_controller") {
+    for (const char* a : {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"})
+      check_numbers(e, a, 1, false, where);
+  } else if (name == "mass") {
+    check_numbers(e, "value", 1, false, where);
+  } else if (name == "inertia") {
+    for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) check_numbers(e, a, 1, false, where);
+  }
+  for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
+    check_element_numbers(*c, where);
+}
+
+ParsedUrdf parse_urdf(const std::string& path) {
+  ParsedUrdf out;
+  out.path = path;
+  out.dir = fs::absolute(fs::path(path)).parent_path();
+  const std::string text = read_text(path);
+
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
+    throw Error(path + ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  require(robot != nullptr, path + ": no <robot> element");
+
+  static const std::set<std::string> known_types = {"revolute", "continuous", "prismatic",
+                                                    "fixed",    "floating",   "planar"};
+  for (const tinyxml2::XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const std::string tag = e->Name();
+    if (tag != "link" && tag != "joint") continue;
+    const char* name_attr = e->Attribute("name");
+    const std::string line = " (line " + std::to_string(e->GetLineNum()) + ")";
+    require(name_attr != nullptr && *name_attr != '\0', path + ": <" + tag + "> without a name" + line);
+    const std::string name = name_attr;
+    const std::string where = path + ": " + tag + " '" + name + "'";
+    check_element_numbers(*e, where);
+    if (tag == "link") {
+      out.link_order.push_back(name);
+      continue;
+    }
+    const char* type_attr = e->Attribute("type");
+    const std::string type = type_attr ? type_attr : "";
+    require(known_types.count(type) > 0, where + ": unknown joint type '" + type + "'" + line);
+    if (type == "revolute" || type == "prismatic")
+      require(e->FirstChildElement("limit") != nullptr, where + ": a " + type + " joint needs a <limit>" + line);
+    for (const char* role : {"parent", "child"}) {
+      const tinyxml2::XMLElement* r = e->FirstChildElement(role);
+      require(r != nullptr && r->Attribute("link") != nullptr, where + ": missing <" + role + " link=...>" + line);
+    }
+    out.joint_order.push_back(name);
+  }
+
+  out.model = urdf::parseURDF(text);
+  require(out.model != nullptr && out.model->getRoot() != nullptr,
+          path + ": not a valid URDF (urdfdom rejected it; its reason is printed on stderr)");
+  return out;
+}
+
+Isometry to_isometry(const urdf::Pose& pose) {
+  Isometry X = Isometry::Identity();
+  X.translation() = Vec3(pose.position.x, pose.position.y, pose.position.z);
+  Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  X.linear() = q.normalized().toRotationMatrix();
+  return X;
+}
+
+bool has_prefix(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& options, const std::string& filename,
+                              const std::string& where) {
+  std::error_code ec;
+  if (has_prefix(filename, "file://")) return filename.substr(7);
+  if (!has_prefix(filename, "package://")) {
+    const fs::path p(filename);
+    return (p.is_absolute() ? p : urdf.dir / p).lexically_normal().string();
+  }
+  const std::string rest = filename.substr(10);
+  const auto slash = rest.find('/');
+  require(slash != std::string::npos && slash > 0, where + ": malformed package URI '" + filename + "'");
+  const std::string package = rest.substr(0, slash);
+  const std::string inner = rest.substr(slash + 1);
+  std::vector<fs::path> candidates;
+  if (const auto it = options.package_paths.find(package); it != options.package_paths.end()) {
+    candidates.push_back(fs::path(it->second) / inner);
+  } else {
+    if (const char* ros = std::getenv("ROS_PACKAGE_PATH")) {
+      std::stringstream paths(ros);
+      for (std::string dir; std::getline(paths, dir, ':');)
+        if (!dir.empty()) candidates.push_back(fs::path(dir) / package / inner);
+    }
+    for (fs::path dir = urdf.dir; !dir.empty(); dir = dir.parent_path()) {
+      if (dir.filename() == package) candidates.push_back(dir / inner);
+      candidates.push_back(dir / package / inner);
+      if (dir == dir.root_path()) break;
+    }
+    candidates.push_back(urdf.dir / inner);
+  }
+  for (const fs::path& c : candidates)
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+  std::string tried;
+  for (const fs::path& c : candidates) tried += "\n  " + c.string();
+  throw Error(where + ": mesh '" + filename + "' not found; tried:" + tried);
+}
+
+std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const UrdfImportOptions& options) {
+  std::vector<UrdfCollision> out;
+  for (const std::string& link_name : urdf.link_order) {
+    const urdf::LinkConstSharedPtr link = urdf.model->getLink(link_name);
+    if (!link) continue;
+    const auto& elements = link->collision_array;
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+      const urdf::CollisionSharedPtr& c = elements[k];
+      UrdfCollision u;
+      u.link = link_name;
+      u.body = elements.size() == 1 ? link_name : link_name + "#" + std::to_string(k);
+      const std::string where = urdf.path + ": link '" + link_name + "' collision " + std::to_string(k);
+      require(c && c->geometry, where + ": no geometry");
+      u.X_link_geometry = to_isometry(c->origin);
+      require(u.X_link_geometry.matrix().allFinite(), where + ": non-finite <origin>");
+      switch (c->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+          u.shape = UrdfCollision::Shape::Box;
+          u.box_size = Vec3(b.dim.x, b.dim.y, b.dim.z);
+          break;
+        }
+        case urdf::Geometry::SPHERE:
+          u.shape = UrdfCollision::Shape::Sphere;
+          u.radius = static_cast<const urdf::Sphere&>(*c->geometry).radius;
+          break;
+        case urdf::Geometry::CYLINDER: {
+          const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+          u.shape = UrdfCollision::Shape::Cylinder;
+          u.radius = cyl.radius;
+          u.length = cyl.length;
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
+          u.shape = UrdfCollision::Shape::Mesh;
+          u.mesh_file = resolve_mesh_path(urdf, options, m.filename, where);
+          u.mesh_scale = Vec3(m.scale.x, m.scale.y, m.scale.z);
+          require(u.mesh_scale.allFinite(), where + ": non-finite mesh scale");
+          std::error_code ec;
+          require(fs::is_regular_file(u.mesh_file, ec),
+                  where + ": mesh file '" + u.mesh_file + "' (from '" + m.filename + "') not found");
+          break;
+        }
+        default:
+          throw Error(where + ": unsupported geometry type");
+      }
+      out.push_back(std::move(u));
+    }
+  }
+  return out;
+}
+
+using MeshCache = std::unordered_map<std::string, std::vector<Vec3>>;
+
+Ssch collision_ssch_cached(const UrdfCollision& c, const CylinderOptions& cylinder, MeshCache* cache) {
+  const std::string where = "link '" + c.link + "' (body '" + c.body + "')";
+  Ssch s_geometry;
+  try {
+    switch (c.shape) {
+      case UrdfCollision::Shape::Box: s_geometry = box_ssch(c.box_size); break;
+      case UrdfCollision::Shape::Sphere: s_geometry = sphere_ssch(c.radius); break;
+      case UrdfCollision::Shape::Cylinder: s_geometry = cylinder_ssch(c.radius, c.length, cylinder); break;
+      case UrdfCollision::Shape::Mesh: {
+        std::vector<Vec3> loaded;
+        const std::vector<Vec3>* raw = nullptr;
+        if (cache) {
+          auto it = cache->find(c.mesh_file);
+          if (it == cache->end()) it = cache->emplace(c.mesh_file, load_mesh_vertices(c.mesh_file)).first;
+          raw = &it->second;
+        } else {
+          loaded = load_mesh_vertices(c.mesh_file);
+          raw = &loaded;
+        }
+        std::vector<Vec3> scaled(raw->size());
+        for (std::size_t i = 0; i < raw->size(); ++i) scaled[i] = (*raw)[i].cwiseProduct(c.mesh_scale);
+        s_geometry = hull_ssch(scaled);
+        break;
+      }
+    }
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+  return transformed(c.X_link_geometry, s_geometry);
+}
+
+/// Follows mimic references to the joint that owns the input; composes
+/// q = m·q_master + o along the chain.
+struct MimicSource {
+  std::string master;
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+
+MimicSource resolve_mimic(const ParsedUrdf& urdf, const std::string& joint) {
+  MimicSource src{joint, 1.0, 0.0};
+  std::set<std::string> seen{joint};
+  for (urdf::JointConstSharedPtr j = urdf.model->getJoint(joint); j && j->mimic;) {
+    const std::string& target = j->mimic->joint_name;
+    const std::string where = urdf.path + ": joint '" + joint + "' <mimic joint=\"" + target + "\">";
+    require(seen.insert(target).second, where + ": mimic cycle");
+    const urdf::JointConstSharedPtr t = urdf.model->getJoint(target);
+    require(t != nullptr, where + ": unknown joint");
+    require(t->type == urdf::Joint::REVOLUTE || t->type == urdf::Joint::CONTINUOUS ||
+                t->type == urdf::Joint::PRISMATIC,
+            where + ": the mimicked joint must be revolute, continuous or prismatic");
+    // q_joint = m·q_target + o with q_target = m'·q_next + o'.
+    src.offset = src.offset + src.multiplier * j->mimic->offset;
+    src.multiplier = src.multiplier * j->mimic->multiplier;
+    src.master = target;
+    j = t;
+  }
+  return src;
+}
+
+const OperationSpec& op_for(const std::map<std::string, OperationSpec>& joint_ops, const std::string& joint,
+                            const OperationSpec& fallback) {
+  const auto it = joint_ops.find(joint);
+  return it == joint_ops.end() ? fallback : it->second;
+}
+
+void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImportOptions& options) {
+  const std::string root = urdf.model->getRoot()->name;
+  require(builder.has_frame(root), urdf.path + ": the builder has no frame for the root link '" + root + "'");
+
+  std::unordered_map<std::string, std::vector<std::string>> children;  // parent link -> joints
+  for (const std::string& name : urdf.joint_order) {
+    const urdf::JointConstSharedPtr j = urdf.model->getJoint(name);
+    if (j) children[j->parent_link_name].push_back(name);
+  }
+
+  std::vector<std::string> one_dof;  // in depth-first order
+  struct Composite {
+    std::string name;
+    InputKind kind;
+    std::vector<std::string> joints;
+  };
+  std::vector<Composite> composites;
+  std::set<std::string> abstract_joints;
+
+  auto add = [&](ModelBuilder::JointSpec spec) {
+    abstract_joints.insert(spec.name);
+    builder.add_joint(spec);
+  };
+
+  std::function<void(const std::string&)> visit = [&](const std::string& link) {
+    const auto it = children.find(link);
+    if (it == children.end()) return;
+    for (const std::string& name : it->second) {
+      const urdf::JointConstSharedPtr j = urdf.model->getJoint(name);
+      const std::string where = urdf.path + ": joint '" + name + "'";
+      const Isometry X_parent_joint = to_isometry(j->parent_to_joint_origin_transform);
+      require(X_parent_joint.matrix().allFinite(), where + ": non-finite <origin>");
+      const Vec3 axis_raw(j->axis.x, j->axis.y, j->axis.z);
+      const std::string& parent = j->parent_link_name;
+      const std::string& child = j->child_link_name;
+
+      ModelBuilder::JointSpec spec;
+      spec.name = name;
+      spec.parent = parent;
+      spec.child = child;
+      spec.X_parent_joint = X_parent_joint;
+      switch (j->type) {
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS:
+        case urdf::Joint::PRISMATIC: {
+          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where + ": zero <axis>");
+          const bool revolute = j->type != urdf::Joint::PRISMATIC;
+          spec.kind = revolute ? JointKind::Revolute : JointKind::Prismatic;
+          spec.axis = axis_raw.normalized();
+          if (j->type != urdf::Joint::CONTINUOUS && j->limits) {
+            require(j->limits->lower <= j->limits->upper,
+                    where + ": <limit> lower " + std::to_string(j->limits->lower) + " > upper " +
+                        std::to_string(j->limits->upper));
+            spec.limits = Interval{j->limits->lower, j->limits->upper};
+          }
+          const OperationSpec& op = op_for(options.joint_ops, name, revolute ? options.revolute_op : options.prismatic_op);
+          spec.op = make_joint_operation(name, spec.kind, op, spec.axis, spec.limits);
+          add(spec);
+          one_dof.push_back(name);
+          break;
+        }
+        case urdf::Joint::FIXED:
+          spec.kind = JointKind::Fixed;
+          add(spec);
+          break;
+        case urdf::Joint::PLANAR: {
+          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where + ": zero <axis>");
+          const Vec3 normal = axis_raw.normalized();
+          require((normal - Vec3::UnitZ()).norm() < 1e-9,
+                  where + ": planar normal <axis> (" + std::to_string(normal.x()) + ", " + std::to_string(normal.y()) +
+                      ", " + std::to_string(normal.z()) +
+                      ") is not +z; vehicles move in the x-y plane of the joint frame: rotate the <origin> so "
+                      "its z axis is the plane normal and use <axis xyz=\"0 0 1\"/>");
+          if (options.planar.hold_fixed) {
+            spec.kind = JointKind::Fixed;
+            add(spec);
+            break;
+          }
+          const auto names =
+              add_planar_joints(builder, name, parent, child, X_parent_joint, options.planar, options.joint_ops);
+          abstract_joints.insert(names.begin(), names.end());
+          composites.push_back({name, InputKind::Planar, names});
+          break;
+        }
+        case urdf::Joint::FLOATING: {
+          const auto names =
+              add_floating_joints(builder, name, parent, child, X_parent_joint, options.floating, options.joint_ops);
+          abstract_joints.insert(names.begin(), names.end());
+          composites.push_back({name, InputKind::Floating, names});
+          break;
+        }
+        default:
+          throw Error(where + ": unknown joint type");
+      }
+      visit(child);
+    }
+  };
+  visit(root);
+
+  // Inputs: one per 1-DOF joint that mimics no other, driving its mimics too.
+  std::unordered_map<std::string, std::vector<ModelBuilder::Drive>> mimics;
+  std::vector<std::string> masters;
+  for (const std::string& name : one_dof) {
+    const MimicSource src = resolve_mimic(urdf, name);
+    if (src.master == name) {
+      masters.push_back(name);
+    } else {
+      mimics[src.master].push_back({name, src.multiplier, src.offset});
+    }
+  }
+  std::set<std::string> inputs;
+  for (const std::string& name : masters) {
+    std::vector<ModelBuilder::Drive> drives{{name, 1.0, 0.0}};
+    if (const auto it = mimics.find(name); it != mimics.end())
+      drives.insert(drives.end(), it->second.begin(), it->second.end());
+    const Joint& joint = builder.peek().joints()[static_cast<std::size_t>(builder.peek().find_joint(name))];
+    JointBraking braking =
+        joint.kind == JointKind::Revolute ? options.revolute_braking : options.prismatic_braking;
+    if (const auto it = options.input_braking.find(name); it != options.input_braking.end()) braking = it->second;
+    if (options.adjust_braking) options.adjust_braking(name, joint.kind, braking);
+    builder.add_input(name, InputKind::OneDof, drives, joint.limits, braking);
+    inputs.insert(name);
+  }
+  for (const Composite& c : composites) {
+    std::vector<ModelBuilder::Drive> drives;
+    for (const std::string& j : c.joints) drives.push_back({j, 1.0, 0.0});
+    VehicleBraking vb = options.vehicle_braking;
+    if (const auto it = options.input_vehicle_braking.find(c.name); it != options.input_vehicle_braking.end())
+      vb = it->second;
+    if (c.kind == InputKind::Planar && options.adjust_vehicle_braking) options.adjust_vehicle_braking(c.name, vb);
+    builder.add_input(c.name, c.kind, drives, std::nullopt, JointBraking{}, vb);
+    inputs.insert(c.name);
+  }
+
+  if (options.collision) {
+    MeshCache cache;
+    for (const UrdfCollision& c : collect_collisions(urdf, options)) {
+      Ssch s;
+      try {
+        s = collision_ssch_cached(c, options.cylinder, &cache);
+      } catch (const Error& e) {
+        throw Error(urdf.path + ": " + e.what());
+      }
+      builder.add_body(c.body, c.link, std::move(s));
+    }
+  }
+
+  if (options.reject_unknown_names) {
+    for (const auto& [name, spec] : options.joint_ops)
+      require(abstract_joints.count(name) > 0, urdf.path + ": operation given for unknown joint '" + name + "'");
+    for (const auto& [name, b] : options.input_braking)
+      require(inputs.count(name) > 0, urdf.path + ": braking given for unknown input '" + name + "'");
+    for (const auto& [name, b] : options.input_vehicle_braking)
+      require(inputs.count(name) > 0, urdf.path + ": vehicle braking given for unknown input '" + name + "'");
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------
+// Public entry points
+
+std::vector<std::string> add_planar_joints(ModelBuilder& builder, const std::string& name, const std::string& parent,
+                                           const std::string& child, const Isometry& X_parent_joint,
+                                           const PlanarOptions& options,
+                                           const std::map<std::string, OperationSpec>& joint_ops) {
+  const std::string loc = name + "/location", ori = name + "/orientation", veh = name + "/vehicle";
+  ModelBuilder::JointSpec l;
+  l.name = loc;
+  l.kind = JointKind::Location;
+  l.parent = parent;
+  l.child = loc;
+  l.child_is_link = false;
+  l.X_parent_joint = X_parent_joint;
+  l.op = make_joint_operation(loc, l.kind, op_for(joint_ops, loc, options.location), Vec3::UnitZ(), std::nullopt);
+  builder.add_joint(l);
+  ModelBuilder::JointSpec o;
+  o.name = ori;
+  o.kind = JointKind::Orientation;
+  o.parent = loc;
+  o.child = ori;
+  o.child_is_link = false;
+  o.op = make_joint_operation(ori, o.kind, op_for(joint_ops, ori, options.orientation), Vec3::UnitZ(), std::nullopt);
+  builder.add_joint(o);
+  ModelBuilder::JointSpec v;
+  v.name = veh;
+  v.kind = JointKind::Vehicle;
+  v.parent = ori;
+  v.child = child;
+  v.op = make_joint_operation(veh, v.kind, op_for(joint_ops, veh, options.vehicle), Vec3::UnitZ(), std::nullopt);
+  builder.add_joint(v);
+  return {loc, ori, veh};
+}
+
+std::vector<std::string> add_floating_joints(ModelBuilder& builder, const std::string& name,
+                                             const std::string& parent, const std::string& child,
+                                             const Isometry& X_parent_joint, const FloatingOptions& options,
+                                             const std::map<std::string, OperationSpec>& joint_ops) {
+  const std::string loc = name + "/location", ori = name + "/orientation";
+  ModelBuilder::JointSpec l;
+  l.name = loc;
+  l.kind = JointKind::Location;
+  l.parent = parent;
+  l.child = loc;
+  l.child_is_link = false;
+  l.X_parent_joint = X_parent_joint;
+  l.op = make_joint_operation(loc, l.kind, op_for(joint_ops, loc, options.location), Vec3::UnitZ(), std::nullopt);
+  builder.add_joint(l);
+  ModelBuilder::JointSpec o;
+  o.name = ori;
+  o.kind = JointKind::Orientation;
+  o.parent = loc;
+  o.child = child;
+  o.op = make_joint_operation(ori, o.kind, op_for(joint_ops, ori, options.orientation), Vec3::UnitZ(), std::nullopt);
+  builder.add_joint(o);
+  return {loc, ori};
+}
+
+std::vector<UrdfCollision> read_urdf_collisions(const std::string& path, const UrdfImportOptions& options) {
+  return collect_collisions(parse_urdf(path), options);
+}
+
+Ssch collision_ssch(const UrdfCollision& collision, const CylinderOptions& cylinder) {
+  return collision_ssch_cached(collision, cylinder, nullptr);
+}
+
+UrdfInfo read_urdf_info(const std::string& path) {
+  const ParsedUrdf urdf = parse_urdf(path);
+  return {urdf.model->getName(), urdf.model->getRoot()->name};
+}
+
+namespace {
+/// Builder errors name the joint or body but not the file; add it.
+void append_with_context(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImportOptions& options) {
+  try {
+    append_parsed(builder, urdf, options);
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    if (what.rfind(urdf.path, 0) == 0) throw;
+    throw Error(urdf.path + ": " + what);
+  }
+}
+}  // namespace
+
+ModelBuilder import_urdf(const std::string& path, const UrdfImportOptions& options) {
+  const ParsedUrdf urdf = parse_urdf(path);
+  ModelBuilder builder(urdf.model->getRoot()->name, urdf.model->getName());
+  append_with_context(builder, urdf, options);
+  return builder;
+}
+
+void append_urdf(ModelBuilder& builder, const std::string& path, const UrdfImportOptions& options) {
+  append_with_context(builder, parse_urdf(path), options);
+}
+
+Model load_urdf(const std::string& path, const UrdfImportOptions& options) {
+  return import_urdf(path, options).build();
+}
+
+}  // namespace kinsweep
