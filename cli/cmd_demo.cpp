@@ -18,11 +18,10 @@ struct Swing {
   double centre, amplitude, frequency;  // rad, rad, Hz
 };
 
-// A reach towards the table: shoulders and elbows swing forward, torso bends slightly.
+// Both arms swing in front of the chest with bent elbows; the torso nods slightly.
 constexpr Swing kSwings[] = {
-    {"torso_j2", 0.10, 0.15, 0.25},      {"left_arm_j1", -0.9, 0.6, 0.4},  {"left_arm_j2", 0.3, 0.2, 0.3},
-    {"left_arm_j4", 0.4, 0.4, 0.5},      {"right_arm_j1", -0.7, 0.5, 0.35}, {"right_arm_j3", -1.0, 0.3, 0.3},
-    {"right_arm_j4", -0.3, 0.4, 0.45},   {"neck_j1", 0.0, 0.3, 0.2},
+    {"torso_j2", 0.0, 0.03, 0.25},       {"left_arm_j1", 0.2, 0.08, 0.4},   {"left_arm_j3", -1.3, 0.1, 0.5},
+    {"right_arm_j1", -0.2, 0.08, 0.35}, {"right_arm_j3", -1.3, 0.1, 0.45}, {"neck_j1", 0.0, 0.3, 0.2},
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -37,13 +36,14 @@ int run_demo(const ModelOptions& options, int steps, int every) {
   Workspace ws(model);
   State state = State::null(model);
   const double dt = 0.02;            // 50 Hz script; the monitor itself would run at 1 kHz
-  const double v_platform = 0.25;    // m/s towards the table (+x)
+  const double v_platform = -0.3;    // m/s: reversing towards the wall (-x)
+  const double x0 = -0.3;            // start clear of the table
   const int vehicle = model.find_input("vehicle");
 
   std::printf("kinsweep demo: model '%s', %zu bodies, %zu checked pairs, %zu joints\n", model.name().c_str(),
               model.bodies().size(), model.pairs().size(), model.joints().size());
-  std::printf("platform drives at %.2f m/s towards the table, arms swing; safety distance %.3f m\n\n", v_platform,
-              model.safety_distance());
+  std::printf("the platform reverses at %.2f m/s towards the wall while both arms swing; safety distance %.3f m\n\n",
+              -v_platform, model.safety_distance());
   std::printf("%5s %7s %8s  %-36s %10s %8s %9s\n", "step", "t [s]", "x [m]", "nearest pair", "dist [m]", "verdict",
               "cycle us");
 
@@ -65,7 +65,7 @@ int run_demo(const ModelOptions& options, int steps, int every) {
     if (vehicle >= 0) {
       InputState& in = state.inputs[static_cast<std::size_t>(vehicle)];
       in.mode = InputState::Mode::Pose;
-      in.xyz = Vec3(v_platform * t, 0.0, 0.0);
+      in.xyz = Vec3(x0 + v_platform * t, 0.0, 0.0);
       in.rpy = Vec3(0.0, 0.0, 0.05 * std::sin(0.5 * t));
       in.position_error = 0.02;
       in.angle_error = 0.01;
@@ -85,7 +85,7 @@ int run_demo(const ModelOptions& options, int steps, int every) {
         const BodyPair& p = model.pairs()[static_cast<std::size_t>(last.closest_pair)];
         pair = model.bodies()[p.a].name + " / " + model.bodies()[p.b].name;
       }
-      std::printf("%5d %7.2f %8.3f  %-36s %10.4f %8s %9.1f\n", step, t, v_platform * t, pair.c_str(),
+      std::printf("%5d %7.2f %8.3f  %-36s %10.4f %8s %9.1f\n", step, t, x0 + v_platform * t, pair.c_str(),
                   last.min_distance, stop ? "STOP" : "safe", times.back());
     }
     if (stop) break;  // the robot brakes here; the script ends

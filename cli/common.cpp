@@ -43,13 +43,13 @@ std::string bundled_model_path() {
   if (n > 0) {
     exe[n] = 0;
     const fs::path dir = fs::path(exe).parent_path();
-    candidates.push_back(dir / "../share/kinsweep/models/justin_like/justin_like.urdf");
-    candidates.push_back(dir / "../models/justin_like/justin_like.urdf");
+    candidates.push_back(dir / "../share/kinsweep/models/justin_like/justin_like.yaml");
+    candidates.push_back(dir / "../models/justin_like/justin_like.yaml");
   }
-  candidates.push_back(fs::path(KINSWEEP_SOURCE_DIR) / "models/justin_like/justin_like.urdf");
+  candidates.push_back(fs::path(KINSWEEP_SOURCE_DIR) / "models/justin_like/justin_like.yaml");
   for (const fs::path& p : candidates)
     if (fs::exists(p)) return fs::weakly_canonical(p).string();
-  throw Error("bundled model justin_like.urdf not found; pass --model");
+  throw Error("bundled model justin_like.yaml not found; pass --model");
 }
 
 void print_pair_table(const Model& model, const Workspace& ws, int limit) {

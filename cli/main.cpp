@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   ModelOptions demo_options;
-  int demo_steps = 150, demo_every = 10;
+  int demo_steps = 250, demo_every = 10;
   CLI::App* demo = app.add_subcommand("demo", "Run a scripted motion of the bundled Justin-class model, one monitor cycle per step");
   add_model_options(*demo, demo_options, false);
   demo->add_option("--steps", demo_steps, "Number of cycles")->check(CLI::PositiveNumber);
