@@ -157,13 +157,18 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
   return StateError::None;
 }
 
-CycleResult run_cycle(const Model& model, const State& state, Workspace& ws) {
+CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, const CycleOptions& options) {
   CycleResult r;
   r.verdict = Verdict::Stop;
   r.error = compute_motions(model, state, ws, &r.error_input);
   if (r.error != StateError::None) return r;
   sweep(model, ws);
+  return update_distances(model, ws, options);
+}
 
+CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options) {
+  (void)options;
+  CycleResult r;
   const auto pairs = model.pairs();
   auto results = ws.pairs();
   const double safety = model.safety_distance();

@@ -24,6 +24,13 @@ struct CycleResult {
   int pairs_bounded = 0;         ///< pairs with only a certified lower bound
 };
 
+/// How step 3 (pair distances) spends its time.
+struct CycleOptions {
+  /// Wall-clock budget for refining distances [µs]; 0: no budget (every pair exact).
+  /// Pairs left unrefined keep a certified lower bound (PairResult, CycleResult counts).
+  double budget_us = 0.0;
+};
+
 /// Human-readable description of a cycle error, naming the input.
 std::string describe_error(const Model& model, const CycleResult& result);
 
@@ -31,7 +38,12 @@ std::string describe_error(const Model& model, const CycleResult& result);
 /// never throws, never allocates.
 StateError compute_motions(const Model& model, const State& state, Workspace& ws, int* error_input);
 
-/// A full cycle. Never throws, never allocates. Any invalid state gives Stop.
-CycleResult run_cycle(const Model& model, const State& state, Workspace& ws);
+/// Step 3 and 4 on the volumes in `ws` (after sweep()): pair distances in their common
+/// frames and the verdict. Never throws, never allocates.
+CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options = {});
+
+/// A full cycle: compute_motions, sweep, update_distances. Never throws, never
+/// allocates. Any invalid state gives Stop.
+CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, const CycleOptions& options = {});
 
 }  // namespace kinsweep
