@@ -1,0 +1,13 @@
+// Location operation Trans3D1 (eq. (17)).
+#include "kinsweep/joints/location.hpp"
+
+#include <cmath>
+
+namespace kinsweep {
+
+PointSweep Trans3D1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  out[0] = p_child + motion.translation;
+  return {1, std::abs(motion.position_error)};
+}
+
+}  // namespace kinsweep

@@ -1,0 +1,254 @@
+// Vehicle operations: Vehicle_x, Vehicle_circ and their omnidirectional variants.
+// Derivations and proofs: docs/joints.md#vehicle.
+#include "kinsweep/joints/vehicle.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/joints/revolute.hpp"
+
+namespace kinsweep {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = 0.5 * std::numbers::pi;
+constexpr double kMaxSegmentTurn = 2.0 * std::numbers::pi / 3.0;
+
+// sin(x)/x, with its Taylor series where the quotient loses digits.
+double sinc(double x) {
+  if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
+  return std::sin(x) / x;
+}
+
+// A planar rigid motion: rotation (c, s) about z, then translation (tx, ty).
+struct Planar {
+  double c = 1.0, s = 0.0, tx = 0.0, ty = 0.0;
+
+  Vec3 operator*(const Vec3& p) const {
+    return {c * p.x() - s * p.y() + tx, s * p.x() + c * p.y() + ty, p.z()};
+  }
+};
+
+// X_veh(s, α), eq. (20).
+Planar veh(double s, double alpha) {
+  const double half = 0.5 * alpha;
+  const double chord = s * sinc(half);
+  return {std::cos(alpha), std::sin(alpha), chord * std::cos(half), chord * std::sin(half)};
+}
+
+Vec3 rotate_z(double angle, const Vec3& p) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z()};
+}
+
+Interval ordered(const Interval& i) { return {std::min(i.lo, i.hi), std::max(i.lo, i.hi)}; }
+
+int checked(int value, int min, const char* op, const char* what) {
+  if (value < min)
+    throw Error(std::string(op) + ": " + what + " must be >= " + std::to_string(min) + ", got " +
+                std::to_string(value));
+  return value;
+}
+
+// ---- Vehicle_x ---------------------------------------------------------------------
+
+constexpr int kMaxXSubarcs = 2;  // revolute_subarcs() never needs more
+
+int x_capacity(int max_subarcs) { return std::min(max_subarcs, kMaxXSubarcs); }
+
+int x_max_points(int max_subarcs) {
+  const int c = x_capacity(max_subarcs);
+  return 2 * c * (1 + 4 * c);
+}
+
+// A ⊕ D of docs/joints.md#vehicle-x; `direction` is the range of travel directions
+// relative to the start heading (H for VehicleX, phi + H for VehicleXOmni).
+PointSweep vehicle_x(const Circ2& arc, const JointMotion& motion, const Interval& phi, const Vec3& p,
+                     Vec3* out) {
+  const Interval alpha = ordered(motion.alpha), s = ordered(motion.s), ph = ordered(phi);
+  const Interval heading{std::min(0.0, alpha.lo), std::max(0.0, alpha.hi)};
+  const double s_max = std::max(0.0, s.hi), s_min = std::min(0.0, s.lo);
+
+  JointMotion m;
+  m.q = heading;
+  std::array<Vec3, 2 * kMaxXSubarcs> a_pts;
+  const PointSweep a = arc.apply(m, p, a_pts.data());
+
+  std::array<Vec3, 1 + 4 * kMaxXSubarcs> d_pts;
+  d_pts[0] = Vec3::Zero();
+  int nd = 1;
+  double rd = 0.0;
+  m.q = {ph.lo + heading.lo, ph.hi + heading.hi};
+  for (const double side : {s_max, s_min}) {
+    if (side == 0.0) continue;
+    const PointSweep d = arc.apply(m, Vec3(side, 0.0, 0.0), d_pts.data() + nd);
+    if (d.count == 1 && d.radius > 0.0) {
+      // Direction range beyond the capacity: the arc fell back to the disc about 0,
+      // which already holds the other side too.
+      nd = 1;
+      rd = std::max(s_max, -s_min);
+      break;
+    }
+    nd += d.count;
+    rd = std::max(rd, d.radius);
+  }
+
+  int count = 0;
+  for (int i = 0; i < a.count; ++i)
+    for (int j = 0; j < nd; ++j) out[count++] = a_pts[i] + d_pts[j];
+  return {count, a.radius + rd};
+}
+
+// ---- Vehicle_circ ------------------------------------------------------------------
+
+struct CircResult {
+  PointSweep sweep;
+  bool fallback = false;  // the single ball, valid for every travel direction
+};
+
+// Eq. (22) for the point p (already in the frame whose x axis is the travel direction).
+CircResult vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Interval& a_in,
+                        const Vec3& p, Vec3* out) {
+  const Interval s = ordered(s_in), alpha = ordered(a_in);
+  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
+  const double a_ext = std::max(std::abs(alpha.lo), std::abs(alpha.hi));
+  const double rho = std::hypot(p.x(), p.y());
+
+  // Segments per corner arc: L·k, each turning by <= π/2 where the capacity allows and
+  // never by more than 2π/3, so the tangent apexes stay near the arc and on its outer
+  // side (docs/joints.md#vehicle-circ-large-turns).
+  const double k = std::clamp(std::ceil(a_ext / (L * kHalfPi)), 1.0, double(max_subarcs));
+  if (a_ext / (L * k) > kMaxSegmentTurn) {
+    out[0] = Vec3(0.0, 0.0, p.z());
+    return {{1, rho + s_ext}, true};
+  }
+  const int segments = L * static_cast<int>(k);
+
+  const double s_vals[2] = {s.lo, s.hi};
+  const double a_vals[2] = {alpha.lo, alpha.hi};
+  const int ns = s.lo == s.hi ? 1 : 2;
+  const int na = alpha.lo == alpha.hi ? 1 : 2;
+
+  int count = 0;
+  out[count++] = p;
+  for (int i = 0; i < ns; ++i) {
+    for (int j = 0; j < na; ++j) {
+      const double si = s_vals[i], aj = a_vals[j];
+      if (si == 0.0 && aj == 0.0) continue;  // the still motion: p itself
+      out[count++] = veh(si, aj) * p;
+      // Apex of the tangents at both ends of the first segment of p's arc, then carried
+      // along the motion to every segment (X_veh(l·s/n, l·α/n) is a one-parameter group).
+      const Vec3 d = veh(si / segments, aj / segments) * p - p;
+      const double t = std::tan(0.5 * aj / segments);
+      const Vec3 u = p + 0.5 * Vec3(d.x() + t * d.y(), d.y() - t * d.x(), 0.0);
+      out[count++] = u;
+      for (int l = 1; l < segments; ++l)
+        out[count++] = veh(l * si / segments, l * aj / segments) * u;
+    }
+  }
+  // Distance of the motions between the corners from the corners' hull.
+  const double half = 0.5 * (alpha.hi - alpha.lo);
+  const double sh = std::sin(0.5 * std::min(half, kPi));
+  const double radius = s_ext * std::min(half * half / 6.0, 2.0) + rho * 2.0 * sh * sh;
+  return {{count, radius}, false};
+}
+
+}  // namespace
+
+Isometry vehicle_transform(double s, double alpha) {
+  const Planar x = veh(s, alpha);
+  Isometry X = Isometry::Identity();
+  X.linear() << x.c, -x.s, 0.0, x.s, x.c, 0.0, 0.0, 0.0, 1.0;
+  X.translation() = Vec3(x.tx, x.ty, 0.0);
+  return X;
+}
+
+Isometry omni_vehicle_transform(double phi, double s, double alpha) {
+  Isometry X = vehicle_transform(s, alpha);
+  X.translation() = rotate_z(phi, X.translation());
+  return X;
+}
+
+// ---- VehicleX / VehicleXOmni -------------------------------------------------------
+
+VehicleX::VehicleX(int max_subarcs)
+    : max_subarcs_(checked(max_subarcs, 1, "vehicle_x", "max_subarcs")),
+      arc_(Vec3::UnitZ(), x_capacity(max_subarcs_)) {}
+
+int VehicleX::max_points() const { return x_max_points(max_subarcs_); }
+
+PointSweep VehicleX::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  return vehicle_x(arc_, motion, Interval{0.0, 0.0}, p_child, out);
+}
+
+VehicleXOmni::VehicleXOmni(int max_subarcs)
+    : max_subarcs_(checked(max_subarcs, 1, "vehicle_x_omni", "max_subarcs")),
+      arc_(Vec3::UnitZ(), x_capacity(max_subarcs_)) {}
+
+int VehicleXOmni::max_points() const { return x_max_points(max_subarcs_); }
+
+PointSweep VehicleXOmni::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  return vehicle_x(arc_, motion, motion.phi, p_child, out);
+}
+
+// ---- VehicleCirc / VehicleCircOmni -------------------------------------------------
+
+VehicleCirc::VehicleCirc(int L, int max_subarcs)
+    : L_(checked(L, 1, "vehicle_circ", "L")),
+      max_subarcs_(checked(max_subarcs, 1, "vehicle_circ", "max_subarcs")) {}
+
+std::string VehicleCirc::name() const { return "vehicle_circ:" + std::to_string(L_); }
+
+int VehicleCirc::max_points() const { return 4 * L_ * max_subarcs_ + 5; }
+
+PointSweep VehicleCirc::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  return vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, p_child, out).sweep;
+}
+
+VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
+    : L_(checked(L, 1, "vehicle_circ_omni", "L")),
+      max_subarcs_(checked(max_subarcs, 1, "vehicle_circ_omni", "max_subarcs")) {}
+
+std::string VehicleCircOmni::name() const { return "vehicle_circ_omni:" + std::to_string(L_); }
+
+int VehicleCircOmni::max_points() const { return 1 + (max_subarcs_ + 1) * 4 * (1 + L_ * max_subarcs_); }
+
+PointSweep VehicleCircOmni::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  const Interval phi = ordered(motion.phi);
+  const Interval s = ordered(motion.s);
+  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
+  const double w = phi.hi - phi.lo;
+  // A still reference point makes the travel direction irrelevant.
+  const int m = (w > 0.0 && s_ext > 0.0)
+                    ? static_cast<int>(std::clamp(std::ceil(w / kHalfPi), 1.0, double(max_subarcs_)))
+                    : 0;
+
+  // Per direction φ_k: VehicleCirc of R_z(−φ_k)·p, mapped back by R_z(φ_k). Every set
+  // starts with p itself; it is kept once.
+  int count = 0;
+  double radius = 0.0;
+  for (int k = 0; k <= m; ++k) {
+    const double phi_k = m == 0 ? phi.lo : phi.lo + w * k / m;
+    Vec3* dst = out + count - (k > 0 ? 1 : 0);  // overwrite the repeated start point
+    const Vec3 saved = k > 0 ? dst[0] : Vec3::Zero();
+    const CircResult r = vehicle_circ(L_, max_subarcs_, s, motion.alpha, rotate_z(-phi_k, p_child), dst);
+    if (r.fallback) {
+      out[0] = Vec3(0.0, 0.0, p_child.z());
+      return r.sweep;
+    }
+    for (int i = 0; i < r.sweep.count; ++i) dst[i] = rotate_z(phi_k, dst[i]);
+    if (k > 0) dst[0] = saved;
+    count += r.sweep.count - (k > 0 ? 1 : 0);
+    radius = std::max(radius, r.sweep.radius);
+  }
+  if (m > 0) {
+    const double sh = std::sin(0.5 * std::min(0.5 * w / m, kPi));
+    radius += s_ext * 2.0 * sh * sh;
+  }
+  return {count, radius};
+}
+
+}  // namespace kinsweep

@@ -1,0 +1,85 @@
+// apply() must not allocate (it runs every cycle): counts global allocations around
+// calls of every operation on inputs from every regime, including the fallbacks.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <numbers>
+#include <vector>
+
+#include "kinsweep/joints/location.hpp"
+#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/orientation.hpp"
+#include "kinsweep/joints/prismatic.hpp"
+#include "kinsweep/joints/revolute.hpp"
+#include "kinsweep/joints/vehicle.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions, for this test binary.
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace kinsweep {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(JointOperations, ApplyDoesNotAllocate) {
+  std::vector<JointOperationPtr> ops;
+  for (const std::string& type : operation_types())
+    if (type != "fixed") ops.push_back(make_operation(parse_operation_spec(type), Vec3(0, 0.6, 0.8)));
+  ops.push_back(std::make_shared<CircN>(Vec3::UnitX(), 8, 1));
+  ops.push_back(std::make_shared<VehicleCirc>(3, 3));
+  ops.push_back(std::make_shared<VehicleCircOmni>(2, 3));
+  ops.push_back(std::make_shared<VehicleXOmni>(2));
+
+  std::vector<JointMotion> motions;
+  for (const double w : {0.0, 1e-9, 1.0, kPi, 4.0, 2 * kPi, 20.0}) {
+    JointMotion m;
+    m.q = {-0.3, -0.3 + w};
+    m.s = {-0.5 * w, w};
+    m.alpha = {-0.2 * w, w};
+    m.phi = {0.1, 0.1 + 0.5 * w};
+    m.rotation = Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    m.angle_error = 0.3 * w;
+    m.translation = Vec3(1, -1, 0.5);
+    m.position_error = 0.1 * w;
+    motions.push_back(m);
+  }
+  std::vector<Vec3> out(1000);
+  const std::vector<Vec3> points{Vec3(0.3, -0.7, 0.2), Vec3::Zero(), Vec3(0, 0, 1.5), Vec3(2, 0, 0)};
+
+  const long before = g_allocations.load();
+  long calls = 0;
+  for (const JointOperationPtr& op : ops)
+    for (const JointMotion& m : motions)
+      for (const Vec3& p : points) {
+        const PointSweep s = op->apply(m, p, out.data());
+        calls += s.count > 0;
+      }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in " << calls << " apply() calls";
+  // The counter sees allocations at all.
+  const long probe = g_allocations.load();
+  std::vector<JointOperationPtr> copy = ops;
+  EXPECT_GT(g_allocations.load(), probe);
+  EXPECT_EQ(calls, long(ops.size() * motions.size() * points.size()));
+}
+
+}  // namespace
+}  // namespace kinsweep
