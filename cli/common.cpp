@@ -56,10 +56,7 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit) {
   const auto pairs = model.pairs();
   std::vector<std::size_t> order(pairs.size());
   std::iota(order.begin(), order.end(), 0);
-  const auto value = [&](std::size_t p) {
-    const DistanceResult& d = ws.pairs()[p].distance;
-    return d.status == DistanceStatus::IterationLimit ? d.lower_bound : d.distance;
-  };
+  const auto value = [&](std::size_t p) { return ws.pairs()[p].distance.distance; };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return value(x) < value(y); });
   const std::size_t rows = limit < 0 ? order.size() : std::min(order.size(), static_cast<std::size_t>(limit));
   std::printf("%4s  %-22s %-22s %-16s %12s  %s\n", "#", "body a", "body b", "frame", "distance [m]", "");
@@ -69,7 +66,7 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit) {
     const double dist = value(p);
     std::printf("%4zu  %-22s %-22s %-16s %12.6f  %s\n", r + 1, model.bodies()[pairs[p].a].name.c_str(),
                 model.bodies()[pairs[p].b].name.c_str(), model.frames()[pairs[p].frame].name.c_str(), dist,
-                d.status == DistanceStatus::IterationLimit ? "(lower bound)"
+                !is_exact(d.status) ? "(lower bound)"
                 : dist <= model.safety_distance()      ? "<= safety distance"
                                                        : "");
   }

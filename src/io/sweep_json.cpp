@@ -27,8 +27,8 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
     json entry = {{"a", model.bodies()[model_pairs[p].a].name},
                   {"b", model.bodies()[model_pairs[p].b].name},
                   {"frame", frames[model_pairs[p].frame].name},
-                  {"distance", d.status == DistanceStatus::IterationLimit ? d.lower_bound : d.distance}};
-    if (d.status == DistanceStatus::IterationLimit) entry["lower_bound_only"] = true;
+                  {"distance", d.distance}};
+    if (!is_exact(d.status)) entry["lower_bound_only"] = true;
     pairs.push_back(std::move(entry));
   }
   return json{{"root", frames[0].name},

@@ -1,5 +1,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -166,29 +168,75 @@ CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, con
   return update_distances(model, ws, options);
 }
 
+namespace {
+
+// max(sphere gap, support gap along the last direction), both certified lower bounds of
+// the SSCH distance (docs/realtime.md).
+double cheap_lower_bound(const BoundingSphere& sa, const BoundingSphere& sb, SschView a, SschView b,
+                         const Vec3& direction) {
+  double lb = (sb.center - sa.center).norm() - sa.radius - sb.radius;
+  const double n = direction.norm();
+  if (n > 0.0) {
+    const Vec3 d = direction / n;
+    double max_a = -std::numeric_limits<double>::infinity(), min_b = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : a.points) max_a = std::max(max_a, d.dot(p));
+    for (const Vec3& p : b.points) min_b = std::min(min_b, d.dot(p));
+    // Rounding of the dot products: shave a relative margin off the gap.
+    const double scale = std::max({std::abs(max_a), std::abs(min_b), 1.0});
+    lb = std::max(lb, min_b - max_a - a.radius - b.radius - 1e-12 * scale);
+  }
+  return lb > 0.0 ? lb : 0.0;  // NaN (non-finite volumes) becomes 0: refine, or stop
+}
+
+}  // namespace
+
 CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options) {
-  (void)options;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = options.budget_us > 0 ? Clock::now() : Clock::time_point{};
   CycleResult r;
   const auto pairs = model.pairs();
   auto results = ws.pairs();
+  auto order = ws.pair_order();
+  auto lower = ws.pair_lower_bounds();
   const double safety = model.safety_distance();
-  double min_d = std::numeric_limits<double>::infinity();
-  bool stop = false;
+
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const SschView a = ws.volume(pairs[p].a, ws.pair_level_a(static_cast<int>(p)));
-    const SschView b = ws.volume(pairs[p].b, ws.pair_level_b(static_cast<int>(p)));
-    PairResult& pr = results[p];
-    pr.distance = ssch_distance(a, b, DistanceOptions{}, &pr.cache);
-    const double d = pr.distance.status == DistanceStatus::IterationLimit ? pr.distance.lower_bound : pr.distance.distance;
-    if (pr.distance.status == DistanceStatus::IterationLimit)
-      ++r.pairs_bounded;
-    else
+    const int la = ws.pair_level_a(static_cast<int>(p)), lb = ws.pair_level_b(static_cast<int>(p));
+    lower[p] = cheap_lower_bound(ws.bounds(pairs[p].a, la), ws.bounds(pairs[p].b, lb), ws.volume(pairs[p].a, la),
+                                 ws.volume(pairs[p].b, lb), results[p].cache.direction);
+    order[p] = static_cast<int>(p);
+  }
+  // Smallest lower bound first; ties by index, so the order is deterministic.
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
+
+  int refined = 0;
+  bool stop = false;
+  double min_d = std::numeric_limits<double>::infinity();
+  for (const int p : order) {
+    PairResult& pr = results[static_cast<std::size_t>(p)];
+    const bool budget_left = (options.max_refinements < 0 || refined < options.max_refinements) &&
+                             !(options.budget_us > 0 &&
+                               std::chrono::duration<double, std::micro>(Clock::now() - start).count() >= options.budget_us);
+    if (budget_left && lower[p] <= options.refine_below) {
+      const int la = ws.pair_level_a(p), lb = ws.pair_level_b(p);
+      pr.distance = ssch_distance(ws.volume(pairs[p].a, la), ws.volume(pairs[p].b, lb), DistanceOptions{}, &pr.cache);
+      ++refined;
+      if (!is_exact(pr.distance.status)) pr.distance.distance = pr.distance.lower_bound = std::max(pr.distance.lower_bound, lower[p]);
+    } else {
+      // Witnesses and direction stay from the last refinement; the status says they are stale.
+      pr.distance.status = DistanceStatus::LowerBoundOnly;
+      pr.distance.distance = pr.distance.lower_bound = lower[p];
+    }
+    if (is_exact(pr.distance.status))
       ++r.pairs_converged;
+    else
+      ++r.pairs_bounded;
+    const double d = pr.distance.distance;
     // `!(d > safety)` is also true for NaN: an undefined distance stops the robot.
     if (!(d > safety)) stop = true;
     if (d < min_d || r.closest_pair < 0) {
       min_d = d;
-      r.closest_pair = static_cast<int>(p);
+      r.closest_pair = p;
     }
   }
   r.min_distance = min_d;

@@ -43,6 +43,7 @@ void sweep(const Model& model, Workspace& ws) {
       if (!ws.directions_.empty()) count = reduce_points(dst, count, ws.directions_, ws.flags_.data(), &growth);
       to.count = count;
       to.radius = from.radius + extra + growth;
+      to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});
     }
   }
 }

@@ -1,6 +1,7 @@
 #include "kinsweep/tree/workspace.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "kinsweep/core/error.hpp"
@@ -55,10 +56,13 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     s.count = cap == 0 ? shape.points.size()
                        : reduce_points(pool_.data() + s.offset, shape.points.size(), directions_, flags_.data(), &growth);
     s.radius = shape.radius + growth;
+    s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
   }
   scratch_.assign(static_cast<std::size_t>(model.max_operation_points()), Vec3::Zero());
   motions_.assign(joints.size(), JointMotion{});
   pairs_.assign(model.pairs().size(), PairResult{});
+  pair_order_.assign(model.pairs().size(), 0);
+  pair_lower_.assign(model.pairs().size(), 0.0);
   const auto pairs = model.pairs();
   for (const BodyPair& p : pairs) {
     const auto level_of = [&](int body) {
@@ -73,6 +77,22 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
 SschView Workspace::volume(int body, int level) const {
   const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
   return SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius};
+}
+
+const BoundingSphere& Workspace::bounds(int body, int level) const {
+  return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].bounds;
+}
+
+BoundingSphere bounding_sphere(SschView v) {
+  Vec3 lo = v.points[0], hi = v.points[0];
+  for (const Vec3& p : v.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  BoundingSphere s;
+  s.center = 0.5 * (lo + hi);
+  double r2 = 0.0;
+  for (const Vec3& p : v.points) r2 = std::max(r2, (p - s.center).squaredNorm());
+  // Rounding of the centre and the norm: a relative margin keeps the sphere containing.
+  s.radius = std::sqrt(r2) * (1.0 + 1e-12) + v.radius;
+  return s;
 }
 
 int Workspace::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }

@@ -10,8 +10,15 @@ namespace kinsweep {
 enum class DistanceStatus {
   Converged,      ///< distance exact to DistanceOptions::relative_tolerance
   Overlap,        ///< the hulls intersect: distance 0
-  IterationLimit  ///< stopped early: `distance` is only the certified lower bound
+  IterationLimit,  ///< stopped early: `distance` is only the certified lower bound
+  LowerBoundOnly   ///< not refined this cycle (time budget): `distance` is a certified lower bound
 };
+
+/// True when DistanceResult::distance is the exact distance, false when it is only a
+/// certified lower bound.
+inline bool is_exact(DistanceStatus s) {
+  return s == DistanceStatus::Converged || s == DistanceStatus::Overlap;
+}
 
 struct DistanceOptions {
   /// Stop when the duality gap |v| - v·w/|v| <= relative_tolerance·|v| (+ abs floor).
@@ -30,7 +37,7 @@ struct DistanceCache {
 struct DistanceResult {
   DistanceStatus status = DistanceStatus::Converged;
   /// SSCH distance max(0, core_distance - r_a - r_b). Exact when Converged or
-  /// Overlap; for IterationLimit equals lower_bound (a certified lower bound).
+  /// Overlap; otherwise equals lower_bound (a certified lower bound).
   double distance = 0.0;
   /// Distance between the two convex hulls (radii not subtracted).
   double core_distance = 0.0;

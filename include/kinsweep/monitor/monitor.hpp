@@ -1,6 +1,7 @@
 // One monitor cycle (Sec. III-B): intervals -> swept volumes -> pair distances -> verdict.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "kinsweep/monitor/state.hpp"
@@ -24,11 +25,22 @@ struct CycleResult {
   int pairs_bounded = 0;         ///< pairs with only a certified lower bound
 };
 
-/// How step 3 (pair distances) spends its time.
+/// How step 3 (pair distances) spends its time. Every pair first gets a cheap certified
+/// lower bound (bounding spheres, and the support gap along the pair's last separating
+/// direction); pairs are then refined to their exact distance by warm-started GJK in
+/// order of increasing lower bound, until a limit below is reached. Unrefined pairs keep
+/// their lower bound (status LowerBoundOnly). The verdict is STOP when any pair's exact
+/// distance or lower bound is at most the safety distance. Proof: docs/realtime.md.
 struct CycleOptions {
-  /// Wall-clock budget for refining distances [µs]; 0: no budget (every pair exact).
-  /// Pairs left unrefined keep a certified lower bound (PairResult, CycleResult counts).
+  /// Wall-clock budget for refinement [µs]; 0: none. Which pairs are refined then
+  /// depends on timing (the verdict stays conservative); use max_refinements for a
+  /// deterministic bound on the work.
   double budget_us = 0.0;
+  /// Most pairs refined per cycle; -1: all.
+  int max_refinements = -1;
+  /// Pairs whose lower bound exceeds this [m] are not refined: their distance is not
+  /// needed for the verdict. Infinity (the default) refines every pair.
+  double refine_below = std::numeric_limits<double>::infinity();
 };
 
 /// Human-readable description of a cycle error, naming the input.

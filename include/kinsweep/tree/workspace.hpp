@@ -18,7 +18,13 @@ class Model;
 /// Result of one checked pair in its common frame.
 struct PairResult {
   DistanceResult distance;
-  DistanceCache cache;  ///< warm start kept across cycles
+  DistanceCache cache;  ///< warm start kept across cycles (last separating direction)
+};
+
+/// A sphere containing a whole swept volume (broadphase).
+struct BoundingSphere {
+  Vec3 center = Vec3::Zero();
+  double radius = 0.0;
 };
 
 struct WorkspaceOptions {
@@ -38,6 +44,8 @@ class Workspace {
   /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
   /// valid after sweep().
   SschView volume(int body, int level) const;
+  /// A sphere containing volume(body, level), valid after sweep().
+  const BoundingSphere& bounds(int body, int level) const;
   int levels(int body) const;
 
   std::span<JointMotion> motions() { return motions_; }
@@ -50,6 +58,10 @@ class Workspace {
 
   std::size_t point_capacity() const { return pool_.size(); }
 
+  /// Scratch for the distance step: pair order and lower bounds (size = pairs).
+  std::span<int> pair_order() { return pair_order_; }
+  std::span<double> pair_lower_bounds() { return pair_lower_; }
+
  private:
   friend void sweep(const Model&, Workspace&);
   struct Slot {
@@ -57,6 +69,7 @@ class Workspace {
     std::size_t capacity = 0;
     std::size_t count = 0;
     double radius = 0.0;
+    BoundingSphere bounds;
   };
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
@@ -67,7 +80,13 @@ class Workspace {
   std::vector<JointMotion> motions_;
   std::vector<PairResult> pairs_;
   std::vector<int> pair_level_a_, pair_level_b_;
+  std::vector<int> pair_order_;
+  std::vector<double> pair_lower_;
 };
+
+/// The sphere around an SSCH: centre of the points' bounding box, radius reaching
+/// the farthest point plus the SSCH radius.
+BoundingSphere bounding_sphere(SschView v);
 
 /// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
 /// composing joint operations by eq. (7), from ws.motions(). Never allocates.
