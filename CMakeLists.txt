@@ -45,6 +45,11 @@ if(KINSWEEP_BUILD_TESTS)
   add_subdirectory(examples)
 endif()
 
+option(KINSWEEP_BUILD_PYTHON "Build the Python bindings (skipped when pybind11 is not found)" ON)
+if(KINSWEEP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # Installed CMake package: find_package(kinsweep) gives kinsweep::kinsweep.
 include(CMakePackageConfigHelpers)
 install(TARGETS kinsweep EXPORT kinsweepTargets

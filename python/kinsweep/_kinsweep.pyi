@@ -1,0 +1,145 @@
+"""Type stubs of the compiled module kinsweep._kinsweep (re-exported by kinsweep)."""
+
+from os import PathLike
+from typing import Any, Optional, Sequence, Tuple, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Path = Union[str, PathLike[str]]
+_Vec3 = npt.NDArray[np.float64]
+_Points = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+
+class Error(ValueError):
+    """Invalid input; the message names the file, joint or key."""
+
+class PairEntry(TypedDict):
+    a: str
+    b: str
+    frame: str
+    distance: float
+    witness_a: _Vec3
+    witness_b: _Vec3
+    direction: _Vec3
+    status: str
+    lower_bound_only: bool
+
+class BodyShape(TypedDict):
+    name: str
+    link: str
+    radius: float
+    points: _Points
+
+class DistanceDict(TypedDict):
+    distance: float
+    witness_a: _Vec3
+    witness_b: _Vec3
+    direction: _Vec3
+    status: str
+    core_distance: float
+    lower_bound: float
+    iterations: int
+
+class Model:
+    @property
+    def name(self) -> str: ...
+    @property
+    def root(self) -> str: ...
+    @property
+    def frames(self) -> list[str]: ...
+    @property
+    def links(self) -> list[str]: ...
+    @property
+    def joints(self) -> list[str]: ...
+    @property
+    def inputs(self) -> list[Tuple[str, str]]: ...
+    @property
+    def limits(self) -> dict[str, Tuple[float, float]]: ...
+    @property
+    def bodies(self) -> list[str]: ...
+    @property
+    def pairs(self) -> list[Tuple[str, str, str]]: ...
+    @property
+    def safety_distance(self) -> float: ...
+    def body(self, name: str) -> BodyShape: ...
+
+class CycleResult:
+    @property
+    def verdict(self) -> str: ...
+    @property
+    def stop(self) -> bool: ...
+    @property
+    def error(self) -> Optional[str]: ...
+    @property
+    def min_distance(self) -> float: ...
+    @property
+    def closest_pair(self) -> Optional[int]: ...
+    @property
+    def closest(self) -> Optional[PairEntry]: ...
+    @property
+    def pairs_converged(self) -> int: ...
+    @property
+    def pairs_bounded(self) -> int: ...
+    @property
+    def pairs(self) -> list[PairEntry]: ...
+    @property
+    def distances(self) -> npt.NDArray[np.float64]: ...
+
+class Monitor:
+    def __init__(self, model: Model, max_points_per_volume: int = 32) -> None: ...
+    @property
+    def model(self) -> Model: ...
+    def set_state(self, state: dict[str, Any]) -> None: ...
+    def set_arrays(
+        self,
+        names: Sequence[str],
+        positions: Optional[_ArrayLike] = None,
+        velocities: Optional[_ArrayLike] = None,
+        intervals: Optional[_ArrayLike] = None,
+        keep_others: bool = False,
+    ) -> None: ...
+    def cycle(
+        self,
+        state: Optional[dict[str, Any]] = None,
+        *,
+        budget_us: float = 0.0,
+        max_refinements: int = -1,
+        refine_below: float = ...,
+    ) -> CycleResult: ...
+    def volumes(self, body: Union[str, int]) -> list[Tuple[str, float, _Points]]: ...
+    def volume(self, body: Union[str, int], frame: Optional[str] = None) -> Tuple[float, _Points]: ...
+    def sweep_json(self) -> dict[str, Any]: ...
+
+def load_model(
+    path: _Path,
+    srdf: Optional[_Path] = None,
+    revolute_op: Optional[str] = None,
+    vehicle_op: Optional[str] = None,
+    joint_ops: Optional[dict[str, str]] = None,
+    safety_distance: Optional[float] = None,
+) -> Model: ...
+def braking_interval(
+    q: float,
+    v: float,
+    latency: float = 0.0,
+    deceleration: float = 1.0,
+    safety_factor: float = 1.0,
+    position_uncertainty: float = 0.0,
+    velocity_uncertainty: float = 0.0,
+    limits: Optional[Tuple[float, float]] = None,
+    latency_acceleration: float = 0.0,
+) -> Tuple[float, float]: ...
+def vehicle_braking_intervals(
+    v: float,
+    omega: float,
+    latency: float = 0.0,
+    linear_deceleration: float = 1.0,
+    angular_deceleration: float = 1.0,
+    safety_factor: float = 1.0,
+    linear_velocity_uncertainty: float = 0.0,
+    angular_velocity_uncertainty: float = 0.0,
+) -> Tuple[Tuple[float, float], Tuple[float, float]]: ...
+def ssch_distance(
+    points_a: _ArrayLike, radius_a: float, points_b: _ArrayLike, radius_b: float
+) -> DistanceDict: ...

@@ -1,0 +1,35 @@
+// Shared pieces of the kinsweep Python module (_kinsweep): the parts each binding file
+// registers, and the conversions between Python objects and the C++ types.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <nlohmann/json_fwd.hpp>
+#include <span>
+#include <string>
+
+#include "kinsweep/core/types.hpp"
+
+namespace kinsweep::python {
+
+namespace py = pybind11;
+
+void bind_model(py::module_& m);
+void bind_monitor(py::module_& m);
+void bind_functions(py::module_& m);
+
+/// A Python value (dict, list, tuple, str, int, float, bool, None, numpy arrays and
+/// scalars) as JSON. Throws kinsweep::Error naming `where` for anything else.
+nlohmann::json to_json(py::handle value, const std::string& where);
+
+/// A JSON value as Python dicts, lists, str, int, float, bool and None.
+py::object from_json(const nlohmann::json& value);
+
+/// Points as a new (n, 3) float64 array.
+py::array_t<double> points_array(std::span<const Vec3> points);
+
+/// A new (3,) float64 array.
+py::array_t<double> vec3_array(const Vec3& v);
+
+}  // namespace kinsweep::python

@@ -1,0 +1,423 @@
+// kinsweep.Monitor and kinsweep.CycleResult: one monitor (model + workspace + state)
+// per thread; cycle() releases the GIL while the C++ cycle runs.
+#include <pybind11/stl.h>
+
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/io/state_file.hpp"
+#include "kinsweep/io/sweep_json.hpp"
+#include "kinsweep/monitor/monitor.hpp"
+
+namespace kinsweep::python {
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+const char* status_name(DistanceStatus s) {
+  switch (s) {
+    case DistanceStatus::Converged: return "converged";
+    case DistanceStatus::Overlap: return "overlap";
+    case DistanceStatus::IterationLimit: return "iteration_limit";
+    case DistanceStatus::LowerBoundOnly: return "lower_bound_only";
+  }
+  return "unknown";
+}
+
+// The distance a pair reports: exact, or its certified lower bound when not is_exact.
+double reported(const DistanceResult& d) { return is_exact(d.status) ? d.distance : d.lower_bound; }
+
+std::string shape_of(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// The outcome of one cycle, detached from the monitor: later cycles do not change it.
+struct CycleOutcome {
+  std::shared_ptr<const Model> model;
+  CycleResult result;
+  std::string error;                     ///< empty when the state was valid
+  std::vector<DistanceResult> distances;  ///< per model pair; empty on error
+
+  py::dict pair(std::size_t p) const {
+    const BodyPair& bp = model->pairs()[p];
+    const DistanceResult& d = distances[p];
+    py::dict out;
+    out["a"] = model->bodies()[bp.a].name;
+    out["b"] = model->bodies()[bp.b].name;
+    out["frame"] = model->frames()[bp.frame].name;
+    out["distance"] = reported(d);
+    out["witness_a"] = vec3_array(d.witness_a);
+    out["witness_b"] = vec3_array(d.witness_b);
+    out["direction"] = vec3_array(d.direction);
+    out["status"] = status_name(d.status);
+    out["lower_bound_only"] = !is_exact(d.status);
+    return out;
+  }
+};
+
+class Monitor {
+ public:
+  Monitor(std::shared_ptr<Model> model, std::size_t max_points_per_volume)
+      : model_(std::move(model)),
+        ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume}),
+        state_(State::null(*model_)) {}
+
+  std::shared_ptr<Model> model() const { return model_; }
+
+  void set_state(const py::dict& state) {
+    std::string error;
+    State parsed;
+    try {
+      parsed = parse_state(to_json(state, "state"), *model_, "state");
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    commit(std::move(parsed), error);
+  }
+
+  void set_arrays(const std::vector<std::string>& names, const std::optional<Array>& positions,
+                  const std::optional<Array>& velocities, const std::optional<Array>& intervals, bool keep_others) {
+    State next;
+    std::string error;
+    try {
+      next = arrays_state(names, positions, velocities, intervals, keep_others);
+    } catch (const Error& e) {
+      error = e.what();
+    }
+    commit(std::move(next), error);
+  }
+
+  CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options) {
+    if (state) set_state(*state);
+    CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size())};
+    {
+      // The GIL is released first and re-taken only after the lock is dropped, so no
+      // thread ever waits for the GIL while holding the lock.
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!state_error_.empty()) {
+        out.error = state_error_;  // CycleResult{} is already Stop
+      } else {
+        out.result = run_cycle(*model_, state_, ws_, options);
+        if (out.result.error != StateError::None) out.error = describe_error(*model_, out.result);
+      }
+      last_ = out.result;
+      last_error_ = out.error;
+      has_cycle_ = true;
+      if (out.error.empty())
+        for (std::size_t p = 0; p < out.distances.size(); ++p) out.distances[p] = ws_.pairs()[p].distance;
+    }
+    if (!out.error.empty()) out.distances.clear();
+    return out;
+  }
+
+  py::list volumes(py::handle body) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    require_volumes("Monitor.volumes");
+    const int b = body_index(body);
+    const auto path = model_->body_path(b);
+    py::list out;
+    for (int level = 0; level < ws_.levels(b); ++level) {
+      const SschView v = ws_.volume(b, level);
+      out.append(py::make_tuple(model_->frames()[path[level]].name, v.radius, points_array(v.points)));
+    }
+    return out;
+  }
+
+  py::tuple volume(py::handle body, const std::optional<std::string>& frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    require_volumes("Monitor.volume");
+    const int b = body_index(body);
+    const auto path = model_->body_path(b);
+    int level = ws_.levels(b) - 1;  // root
+    if (frame) {
+      level = -1;
+      for (int l = 0; l < ws_.levels(b); ++l)
+        if (model_->frames()[path[l]].name == *frame) level = l;
+      if (level < 0)
+        throw Error("Monitor.volume: body '" + model_->bodies()[b].name + "': frame '" + *frame +
+                    "' is not on its path to the root");
+    }
+    const SschView v = ws_.volume(b, level);
+    return py::make_tuple(v.radius, points_array(v.points));
+  }
+
+  py::object sweep_json() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    require_volumes("Monitor.sweep_json");
+    return from_json(sweep_to_json(*model_, ws_, last_));
+  }
+
+ private:
+  // Installs a new state, or on error the null state plus the error: every cycle then
+  // gives STOP with that message until a valid state is set, so a caught exception
+  // cannot leave an old state in use.
+  void commit(State next, const std::string& error) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (error.empty()) {
+        state_ = std::move(next);
+        state_error_.clear();
+      } else {
+        state_ = State::null(*model_);
+        state_error_ = error;
+      }
+    }
+    if (!error.empty()) throw Error(error);
+  }
+
+  State arrays_state(const std::vector<std::string>& names, const std::optional<Array>& positions,
+                     const std::optional<Array>& velocities, const std::optional<Array>& intervals,
+                     bool keep_others) {
+    const std::string where = "set_arrays";
+    const auto n = static_cast<py::ssize_t>(names.size());
+    require(!(intervals && (positions || velocities)),
+            where + ": give either intervals or positions/velocities, not both");
+    require(intervals || positions || velocities, where + ": give positions and/or velocities, or intervals");
+    const auto check_shape = [&](const std::optional<Array>& a, const char* what, bool pairs) {
+      if (!a) return;
+      const bool ok = pairs ? a->ndim() == 2 && a->shape(0) == n && a->shape(1) == 2 : a->ndim() == 1 && a->shape(0) == n;
+      require(ok, where + ": " + what + ": expected shape (" + std::to_string(n) + (pairs ? ", 2)" : ",)") +
+                      " for " + std::to_string(n) + " names, got " + shape_of(*a));
+    };
+    check_shape(positions, "positions", false);
+    check_shape(velocities, "velocities", false);
+    check_shape(intervals, "intervals", true);
+
+    State state;
+    if (keep_others) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state = state_error_.empty() ? state_ : State::null(*model_);
+    } else {
+      state = State::null(*model_);
+    }
+    std::vector<bool> seen(model_->inputs().size(), false);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const std::string& name = names[static_cast<std::size_t>(k)];
+      const std::string joint = where + ": joint '" + name + "'";
+      const int i = model_->find_input(name);
+      if (i < 0) {
+        require(model_->find_joint(name) < 0, joint + ": is a mimic or internal joint; set its master instead");
+        throw Error(joint + ": unknown joint");
+      }
+      const Input& input = model_->inputs()[static_cast<std::size_t>(i)];
+      require(input.kind == InputKind::OneDof, joint + ": is a " +
+                                                   std::string(input.kind == InputKind::Planar ? "planar" : "floating") +
+                                                   " joint; set it with set_state");
+      require(!seen[static_cast<std::size_t>(i)], joint + ": given twice");
+      seen[static_cast<std::size_t>(i)] = true;
+      // Values are taken as given: NaN, infinities and inverted intervals are refused by
+      // the cycle itself (verdict STOP, CycleResult.error naming the joint).
+      InputState& s = state.inputs[static_cast<std::size_t>(i)];
+      s = InputState{};
+      if (intervals) {
+        s.mode = InputState::Mode::Interval;
+        s.interval = {intervals->at(k, 0), intervals->at(k, 1)};
+      } else {
+        s.mode = InputState::Mode::PositionVelocity;
+        s.position = positions ? positions->at(k) : 0.0;
+        s.velocity = velocities ? velocities->at(k) : 0.0;
+      }
+    }
+    return state;
+  }
+
+  void require_volumes(const std::string& where) const {
+    require(has_cycle_, where + ": no cycle has run yet; call cycle() first");
+    require(last_error_.empty(), where + ": the last cycle had an invalid state (" + last_error_ + ")");
+  }
+
+  int body_index(py::handle body) const {
+    const int count = static_cast<int>(model_->bodies().size());
+    if (PyIndex_Check(body.ptr()) && !PyBool_Check(body.ptr())) {  // int, numpy integers
+      const Py_ssize_t b = PyNumber_AsSsize_t(body.ptr(), PyExc_OverflowError);
+      if (b == -1 && PyErr_Occurred()) throw py::error_already_set();
+      require(b >= 0 && b < count, "body index " + std::to_string(b) + " out of range [0, " +
+                                       std::to_string(count) + ")");
+      return static_cast<int>(b);
+    }
+    require(PyUnicode_Check(body.ptr()), "body: expected a body name or index");
+    const std::string name = body.cast<std::string>();
+    const int b = model_->find_body(name);
+    require(b >= 0, "model '" + model_->name() + "': unknown body '" + name + "'");
+    return b;
+  }
+
+  std::shared_ptr<Model> model_;
+  Workspace ws_;
+  State state_;
+  std::string state_error_;  // non-empty: the last set_state/set_arrays failed
+  CycleResult last_;
+  std::string last_error_;
+  bool has_cycle_ = false;
+  std::mutex mutex_;  // guards everything above against concurrent calls on one monitor
+};
+
+}  // namespace
+
+void bind_monitor(py::module_& m) {
+  py::class_<CycleOutcome>(m, "CycleResult", R"doc(The outcome of one Monitor.cycle(). It does not change when the monitor runs again.
+
+The verdict is 'stop' when some pair's distance (or certified lower bound) is at most
+the model's safety distance, and also whenever the state was invalid: then `error`
+holds the message naming the joint, and `pairs` is empty.
+)doc")
+      .def_property_readonly(
+          "verdict", [](const CycleOutcome& c) { return c.result.verdict == Verdict::Stop ? "stop" : "safe"; },
+          "'safe' or 'stop'.")
+      .def_property_readonly(
+          "stop", [](const CycleOutcome& c) { return c.result.verdict == Verdict::Stop; }, "True when the robot must brake.")
+      .def_property_readonly(
+          "error", [](const CycleOutcome& c) { return c.error.empty() ? py::object(py::none()) : py::str(c.error); },
+          "None, or why the state could not be used (the verdict is then 'stop').")
+      .def_property_readonly(
+          "min_distance", [](const CycleOutcome& c) { return c.result.min_distance; },
+          "Smallest pair distance [m] (inf without pairs; 0 when the state was invalid).")
+      .def_property_readonly(
+          "closest_pair",
+          [](const CycleOutcome& c) {
+            return c.result.closest_pair < 0 || !c.error.empty() ? py::object(py::none())
+                                                                  : py::int_(c.result.closest_pair);
+          },
+          "Index into `pairs` (and Model.pairs) of the nearest pair, or None.")
+      .def_property_readonly(
+          "closest",
+          [](const CycleOutcome& c) {
+            return c.result.closest_pair < 0 || !c.error.empty()
+                       ? py::object(py::none())
+                       : py::object(c.pair(static_cast<std::size_t>(c.result.closest_pair)));
+          },
+          "The entry of `pairs` of the nearest pair, or None.")
+      .def_property_readonly(
+          "pairs_converged", [](const CycleOutcome& c) { return c.result.pairs_converged; },
+          "Number of pairs with an exact distance.")
+      .def_property_readonly(
+          "pairs_bounded", [](const CycleOutcome& c) { return c.result.pairs_bounded; },
+          "Number of pairs whose distance is only a certified lower bound.")
+      .def_property_readonly(
+          "pairs",
+          [](const CycleOutcome& c) {
+            py::list out;
+            for (std::size_t p = 0; p < c.distances.size(); ++p) out.append(c.pair(p));
+            return out;
+          },
+          R"doc(Every checked pair, in Model.pairs order, as a dict:
+a, b (body names), frame (the common frame the pair is checked in), distance [m]
+(the certified lower bound when lower_bound_only), witness_a, witness_b (closest
+points, numpy (3,), in `frame`), direction (unit, from a towards b; zero on overlap),
+status ('converged', 'overlap'; or, when distance is only a certified lower bound:
+'iteration_limit', or 'lower_bound_only' for a pair not refined this cycle, whose
+witnesses are then from an earlier cycle) and lower_bound_only.
+Built on each access.)doc")
+      .def_property_readonly(
+          "distances",
+          [](const CycleOutcome& c) {
+            py::array_t<double> out(static_cast<py::ssize_t>(c.distances.size()));
+            auto d = out.mutable_unchecked<1>();
+            for (std::size_t p = 0; p < c.distances.size(); ++p) d(static_cast<py::ssize_t>(p)) = reported(c.distances[p]);
+            return out;
+          },
+          "Pair distances [m] as a numpy array, in Model.pairs order (empty when the state was invalid).")
+      .def("__repr__", [](const CycleOutcome& c) {
+        std::string s = "<kinsweep.CycleResult ";
+        s += c.result.verdict == Verdict::Stop ? "stop" : "safe";
+        if (!c.error.empty()) return s + ": " + c.error + ">";
+        return s + ", min_distance " + std::to_string(c.result.min_distance) + ", " +
+               std::to_string(c.distances.size()) + " pairs>";
+      });
+
+  py::class_<Monitor>(m, "Monitor", R"doc(A collision monitor for one model: the preallocated workspace (every swept volume,
+the pair table and the distance warm starts) and the current state.
+
+Use one Monitor per thread (calls on one monitor are serialised by a lock). Per
+cycle: set the state (set_state or set_arrays), then cycle(). After a cycle,
+volumes() and sweep_json() show the swept volumes of that cycle.
+
+Invalid states: set_state and set_arrays raise kinsweep.Error for malformed input
+(unknown joints or keys, wrong shapes, and in set_state also NaN, infinite values
+and inverted intervals); the monitor then holds no usable state and every cycle()
+returns verdict 'stop' with that message until a valid state is set. Values given
+to set_arrays are not checked there: NaN, infinities and inverted intervals make
+cycle() return verdict 'stop' with CycleResult.error naming the joint.
+)doc")
+      .def(py::init<std::shared_ptr<Model>, std::size_t>(), py::arg("model"), py::arg("max_points_per_volume") = 32,
+           R"doc(Args:
+    model: a kinsweep.Model (kept alive by the monitor).
+    max_points_per_volume: most points a swept volume keeps; larger sets are reduced
+        conservatively (extreme points kept, radius grown). 0: no cap, else >= 4.
+Raises kinsweep.Error when the model's worst case needs too many points.
+)doc")
+      .def_property_readonly("model", &Monitor::model, "The monitored kinsweep.Model.")
+      .def("set_state", &Monitor::set_state, py::arg("state"), R"doc(Sets the state from a dict with the structure of STATE.json (docs/state-file.md):
+{'joints': {'elbow': {'position': 0.3, 'velocity': 1.2},
+            'wrist': {'interval': [-0.1, 0.2]},
+            'base':  {'pose': [x, y, yaw], 'velocity': [v, omega]}}}.
+Joints not listed are at 0 with no motion. Values may be Python or numpy numbers,
+lists, tuples or numpy arrays.
+Raises kinsweep.Error naming the joint and key on unknown joints or keys, values
+that are not numbers, NaN or infinite values and inverted intervals.
+)doc")
+      .def("set_arrays", &Monitor::set_arrays, py::arg("names"), py::arg("positions") = py::none(),
+           py::arg("velocities") = py::none(), py::arg("intervals") = py::none(), py::arg("keep_others") = false,
+           R"doc(Sets 1-DOF joints from numpy arrays.
+
+Args:
+    names: the 1-DOF joint (input) names.
+    positions, velocities: arrays of shape (n,) [rad, rad/s or m, m/s]; the interval
+        follows from the joint's braking model and is clipped to its limits. A
+        missing one is 0.
+    intervals: array of shape (n, 2) of explicit [lo, hi] coordinate intervals,
+        instead of positions/velocities.
+    keep_others: keep the current state of the joints not named (default: they
+        are at 0 with no motion).
+Raises kinsweep.Error on unknown, repeated or non-1-DOF names and wrong shapes.
+The values themselves are checked by cycle() (see the class documentation).
+)doc")
+      .def(
+          "cycle",
+          [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
+             double refine_below) {
+            return self.cycle(state, CycleOptions{.budget_us = budget_us,
+                                                             .max_refinements = max_refinements,
+                                                             .refine_below = refine_below});
+          },
+          py::arg("state") = py::none(), py::kw_only(), py::arg("budget_us") = 0.0, py::arg("max_refinements") = -1,
+          py::arg("refine_below") = std::numeric_limits<double>::infinity(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
+dict is given): braking intervals, swept volumes, pair distances, verdict.
+The GIL is released while the cycle runs. Returns a kinsweep.CycleResult.
+
+Every pair first gets a cheap certified lower bound, then pairs are refined to their
+exact distance in order of increasing lower bound, until one of these limits
+(defaults: none, every pair exact) is reached; the others keep their lower bound
+(status 'lower_bound_only'). The verdict stays conservative either way.
+    budget_us: wall-clock budget for the refinement [µs]; 0: none.
+    max_refinements: most pairs refined; -1: all.
+    refine_below: pairs whose lower bound exceeds this [m] are not refined.
+)doc")
+      .def("volumes", &Monitor::volumes, py::arg("body"), R"doc(The swept volumes of one body (name or index) after the last cycle, from its own
+link frame (the static SSCH) down to the root: a list of (frame, radius, points)
+with points a numpy array of shape (n, 3) in that frame [m]. The volume in frame F
+includes the sweeps of every joint between the body and F, not F's own parent joint.
+Raises kinsweep.Error before the first cycle and after a cycle with an invalid state.
+)doc")
+      .def("volume", &Monitor::volume, py::arg("body"), py::arg("frame") = py::none(), R"doc(One swept volume of a body after the last cycle, as (radius, points (n, 3)), in
+`frame` (default: the root frame). Raises kinsweep.Error as volumes() does, and
+when the frame is not on the body's path to the root.
+)doc")
+      .def("sweep_json", &Monitor::sweep_json, R"doc(The document `kinsweep sweep --json` prints for the last cycle, as a dict:
+{'root', 'safety_distance', 'bodies': [{'name', 'link', 'volumes': [{'frame',
+'radius', 'points'}]}], 'pairs': [{'a', 'b', 'frame', 'distance'}], 'stop'}.
+Raises kinsweep.Error as volumes() does.
+)doc");
+}
+
+}  // namespace kinsweep::python

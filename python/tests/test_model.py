@@ -1,0 +1,75 @@
+"""load_model and the read-only Model."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import kinsweep
+from conftest import DATA, PANDA_SRDF, PANDA_URDF
+
+
+def test_panda_with_srdf(panda):
+    assert panda.name == "panda"
+    assert panda.root == "panda_link0"
+    assert [name for name, _ in panda.inputs][:7] == [f"panda_joint{i}" for i in range(1, 8)]
+    assert all(kind == "one_dof" for _, kind in panda.inputs)
+    assert "panda_link7" in panda.links and set(panda.links) <= set(panda.frames)
+    assert "panda_joint4" in panda.joints
+    assert len(panda.bodies) == 17
+    lo, hi = panda.limits["panda_joint4"]
+    assert lo < hi < 0
+    assert panda.safety_distance >= 0
+    for a, b, frame in panda.pairs:
+        assert a in panda.bodies and b in panda.bodies and frame in panda.frames
+    # The SRDF disables pairs: fewer than without it.
+    bare = kinsweep.load_model(str(PANDA_URDF))
+    assert 0 < len(panda.pairs) < len(bare.pairs)
+    assert "17 bodies" in repr(panda)
+
+
+def test_body_shape(panda):
+    body = panda.body("panda_link3")
+    assert body["link"] == "panda_link3"
+    assert body["points"].ndim == 2 and body["points"].shape[1] == 3 and body["points"].dtype == np.float64
+    assert body["radius"] >= 0
+    with pytest.raises(kinsweep.Error, match="no_such_body"):
+        panda.body("no_such_body")
+
+
+def test_options():
+    model = kinsweep.load_model(PANDA_URDF, srdf=PANDA_SRDF, revolute_op="circ1",
+                                joint_ops={"panda_joint1": "circn:6"}, safety_distance=0.05)
+    assert model.safety_distance == 0.05
+
+
+def test_yaml_model_file():
+    from pathlib import Path
+
+    yaml = Path(__file__).resolve().parents[2] / "models" / "justin_like" / "justin_like.yaml"
+    model = kinsweep.load_model(yaml)
+    assert ("vehicle", "planar") in model.inputs
+    assert "vehicle/location" in model.frames and "vehicle/location" not in model.links
+
+
+def test_errors_are_value_errors_naming_the_input(tmp_path):
+    assert issubclass(kinsweep.Error, ValueError)
+    with pytest.raises(kinsweep.Error, match="missing.urdf"):
+        kinsweep.load_model(tmp_path / "missing.urdf")
+    with pytest.raises(kinsweep.Error, match="panda_joint1"):
+        kinsweep.load_model(PANDA_URDF, joint_ops={"panda_joint1": "no_such_op"})
+    with pytest.raises(kinsweep.Error, match="no_such_joint"):
+        kinsweep.load_model(PANDA_URDF, joint_ops={"no_such_joint": "circ1"})
+    with pytest.raises(kinsweep.Error):
+        kinsweep.load_model(tmp_path / "robot.txt")
+
+
+def test_srdf_warnings(tmp_path):
+    srdf = tmp_path / "extra.srdf"
+    srdf.write_text('<robot name="panda"><disable_collisions link1="panda_link0" link2="no_such_link" '
+                    'reason="Never"/></robot>')
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        kinsweep.load_model(PANDA_URDF, srdf=srdf)
+    assert any("no_such_link" in str(w.message) for w in caught)
+    assert all(issubclass(w.category, UserWarning) for w in caught)
