@@ -51,30 +51,81 @@ struct Circle {
   }
 };
 
-// Shared driver: trivial cases, sub-arc split and capacity fallback. `arc(circle, θ0,
-// ψ, out)` writes the SSCH points of the sub-arc [θ0, θ0 + 2ψ] (ψ <= π/2) and returns
-// their count; `radius(ψ)` is its radius in units of ρ (the same for every sub-arc).
+}  // namespace
+
+namespace detail {
+
+// Every output point is c + A_i·e1 + B_i·e2 with coefficients that depend only on the
+// interval, and the radius is factor·ρ. An ArcPlan holds them, computed once per motion
+// (apply_all) or per point (apply): one code path, so both give identical results.
+struct ArcPlan {
+  static constexpr int kMax = 256;
+  enum class Kind { Point, Arc, Ball } kind = Kind::Point;
+  int count = 0;
+  double a[kMax], b[kMax];
+  double factor = 0.0;  // radius in units of ρ
+
+  // Coefficients of the point at angle θ scaled by `radial`, plus `tangential` times the
+  // tangent there (both in units of ρ).
+  void add(double theta, double radial, double tangential) {
+    const double co = std::cos(theta), si = std::sin(theta);
+    a[count] = radial * co - tangential * si;
+    b[count] = radial * si + tangential * co;
+    ++count;
+  }
+
+  PointSweep apply(const Vec3& axis, const Vec3& p, Vec3* out) const {
+    const Circle circle(axis, p);
+    // On the axis up to rounding, or beyond the capacity: the ball about c of radius ρ
+    // holds the whole circle.
+    if (kind == Kind::Ball || (kind == Kind::Arc && circle.rho <= 1e-12 * circle.c.norm())) {
+      out[0] = circle.c;
+      return {1, circle.rho};
+    }
+    for (int i = 0; i < count; ++i) out[i] = circle.c + a[i] * circle.e1 + b[i] * circle.e2;
+    return {count, factor * circle.rho};
+  }
+
+  PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
+    PointSweep total;
+    for (const Vec3& p : in) {
+      const PointSweep one = apply(axis, p, out + total.count);
+      total.count += one.count;
+      total.radius = std::max(total.radius, one.radius);
+    }
+    return total;
+  }
+};
+
+}  // namespace detail
+
+namespace {
+
+using detail::ArcPlan;
+
+// Shared planner: trivial cases, sub-arc split and capacity fallback. `arc(plan, θ0, ψ)`
+// adds the SSCH points of the sub-arc [θ0, θ0 + 2ψ] (ψ <= π/2); `radius(ψ)` is its radius
+// in units of ρ (the same for every sub-arc).
 template <class ArcFn, class RadiusFn>
-PointSweep sweep_arc(const Vec3& axis, int max_subarcs, const Interval& q, const Vec3& p,
-                     Vec3* out, ArcFn arc, RadiusFn radius) {
+void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, ArcPlan& plan) {
   const double lo = std::min(q.lo, q.hi);
   const double width = std::max(q.lo, q.hi) - lo;
-  const Circle circle(axis, p);
+  plan.count = 0;
   if (!(width > 0.0)) {
-    out[0] = circle.at(lo, 1.0, 0.0);
-    return {1, 0.0};
+    plan.kind = ArcPlan::Kind::Point;
+    plan.add(lo, 1.0, 0.0);
+    plan.factor = 0.0;
+    return;
   }
   const int k = revolute_subarcs(width);
-  // On the axis up to rounding, or beyond the capacity.
-  if (circle.rho <= 1e-12 * circle.c.norm() || k > max_subarcs) {
-    // The ball about c of radius ρ holds the whole circle.
-    out[0] = circle.c;
-    return {1, circle.rho};
+  if (k > max_subarcs) {
+    plan.kind = ArcPlan::Kind::Ball;
+    return;
   }
+  plan.kind = ArcPlan::Kind::Arc;
   const double psi = std::min(width, kTwoPi) / (2.0 * k);
-  int count = 0;
-  for (int j = 0; j < k; ++j) count += arc(circle, lo + 2.0 * psi * j, psi, out + count);
-  return {count, radius(psi) * circle.rho};
+  for (int j = 0; j < k; ++j) arc(plan, lo + 2.0 * psi * j, psi);
+  plan.factor = radius(psi);
 }
 
 }  // namespace
@@ -90,14 +141,11 @@ int revolute_subarcs(double width) {
 Circ1::Circ1(const Vec3& axis_joint, int max_subarcs)
     : axis_(checked_axis(axis_joint, "circ1")), max_subarcs_(checked_subarcs(max_subarcs, "circ1")) {}
 
-PointSweep Circ1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return sweep_arc(
-      axis_, max_subarcs_, motion.q, p_child, out,
-      [](const Circle& circle, double theta0, double psi, Vec3* o) {
-        o[0] = circle.at(theta0 + psi, std::cos(psi), 0.0);  // chord midpoint
-        return 1;
-      },
-      [](double psi) { return std::sin(psi); });
+void Circ1::plan(const Interval& q, ArcPlan& plan) const {
+  plan_arc(
+      max_subarcs_, q,
+      [](ArcPlan& pl, double theta0, double psi) { pl.add(theta0 + psi, std::cos(psi), 0.0); },  // chord midpoint
+      [](double psi) { return std::sin(psi); }, plan);
 }
 
 // ---- Circ2 -------------------------------------------------------------------------
@@ -105,53 +153,72 @@ PointSweep Circ1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* ou
 Circ2::Circ2(const Vec3& axis_joint, int max_subarcs)
     : axis_(checked_axis(axis_joint, "circ2")), max_subarcs_(checked_subarcs(max_subarcs, "circ2")) {}
 
-PointSweep Circ2::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return sweep_arc(
-      axis_, max_subarcs_, motion.q, p_child, out,
-      [](const Circle& circle, double theta0, double psi, Vec3* o) {
+void Circ2::plan(const Interval& q, ArcPlan& plan) const {
+  plan_arc(
+      max_subarcs_, q,
+      [](ArcPlan& pl, double theta0, double psi) {
         const double h = std::cos(0.5 * psi);
         const double t = std::sin(psi);
-        o[0] = circle.at(theta0 + psi, h * h, -t);
-        o[1] = circle.at(theta0 + psi, h * h, t);
-        return 2;
+        pl.add(theta0 + psi, h * h, -t);
+        pl.add(theta0 + psi, h * h, t);
       },
       [](double psi) {
         const double s = std::sin(0.5 * psi);
         return s * s;
-      });
+      },
+      plan);
 }
 
 // ---- CircN -------------------------------------------------------------------------
 
 CircN::CircN(const Vec3& axis_joint, int n, int max_subarcs)
     : axis_(checked_axis(axis_joint, "circn")), n_(n), max_subarcs_(checked_subarcs(max_subarcs, "circn")) {
-  if (n < 2) throw Error("circn: n must be >= 2, got " + std::to_string(n));
+  if (n < 2 || n > 64) throw Error("circn: n must be in [2, 64], got " + std::to_string(n));
 }
 
 std::string CircN::name() const { return "circn:" + std::to_string(n_); }
 
-PointSweep CircN::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+void CircN::plan(const Interval& q, ArcPlan& plan) const {
   const int n = n_;
   const double pieces = n - 1;
-  return sweep_arc(
-      axis_, max_subarcs_, motion.q, p_child, out,
-      [n, pieces](const Circle& circle, double theta0, double psi, Vec3* o) {
+  plan_arc(
+      max_subarcs_, q,
+      [n, pieces](ArcPlan& pl, double theta0, double psi) {
         const double chi = psi / pieces;  // half-angle of one piece
         const double h = std::cos(0.5 * chi);
         const double t = std::sin(chi);
         // End vertices: outer ends of the Circ2 segments of the first and last piece.
-        o[0] = circle.at(theta0 + chi, h * h, -t);
-        o[n - 1] = circle.at(theta0 + 2.0 * psi - chi, h * h, t);
         // Interior vertices: where the Circ2 lines of neighbouring pieces meet. n >= 3
         // implies chi <= π/4, so cos chi >= 1/√2.
         const double radial = h * h / std::cos(chi);
-        for (int i = 1; i + 1 < n; ++i) o[i] = circle.at(theta0 + 2.0 * chi * i, radial, 0.0);
-        return n;
+        pl.add(theta0 + chi, h * h, -t);
+        for (int i = 1; i + 1 < n; ++i) pl.add(theta0 + 2.0 * chi * i, radial, 0.0);
+        pl.add(theta0 + 2.0 * psi - chi, h * h, t);
       },
       [pieces](double psi) {
         const double s = std::sin(0.5 * psi / pieces);
         return s * s;
-      });
+      },
+      plan);
 }
+
+// ---- apply / apply_all of the three revolute operations ----------------------------
+
+#define KINSWEEP_REVOLUTE_ENTRY_POINTS(Op)                                                        \
+  PointSweep Op::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {          \
+    ArcPlan plan;                                                                                  \
+    this->plan(motion.q, plan);                                                                    \
+    return plan.apply(axis_, p_child, out);                                                        \
+  }                                                                                                \
+  PointSweep Op::apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const { \
+    ArcPlan plan;                                                                                  \
+    this->plan(motion.q, plan);                                                                    \
+    return plan.apply_all(axis_, in, out);                                                         \
+  }
+
+KINSWEEP_REVOLUTE_ENTRY_POINTS(Circ1)
+KINSWEEP_REVOLUTE_ENTRY_POINTS(Circ2)
+KINSWEEP_REVOLUTE_ENTRY_POINTS(CircN)
+#undef KINSWEEP_REVOLUTE_ENTRY_POINTS
 
 }  // namespace kinsweep

@@ -53,6 +53,12 @@ int checked(int value, int min, const char* op, const char* what) {
   return value;
 }
 
+// L points per arc; the plan stores up to 64 segments (L·max_subarcs).
+int checked_L(int L, const char* op) {
+  if (L < 1 || L > 32) throw Error(std::string(op) + ": L must be in [1, 32], got " + std::to_string(L));
+  return L;
+}
+
 // ---- Vehicle_x ---------------------------------------------------------------------
 
 constexpr int kMaxXSubarcs = 2;  // revolute_subarcs() never needs more
@@ -109,51 +115,89 @@ struct CircResult {
   bool fallback = false;  // the single ball, valid for every travel direction
 };
 
-// Eq. (22) for the point p (already in the frame whose x axis is the travel direction).
-CircResult vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Interval& a_in,
-                        const Vec3& p, Vec3* out) {
+// Eq. (22): every output point is a planar motion of p, or of the tangent apex u(p) of
+// the first segment, and the radius is a + b·ρ. CircPlan holds the motions, computed
+// once per motion (apply_all) or per point (apply): one code path for both.
+struct CircPlan {
+  static constexpr int kMaxSegments = 64;
+  bool fallback = false;  // the single ball, valid for every travel direction
+  double s_ext = 0.0;
+  int segments = 0, corners = 0;
+  struct Corner {
+    Planar end, first;   // X_veh(s_i, α_j) and X_veh(s_i/n, α_j/n)
+    double tan_half = 0; // tan(α_j / 2n)
+    Planar along[kMaxSegments];  // X_veh(l·s_i/n, l·α_j/n), l = 1..n-1
+  } corner[4];
+  double radius_const = 0.0, radius_rho = 0.0;
+
+  PointSweep apply(const Vec3& p, Vec3* out) const {
+    const double rho = std::hypot(p.x(), p.y());
+    if (fallback) {
+      out[0] = Vec3(0.0, 0.0, p.z());
+      return {1, rho + s_ext};
+    }
+    int count = 0;
+    out[count++] = p;
+    for (int c = 0; c < corners; ++c) {
+      const Corner& k = corner[c];
+      out[count++] = k.end * p;
+      // Apex of the tangents at both ends of the first segment of p's arc, then carried
+      // along the motion to every segment (X_veh(l·s/n, l·α/n) is a one-parameter group).
+      const Vec3 d = k.first * p - p;
+      const double t = k.tan_half;
+      const Vec3 u = p + 0.5 * Vec3(d.x() + t * d.y(), d.y() - t * d.x(), 0.0);
+      out[count++] = u;
+      for (int l = 1; l < segments; ++l) out[count++] = k.along[l] * u;
+    }
+    // Distance of the motions between the corners from the corners' hull.
+    return {count, radius_const + rho * radius_rho};
+  }
+};
+
+// Plans eq. (22) for travel along x. Returns false when the segment count exceeds the
+// plan's storage (then callers use the ball fallback, which is always valid).
+void plan_vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Interval& a_in, CircPlan& plan) {
   const Interval s = ordered(s_in), alpha = ordered(a_in);
-  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
+  plan.s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
   const double a_ext = std::max(std::abs(alpha.lo), std::abs(alpha.hi));
-  const double rho = std::hypot(p.x(), p.y());
 
   // Segments per corner arc: L·k, each turning by <= π/2 where the capacity allows and
   // never by more than 2π/3, so the tangent apexes stay near the arc and on its outer
   // side (docs/joints.md#vehicle-circ-large-turns).
   const double k = std::clamp(std::ceil(a_ext / (L * kHalfPi)), 1.0, double(max_subarcs));
-  if (a_ext / (L * k) > kMaxSegmentTurn) {
-    out[0] = Vec3(0.0, 0.0, p.z());
-    return {{1, rho + s_ext}, true};
-  }
   const int segments = L * static_cast<int>(k);
+  plan.fallback = a_ext / (L * k) > kMaxSegmentTurn || segments > CircPlan::kMaxSegments;
+  if (plan.fallback) return;
+  plan.segments = segments;
 
   const double s_vals[2] = {s.lo, s.hi};
   const double a_vals[2] = {alpha.lo, alpha.hi};
   const int ns = s.lo == s.hi ? 1 : 2;
   const int na = alpha.lo == alpha.hi ? 1 : 2;
-
-  int count = 0;
-  out[count++] = p;
+  plan.corners = 0;
   for (int i = 0; i < ns; ++i) {
     for (int j = 0; j < na; ++j) {
       const double si = s_vals[i], aj = a_vals[j];
       if (si == 0.0 && aj == 0.0) continue;  // the still motion: p itself
-      out[count++] = veh(si, aj) * p;
-      // Apex of the tangents at both ends of the first segment of p's arc, then carried
-      // along the motion to every segment (X_veh(l·s/n, l·α/n) is a one-parameter group).
-      const Vec3 d = veh(si / segments, aj / segments) * p - p;
-      const double t = std::tan(0.5 * aj / segments);
-      const Vec3 u = p + 0.5 * Vec3(d.x() + t * d.y(), d.y() - t * d.x(), 0.0);
-      out[count++] = u;
-      for (int l = 1; l < segments; ++l)
-        out[count++] = veh(l * si / segments, l * aj / segments) * u;
+      CircPlan::Corner& c = plan.corner[plan.corners++];
+      c.end = veh(si, aj);
+      c.first = veh(si / segments, aj / segments);
+      c.tan_half = std::tan(0.5 * aj / segments);
+      for (int l = 1; l < segments; ++l) c.along[l] = veh(l * si / segments, l * aj / segments);
     }
   }
-  // Distance of the motions between the corners from the corners' hull.
   const double half = 0.5 * (alpha.hi - alpha.lo);
   const double sh = std::sin(0.5 * std::min(half, kPi));
-  const double radius = s_ext * std::min(half * half / 6.0, 2.0) + rho * 2.0 * sh * sh;
-  return {{count, radius}, false};
+  plan.radius_const = plan.s_ext * std::min(half * half / 6.0, 2.0);
+  plan.radius_rho = 2.0 * sh * sh;
+}
+
+// Eq. (22) for the point p (already in the frame whose x axis is the travel direction).
+CircResult vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Interval& a_in,
+                        const Vec3& p, Vec3* out) {
+  CircPlan plan;
+  plan_vehicle_circ(L, max_subarcs, s_in, a_in, plan);
+  return {plan.apply(p, out), plan.fallback};
 }
 
 }  // namespace
@@ -197,7 +241,7 @@ PointSweep VehicleXOmni::apply(const JointMotion& motion, const Vec3& p_child, V
 // ---- VehicleCirc / VehicleCircOmni -------------------------------------------------
 
 VehicleCirc::VehicleCirc(int L, int max_subarcs)
-    : L_(checked(L, 1, "vehicle_circ", "L")),
+    : L_(checked_L(L, "vehicle_circ")),
       max_subarcs_(checked(max_subarcs, 1, "vehicle_circ", "max_subarcs")) {}
 
 std::string VehicleCirc::name() const { return "vehicle_circ:" + std::to_string(L_); }
@@ -208,8 +252,20 @@ PointSweep VehicleCirc::apply(const JointMotion& motion, const Vec3& p_child, Ve
   return vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, p_child, out).sweep;
 }
 
+PointSweep VehicleCirc::apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
+  CircPlan plan;
+  plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
+  PointSweep total;
+  for (const Vec3& p : in) {
+    const PointSweep one = plan.apply(p, out + total.count);
+    total.count += one.count;
+    total.radius = std::max(total.radius, one.radius);
+  }
+  return total;
+}
+
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
-    : L_(checked(L, 1, "vehicle_circ_omni", "L")),
+    : L_(checked_L(L, "vehicle_circ_omni")),
       max_subarcs_(checked(max_subarcs, 1, "vehicle_circ_omni", "max_subarcs")) {}
 
 std::string VehicleCircOmni::name() const { return "vehicle_circ_omni:" + std::to_string(L_); }

@@ -32,12 +32,10 @@ void sweep(const Model& model, Workspace& ws) {
         count = from.count;
       } else {
         const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
-        Vec3* scratch = ws.scratch_.data();
-        for (std::size_t k = 0; k < from.count; ++k) {
-          const PointSweep ps = joint.op->apply(motion, in[k], scratch);
-          extra = std::max(extra, ps.radius);
-          for (int l = 0; l < ps.count; ++l) dst[count++] = X * scratch[l];
-        }
+        const PointSweep ps = joint.op->apply_all(motion, std::span<const Vec3>(in, from.count), dst);
+        for (int l = 0; l < ps.count; ++l) dst[l] = X * dst[l];
+        count = static_cast<std::size_t>(ps.count);
+        extra = ps.radius;
       }
       double growth = 0.0;
       if (!ws.directions_.empty()) count = reduce_points(dst, count, ws.directions_, ws.flags_.data(), &growth);

@@ -1,7 +1,9 @@
 // The one interface a joint type implements: eq. (5)-(6) of the paper.
 #pragma once
 
+#include <algorithm>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "kinsweep/core/types.hpp"
@@ -35,6 +37,21 @@ class JointOperation {
   virtual int max_points() const = 0;
 
   virtual PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const = 0;
+
+  /// Batch form used by the sweep: apply() to every point of `in` under the same
+  /// motion, the outputs of point k written right after those of point k-1 (at most
+  /// in.size()·max_points() in all). Returns the total count and the largest radius.
+  /// Results must equal apply() point by point; built-in operations override it to do
+  /// the per-motion work (trigonometry of the interval) once instead of per point.
+  virtual PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
+    PointSweep total;
+    for (const Vec3& p : in) {
+      const PointSweep one = apply(motion, p, out + total.count);
+      total.count += one.count;
+      total.radius = std::max(total.radius, one.radius);
+    }
+    return total;
+  }
 };
 
 using JointOperationPtr = std::shared_ptr<const JointOperation>;

@@ -24,6 +24,10 @@
 
 namespace kinsweep {
 
+namespace detail {
+struct ArcPlan;  // per-motion coefficients of a revolute operation (revolute.cpp)
+}  // namespace detail
+
 /// Number of sub-arcs a revolute operation splits an interval of `width` [rad] into:
 /// 1 for width <= π, otherwise 2 (= ceil(width/π) below a full turn; a width >= 2π is
 /// the full circle, two half circles). Widths <= 0 (or NaN) give 1. So a capacity of
@@ -43,6 +47,12 @@ class Circ1 final : public JointOperation {
   std::string name() const override { return "circ1"; }
   int max_points() const override { return max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+
+ private:
+  void plan(const Interval& q, detail::ArcPlan& plan) const;
+
+ public:
 
   const Vec3& axis() const { return axis_; }
   int max_subarcs() const { return max_subarcs_; }
@@ -66,6 +76,12 @@ class Circ2 final : public JointOperation {
   std::string name() const override { return "circ2"; }
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+
+ private:
+  void plan(const Interval& q, detail::ArcPlan& plan) const;
+
+ public:
 
   const Vec3& axis() const { return axis_; }
   int max_subarcs() const { return max_subarcs_; }
@@ -94,6 +110,12 @@ class CircN final : public JointOperation {
   std::string name() const override;
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+
+ private:
+  void plan(const Interval& q, detail::ArcPlan& plan) const;
+
+ public:
 
   const Vec3& axis() const { return axis_; }
   int points_per_arc() const { return n_; }

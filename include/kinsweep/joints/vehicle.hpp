@@ -107,6 +107,7 @@ class VehicleCirc final : public JointOperation {
   std::string name() const override;
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
 
   int segments() const { return L_; }
   int max_subarcs() const { return max_subarcs_; }
