@@ -349,7 +349,7 @@ returns verdict 'stop' with that message until a valid state is set. Values give
 to set_arrays are not checked there: NaN, infinities and inverted intervals make
 cycle() return verdict 'stop' with CycleResult.error naming the joint.
 )doc")
-      .def(py::init<std::shared_ptr<Model>, std::size_t>(), py::arg("model"), py::arg("max_points_per_volume") = 32,
+      .def(py::init<std::shared_ptr<Model>, std::size_t>(), py::arg("model"), py::arg("max_points_per_volume") = WorkspaceOptions{}.max_points_per_volume,
            R"doc(Args:
     model: a kinsweep.Model (kept alive by the monitor).
     max_points_per_volume: most points a swept volume keeps; larger sets are reduced

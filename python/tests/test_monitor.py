@@ -41,9 +41,10 @@ def test_a_result_is_a_snapshot(monitor):
 
 
 def test_faster_motion_sweeps_more(monitor):
-    slow = monitor.cycle(panda_state(0.1)).min_distance
-    fast = monitor.cycle(panda_state(2.0)).min_distance
-    assert fast < slow
+    slow = monitor.cycle(panda_state(0.1)).distances.copy()
+    fast = monitor.cycle(panda_state(2.0)).distances.copy()
+    assert np.all(fast <= slow + 1e-12)
+    assert fast.sum() < slow.sum()
 
 
 def test_collision_gives_stop(monitor):
@@ -63,7 +64,7 @@ def test_volumes_as_numpy(panda, monitor):
     # From the body's own link down to the root, one volume per frame on the way.
     assert [f for f, _, _ in volumes] == [f"panda_link{k}" for k in range(7, -1, -1)]
     for frame, radius, points in volumes:
-        assert points.ndim == 2 and points.shape[1] == 3 and 1 <= points.shape[0] <= 32
+        assert points.ndim == 2 and points.shape[1] == 3 and 1 <= points.shape[0] <= 64
         assert points.dtype == np.float64 and radius >= 0
     np.testing.assert_array_equal(monitor.volumes(panda.bodies.index("panda_link7"))[0][2], volumes[0][2])
     radius, points = monitor.volume("panda_link7")

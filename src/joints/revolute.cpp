@@ -151,7 +151,9 @@ void Circ1::plan(const Interval& q, ArcPlan& plan) const {
 // ---- Circ2 -------------------------------------------------------------------------
 
 Circ2::Circ2(const Vec3& axis_joint, int max_subarcs)
-    : axis_(checked_axis(axis_joint, "circ2")), max_subarcs_(checked_subarcs(max_subarcs, "circ2")) {}
+    : axis_(checked_axis(axis_joint, "circ2")),
+      max_subarcs_(checked_subarcs(max_subarcs, "circ2")),
+      one_point_(std::make_shared<Circ1>(axis_, 1)) {}
 
 void Circ2::plan(const Interval& q, ArcPlan& plan) const {
   plan_arc(
@@ -172,7 +174,10 @@ void Circ2::plan(const Interval& q, ArcPlan& plan) const {
 // ---- CircN -------------------------------------------------------------------------
 
 CircN::CircN(const Vec3& axis_joint, int n, int max_subarcs)
-    : axis_(checked_axis(axis_joint, "circn")), n_(n), max_subarcs_(checked_subarcs(max_subarcs, "circn")) {
+    : axis_(checked_axis(axis_joint, "circn")),
+      n_(n),
+      max_subarcs_(checked_subarcs(max_subarcs, "circn")),
+      one_point_(std::make_shared<Circ1>(axis_, 1)) {
   if (n < 2 || n > 64) throw Error("circn: n must be in [2, 64], got " + std::to_string(n));
 }
 

@@ -32,7 +32,13 @@ void sweep(const Model& model, Workspace& ws) {
         count = from.count;
       } else {
         const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
-        const PointSweep ps = joint.op->apply_all(motion, std::span<const Vec3>(in, from.count), dst);
+        // Over the cap, a non-multiplying variant (Circ1 for Circ2) costs less tightness
+        // than dropping points afterwards.
+        const JointOperation* op = joint.op.get();
+        const std::size_t cap = ws.directions_.size();
+        if (cap != 0 && from.count * static_cast<std::size_t>(op->max_points()) > cap)
+          if (const JointOperation* one = op->one_point_variant()) op = one;
+        const PointSweep ps = op->apply_all(motion, std::span<const Vec3>(in, from.count), dst);
         for (int l = 0; l < ps.count; ++l) dst[l] = X * dst[l];
         count = static_cast<std::size_t>(ps.count);
         extra = ps.radius;

@@ -38,6 +38,12 @@ class JointOperation {
 
   virtual PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const = 0;
 
+  /// An operation for the same joint and motion set that writes at most one point per
+  /// input point (Circ1 for the revolute operations), or null. The sweep switches to it
+  /// when a volume would otherwise exceed its point cap (WorkspaceOptions): points then
+  /// stop multiplying, at the cost of a larger radius.
+  virtual const JointOperation* one_point_variant() const { return nullptr; }
+
   /// Batch form used by the sweep: apply() to every point of `in` under the same
   /// motion, the outputs of point k written right after those of point k-1 (at most
   /// in.size()·max_points() in all). Returns the total count and the largest radius.

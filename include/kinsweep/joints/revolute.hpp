@@ -77,6 +77,7 @@ class Circ2 final : public JointOperation {
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
   void plan(const Interval& q, detail::ArcPlan& plan) const;
@@ -89,6 +90,7 @@ class Circ2 final : public JointOperation {
  private:
   Vec3 axis_;
   int max_subarcs_;
+  std::shared_ptr<const JointOperation> one_point_;  // Circ1 about the same axis
 };
 
 /// CircN, docs/joints.md#circn (not in the paper). Motion set: { X_rev(a, α)·p : α ∈ q }.
@@ -111,6 +113,7 @@ class CircN final : public JointOperation {
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
   void plan(const Interval& q, detail::ArcPlan& plan) const;
@@ -125,6 +128,7 @@ class CircN final : public JointOperation {
   Vec3 axis_;
   int n_;
   int max_subarcs_;
+  std::shared_ptr<const JointOperation> one_point_;  // Circ1 about the same axis
 };
 
 }  // namespace kinsweep

@@ -30,7 +30,7 @@ struct BoundingSphere {
 struct WorkspaceOptions {
   /// Most points a swept volume keeps. Larger sets are reduced conservatively
   /// (reduce_points: extreme points kept, radius grown to cover the rest). 0: no cap.
-  std::size_t max_points_per_volume = 32;
+  std::size_t max_points_per_volume = 64;
   /// Refuse models whose worst case needs more points than this in total.
   std::size_t max_total_points = 20'000'000;
 };
