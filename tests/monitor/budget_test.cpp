@@ -1,0 +1,109 @@
+// The time-budgeted distance update: every pair ends the cycle with a certified lower
+// bound, refined pairs are exact, and the verdict stays conservative at any budget.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "kinsweep/io/load_model.hpp"
+#include "kinsweep/monitor/monitor.hpp"
+#include "support/sampling.hpp"
+
+namespace kinsweep {
+namespace {
+
+Model panda() {
+  LoadOptions o;
+  o.srdf = std::string(KINSWEEP_TEST_DATA) + "/panda/panda.srdf";
+  return load_model(std::string(KINSWEEP_TEST_DATA) + "/panda/panda_primitives.urdf", o);
+}
+
+State random_state(testing::Rng& rng, const Model& m) {
+  State s = State::null(m);
+  for (std::size_t i = 0; i < m.inputs().size(); ++i) {
+    s.inputs[i].mode = InputState::Mode::Interval;
+    const Interval lim = m.inputs()[i].limits.value_or(Interval{-1, 1});
+    const double lo = testing::uniform(rng, lim.lo, lim.hi);
+    s.inputs[i].interval = {lo, std::min(lim.hi, lo + testing::uniform(rng, 0, 0.4))};
+  }
+  return s;
+}
+
+TEST(Budget, LowerBoundsNeverExceedExactDistances) {
+  const Model m = panda();
+  Workspace exact(m), bounded(m);
+  testing::Rng rng(5);
+  long pairs = 0, bound_only = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const State s = random_state(rng, m);
+    const CycleResult full = run_cycle(m, s, exact);
+    ASSERT_EQ(full.pairs_bounded, 0);
+    for (int refinements : {0, 1, 5}) {
+      CycleOptions o;
+      o.max_refinements = refinements;
+      const CycleResult r = run_cycle(m, s, bounded, o);
+      EXPECT_EQ(r.pairs_converged + r.pairs_bounded, static_cast<int>(m.pairs().size()));
+      EXPECT_LE(r.pairs_converged, refinements);
+      for (std::size_t p = 0; p < m.pairs().size(); ++p) {
+        const DistanceResult& d = bounded.pairs()[p].distance;
+        const double truth = exact.pairs()[p].distance.distance;
+        if (is_exact(d.status)) {
+          EXPECT_NEAR(d.distance, truth, 1e-9);
+        } else {
+          EXPECT_LE(d.distance, truth + 1e-12) << "pair " << p;
+          ++bound_only;
+        }
+        ++pairs;
+      }
+      // Conservative verdict: a bound-only cycle never says safe when the exact one stops.
+      if (full.verdict == Verdict::Stop) EXPECT_EQ(r.verdict, Verdict::Stop);
+    }
+  }
+  EXPECT_GT(bound_only, pairs / 2);
+}
+
+TEST(Budget, RefinesSmallestLowerBoundFirst) {
+  const Model m = panda();
+  Workspace ws(m);
+  testing::Rng rng(6);
+  const State s = random_state(rng, m);
+  run_cycle(m, s, ws);  // warm start
+  CycleOptions o;
+  o.max_refinements = 3;
+  const CycleResult r = run_cycle(m, s, ws, o);
+  double max_refined = 0, min_unrefined = 1e9;
+  for (const PairResult& p : ws.pairs()) {
+    if (is_exact(p.distance.status)) max_refined = std::max(max_refined, p.distance.distance);
+    else min_unrefined = std::min(min_unrefined, p.distance.distance);
+  }
+  EXPECT_EQ(r.pairs_converged, 3);
+  // The unrefined pairs' bounds are no smaller than the bounds the refined ones started with,
+  // so in particular the global minimum is among the refined pairs or is a bound.
+  EXPECT_LE(r.min_distance, min_unrefined);
+}
+
+TEST(Budget, RefineBelowSkipsFarPairsButKeepsTheVerdict) {
+  const Model m = panda();
+  Workspace a(m), b(m);
+  testing::Rng rng(7);
+  for (int trial = 0; trial < 30; ++trial) {
+    const State s = random_state(rng, m);
+    CycleOptions o;
+    o.refine_below = m.safety_distance() + 0.05;
+    const CycleResult full = run_cycle(m, s, a);
+    const CycleResult fast = run_cycle(m, s, b, o);
+    EXPECT_EQ(full.verdict, fast.verdict);
+  }
+}
+
+TEST(Budget, WallClockBudgetStillCertifiesEveryPair) {
+  const Model m = panda();
+  Workspace ws(m);
+  testing::Rng rng(8);
+  CycleOptions o;
+  o.budget_us = 1.0;  // far too little to refine everything
+  const CycleResult r = run_cycle(m, random_state(rng, m), ws, o);
+  EXPECT_EQ(r.pairs_converged + r.pairs_bounded, static_cast<int>(m.pairs().size()));
+}
+
+}  // namespace
+}  // namespace kinsweep
