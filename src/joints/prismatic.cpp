@@ -6,31 +6,23 @@
 #include <sstream>
 
 #include "kinsweep/core/error.hpp"
+#include "checks.hpp"
 
 namespace kinsweep {
 namespace {
 
-Vec3 checked_axis(const Vec3& axis, const char* op) {
-  const double n = axis.norm();
-  if (!axis.allFinite() || !(std::abs(n - 1.0) <= 1e-6)) {
-    std::ostringstream msg;
-    msg << op << ": axis must be a unit vector, got (" << axis.x() << ", " << axis.y() << ", "
-        << axis.z() << ")";
-    throw Error(msg.str());
-  }
-  return axis / n;
-}
+using detail::checked_unit_axis;
 
 }  // namespace
 
-Trans1::Trans1(const Vec3& axis_joint) : axis_(checked_axis(axis_joint, "trans1")) {}
+Trans1::Trans1(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans1")) {}
 
 PointSweep Trans1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   out[0] = p_child + motion.q.mid() * axis_;
   return {1, 0.5 * std::abs(motion.q.width())};
 }
 
-Trans2::Trans2(const Vec3& axis_joint) : axis_(checked_axis(axis_joint, "trans2")) {}
+Trans2::Trans2(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans2")) {}
 
 PointSweep Trans2::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   out[0] = p_child + motion.q.lo * axis_;

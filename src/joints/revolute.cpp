@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kinsweep/core/error.hpp"
+#include "checks.hpp"
 
 namespace kinsweep {
 namespace {
@@ -14,16 +15,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-Vec3 checked_axis(const Vec3& axis, const char* op) {
-  const double n = axis.norm();
-  if (!axis.allFinite() || !(std::abs(n - 1.0) <= 1e-6)) {
-    std::ostringstream msg;
-    msg << op << ": axis must be a unit vector, got (" << axis.x() << ", " << axis.y() << ", "
-        << axis.z() << ")";
-    throw Error(msg.str());
-  }
-  return axis / n;
-}
+using detail::checked_unit_axis;
 
 int checked_subarcs(int max_subarcs, const char* op) {
   if (max_subarcs < 1)
@@ -139,7 +131,7 @@ int revolute_subarcs(double width) {
 // ---- Circ1 -------------------------------------------------------------------------
 
 Circ1::Circ1(const Vec3& axis_joint, int max_subarcs)
-    : axis_(checked_axis(axis_joint, "circ1")), max_subarcs_(checked_subarcs(max_subarcs, "circ1")) {}
+    : axis_(checked_unit_axis(axis_joint, "circ1")), max_subarcs_(checked_subarcs(max_subarcs, "circ1")) {}
 
 void Circ1::plan(const Interval& q, ArcPlan& plan) const {
   plan_arc(
@@ -151,7 +143,7 @@ void Circ1::plan(const Interval& q, ArcPlan& plan) const {
 // ---- Circ2 -------------------------------------------------------------------------
 
 Circ2::Circ2(const Vec3& axis_joint, int max_subarcs)
-    : axis_(checked_axis(axis_joint, "circ2")),
+    : axis_(checked_unit_axis(axis_joint, "circ2")),
       max_subarcs_(checked_subarcs(max_subarcs, "circ2")),
       one_point_(std::make_shared<Circ1>(axis_, 1)) {}
 
@@ -174,7 +166,7 @@ void Circ2::plan(const Interval& q, ArcPlan& plan) const {
 // ---- CircN -------------------------------------------------------------------------
 
 CircN::CircN(const Vec3& axis_joint, int n, int max_subarcs)
-    : axis_(checked_axis(axis_joint, "circn")),
+    : axis_(checked_unit_axis(axis_joint, "circn")),
       n_(n),
       max_subarcs_(checked_subarcs(max_subarcs, "circn")),
       one_point_(std::make_shared<Circ1>(axis_, 1)) {

@@ -18,22 +18,8 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/support.hpp"
+#include "support/allocation_counter.hpp"
 
-// Allocation counter for the no-allocation test (replaces the global operator new of
-// this test executable).
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace kinsweep {
 namespace {
@@ -205,7 +191,7 @@ TEST(SschDistance, MatchesReferenceOnRandomPairs) {
     const double s = pair_scale(p);
     const DistanceResult r = ssch_distance(p.va(), p.vb());
     counts[static_cast<int>(p.placement)][static_cast<int>(r.status)]++;
-    SCOPED_TRACE(testing::Message() << "pair " << t << " shapes " << shape_name(p.shape_a) << "/"
+    SCOPED_TRACE(::testing::Message() << "pair " << t << " shapes " << shape_name(p.shape_a) << "/"
                                     << shape_name(p.shape_b) << " sizes " << p.a.size() << "/"
                                     << p.b.size() << " variant " << t % 3);
     ASSERT_NE(r.status, DistanceStatus::IterationLimit);
@@ -366,7 +352,7 @@ TEST(SschDistance, SwapIsMirrored) {
     const double s = pair_scale(p);
     const DistanceResult ab = ssch_distance(p.va(), p.vb());
     const DistanceResult ba = ssch_distance(p.vb(), p.va());
-    SCOPED_TRACE(testing::Message() << "pair " << t);
+    SCOPED_TRACE(::testing::Message() << "pair " << t);
     EXPECT_NEAR(ab.distance, ba.distance, tolerance(ab.distance, s));
     EXPECT_EQ(ab.status, ba.status);
     EXPECT_LE((ab.witness_a - ba.witness_b).norm(), 1e-12 * s);
@@ -532,12 +518,12 @@ TEST(SschDistance, NeverAllocates) {
   for (int t = 0; t < 500; ++t) pairs.push_back(gen.pair(32, t % 3));
   DistanceCache cache;
   double sum = 0.0;
-  const long before = g_allocations.load();
+  const long before = kinsweep::testing::allocations.load();
   for (const Pair& p : pairs) {
     sum += ssch_distance(p.va(), p.vb(), {}, &cache).distance;
     sum += ssch_distance(p.va(), p.vb()).distance;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(kinsweep::testing::allocations.load() - before, 0);
   EXPECT_GT(sum, 0.0);
 }
 

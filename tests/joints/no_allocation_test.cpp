@@ -14,26 +14,8 @@
 #include "kinsweep/joints/prismatic.hpp"
 #include "kinsweep/joints/revolute.hpp"
 #include "kinsweep/joints/vehicle.hpp"
+#include "support/allocation_counter.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions, for this test binary.
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace kinsweep {
 namespace {
@@ -65,7 +47,7 @@ TEST(JointOperations, ApplyDoesNotAllocate) {
   std::vector<Vec3> out(1000);
   const std::vector<Vec3> points{Vec3(0.3, -0.7, 0.2), Vec3::Zero(), Vec3(0, 0, 1.5), Vec3(2, 0, 0)};
 
-  const long before = g_allocations.load();
+  const long before = kinsweep::testing::allocations.load();
   long calls = 0;
   for (const JointOperationPtr& op : ops)
     for (const JointMotion& m : motions)
@@ -73,11 +55,11 @@ TEST(JointOperations, ApplyDoesNotAllocate) {
         const PointSweep s = op->apply(m, p, out.data());
         calls += s.count > 0;
       }
-  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in " << calls << " apply() calls";
+  EXPECT_EQ(kinsweep::testing::allocations.load() - before, 0) << "allocations in " << calls << " apply() calls";
   // The counter sees allocations at all.
-  const long probe = g_allocations.load();
+  const long probe = kinsweep::testing::allocations.load();
   std::vector<JointOperationPtr> copy = ops;
-  EXPECT_GT(g_allocations.load(), probe);
+  EXPECT_GT(kinsweep::testing::allocations.load(), probe);
   EXPECT_EQ(calls, long(ops.size() * motions.size() * points.size()));
 }
 

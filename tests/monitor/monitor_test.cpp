@@ -9,23 +9,9 @@
 #include <new>
 
 #include "kinsweep/monitor/monitor.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/models.hpp"
 
-// Counts every global allocation while g_counting is set (the cycle must make none).
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace kinsweep {
 namespace {
@@ -108,16 +94,12 @@ TEST_F(Fixture, CycleAllocatesNothing) {
   state.inputs[1].position = 0.2;
   state.inputs[1].velocity = 0.5;
   run_cycle(model, state, ws);  // warm-up
-  g_allocations = 0;
-  g_counting = true;
-  for (int i = 0; i < 100; ++i) run_cycle(model, state, ws);
-  g_counting = false;
   State bad = state;
   bad.inputs[0].interval.lo = std::nan("");
-  g_counting = true;
+  const long before = testing::allocations.load();
+  for (int i = 0; i < 100; ++i) run_cycle(model, state, ws);
   run_cycle(model, bad, ws);  // the error path allocates nothing either
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(testing::allocations.load() - before, 0);
 }
 
 }  // namespace
