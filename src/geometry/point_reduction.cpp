@@ -56,44 +56,67 @@ std::vector<Vec3> reduction_directions(std::size_t count) {
   return d;
 }
 
-std::size_t reduce_points(Vec3* points, std::size_t count, std::span<const Vec3> directions,
-                          unsigned char* keep, double* radius_growth) {
-  const std::size_t cap = directions.size();
+PointReducer::PointReducer(std::size_t cap, std::size_t max_count) : cap_(cap) {
+  const std::vector<Vec3> d = reduction_directions(cap);
+  for (const Vec3& v : d) dx_.push_back(v.x()), dy_.push_back(v.y()), dz_.push_back(v.z());
+  best_.assign(cap, 0.0);
+  index_.assign(cap, 0);
+  kx_.assign(cap, 0.0), ky_.assign(cap, 0.0), kz_.assign(cap, 0.0), d2_.assign(cap, 0.0);
+  keep_.assign(max_count, 0);
+}
+
+std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius_growth) {
+  const std::size_t cap = cap_;
   *radius_growth = 0.0;
-  if (count <= cap) return count;
-  std::fill(keep, keep + count, 0);
-  // Scores relative to the first point keep the argmax precise far from the origin.
+  if (count <= cap || cap == 0) return count;
+  std::fill(keep_.begin(), keep_.begin() + static_cast<std::ptrdiff_t>(count), 0);
+  // Extreme point per direction, points outer and directions inner over contiguous
+  // arrays, so the inner loop vectorises. Scores are relative to the first point, which
+  // keeps the argmax precise far from the origin; ties go to the lowest index.
   const Vec3 origin = points[0];
-  for (std::size_t k = 0; k < cap; ++k) {
-    const Vec3& d = directions[k];
-    std::size_t best = 0;
-    double best_score = 0.0;
-    for (std::size_t i = 1; i < count; ++i) {
-      const double s = d.dot(points[i] - origin);
-      if (s > best_score) best_score = s, best = i;
+  double* best = best_.data();
+  double* index = index_.data();  // doubles: same lane width as the scores, so the select vectorises
+  const double *dx = dx_.data(), *dy = dy_.data(), *dz = dz_.data();
+  std::fill(best, best + cap, 0.0);
+  std::fill(index, index + cap, 0.0);
+  for (std::size_t i = 1; i < count; ++i) {
+    const double x = points[i].x() - origin.x(), y = points[i].y() - origin.y(), z = points[i].z() - origin.z();
+    const auto ii = static_cast<double>(i);
+    for (std::size_t k = 0; k < cap; ++k) {
+      const double sc = dx[k] * x + dy[k] * y + dz[k] * z;
+      const bool better = sc > best[k];
+      best[k] = better ? sc : best[k];
+      index[k] = better ? ii : index[k];
     }
-    keep[best] = 1;
   }
+  for (std::size_t k = 0; k < cap; ++k) keep_[static_cast<std::size_t>(index[k])] = 1;
   // Move kept points to the front (stable), dropped ones behind them.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < count; ++i)
-    if (keep[i]) std::swap(points[kept++], points[i]);
+    if (keep_[i]) std::swap(points[kept++], points[i]);
+  for (std::size_t k = 0; k < kept; ++k) kx_[k] = points[k].x(), ky_[k] = points[k].y(), kz_[k] = points[k].z();
   // e bounds max over dropped p of dist(p, conv(kept)) from above by the distance to
   // the triangle of its three nearest kept points (the triangle lies in the hull):
   // O(n·cap), no hull query in the cycle.
   double e = 0.0;
+  double* d2 = d2_.data();
   for (std::size_t i = kept; i < count; ++i) {
     const Vec3& p = points[i];
-    std::size_t n0 = 0, n1 = 0, n2 = 0;
-    double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2 = d0;
+    const double x = p.x(), y = p.y(), z = p.z();
     for (std::size_t k = 0; k < kept; ++k) {
-      const double d = (p - points[k]).squaredNorm();
+      const double ex = kx_[k] - x, ey = ky_[k] - y, ez = kz_[k] - z;
+      d2[k] = ex * ex + ey * ey + ez * ez;
+    }
+    std::size_t n0 = 0, n1 = 0, n2 = 0;
+    double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2b = d0;
+    for (std::size_t k = 0; k < kept; ++k) {
+      const double d = d2[k];
       if (d < d0) {
-        d2 = d1, n2 = n1, d1 = d0, n1 = n0, d0 = d, n0 = k;
+        d2b = d1, n2 = n1, d1 = d0, n1 = n0, d0 = d, n0 = k;
       } else if (d < d1) {
-        d2 = d1, n2 = n1, d1 = d, n1 = k;
-      } else if (d < d2) {
-        d2 = d, n2 = k;
+        d2b = d1, n2 = n1, d1 = d, n1 = k;
+      } else if (d < d2b) {
+        d2b = d, n2 = k;
       }
     }
     if (d0 <= e * e) continue;  // the nearest vertex is close enough already
@@ -107,6 +130,12 @@ std::size_t reduce_points(Vec3* points, std::size_t count, std::span<const Vec3>
   for (std::size_t k = 0; k < kept; ++k) scale = std::max(scale, points[k].cwiseAbs().maxCoeff());
   *radius_growth = e > 0.0 ? e * (1.0 + 1e-12) + 1e-14 * scale : 0.0;
   return kept;
+}
+
+std::size_t reduce_points(Vec3* points, std::size_t count, std::span<const Vec3> directions,
+                          unsigned char* /*flags*/, double* radius_growth) {
+  PointReducer reducer(directions.size(), count);
+  return reducer.reduce(points, count, radius_growth);
 }
 
 }  // namespace kinsweep

@@ -35,7 +35,7 @@ void sweep(const Model& model, Workspace& ws) {
         // Over the cap, a non-multiplying variant (Circ1 for Circ2) costs less tightness
         // than dropping points afterwards.
         const JointOperation* op = joint.op.get();
-        const std::size_t cap = ws.directions_.size();
+        const std::size_t cap = ws.reducer_.cap();
         if (cap != 0 && from.count * static_cast<std::size_t>(op->max_points()) > cap)
           if (const JointOperation* one = op->one_point_variant()) op = one;
         const PointSweep ps = op->apply_all(motion, std::span<const Vec3>(in, from.count), dst);
@@ -44,7 +44,7 @@ void sweep(const Model& model, Workspace& ws) {
         extra = ps.radius;
       }
       double growth = 0.0;
-      if (!ws.directions_.empty()) count = reduce_points(dst, count, ws.directions_, ws.flags_.data(), &growth);
+      count = ws.reducer_.reduce(dst, count, &growth);
       to.count = count;
       to.radius = from.radius + extra + growth;
       to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});

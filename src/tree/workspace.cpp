@@ -14,7 +14,6 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   const std::size_t max_total_points = options.max_total_points;
   const std::size_t cap = options.max_points_per_volume;
   if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
-  directions_ = reduction_directions(cap);
   const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
   std::size_t largest = 0;
   const auto bodies = model.bodies();
@@ -46,7 +45,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
   pool_.assign(total, Vec3::Zero());
-  flags_.assign(largest, 0);
+  reducer_ = PointReducer(cap, largest);
   // Level 0 is the static shape: constant, so stored (and reduced) once here.
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b])];
@@ -54,7 +53,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     std::copy(shape.points.begin(), shape.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
     double growth = 0.0;
     s.count = cap == 0 ? shape.points.size()
-                       : reduce_points(pool_.data() + s.offset, shape.points.size(), directions_, flags_.data(), &growth);
+                       : reducer_.reduce(pool_.data() + s.offset, shape.points.size(), &growth);
     s.radius = shape.radius + growth;
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
   }

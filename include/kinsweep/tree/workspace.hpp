@@ -8,6 +8,7 @@
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
 
@@ -75,8 +76,7 @@ class Workspace {
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
   std::vector<Vec3> scratch_;    // one operation's output
-  std::vector<unsigned char> flags_;  // reduce_points scratch
-  std::vector<Vec3> directions_;      // reduce_points directions, size = cap (0: no cap)
+  PointReducer reducer_{0, 0};  // cap 0: no cap
   std::vector<JointMotion> motions_;
   std::vector<PairResult> pairs_;
   std::vector<int> pair_level_a_, pair_level_b_;
