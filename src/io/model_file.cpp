@@ -560,6 +560,14 @@ void add_file_inputs(const Reader& r, const YAML::Node& root, const Settings& s,
   }
 }
 
+// An explicit SSCH's points: a non-empty list of [x, y, z].
+Ssch points_ssch(const Reader& r, const YAML::Node& p, const std::string& key) {
+  if (!p.IsSequence() || p.size() == 0) r.fail(p, key, "expected a non-empty list of [x, y, z]");
+  Ssch shape;
+  for (std::size_t k = 0; k < p.size(); ++k) shape.points.push_back(r.vec3(p[k], key));
+  return shape;
+}
+
 void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& s, ModelBuilder& builder) {
   if (!bodies.IsSequence()) r.fail(bodies, "bodies", "expected a list of bodies");
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -607,10 +615,7 @@ void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& 
         }
         shape = mesh_ssch(file, scale);
       } else {
-        const YAML::Node p = n["points"];
-        const std::string pkey = Reader::join(bkey, "points");
-        if (!p.IsSequence() || p.size() == 0) r.fail(p, pkey, "expected a non-empty list of [x, y, z]");
-        for (std::size_t k = 0; k < p.size(); ++k) shape.points.push_back(r.vec3(p[k], pkey));
+        shape = points_ssch(r, n["points"], Reader::join(bkey, "points"));
         if (n["radius"]) shape.radius = r.non_negative(n["radius"], Reader::join(bkey, "radius"));
       }
     } catch (const Error& e) {
@@ -645,7 +650,7 @@ ModelFile read_model_file(const std::string& path) {
   try {
     r.map(root, "",
           {"version", "name", "urdf", "srdf", "root", "mount", "operations", "planar", "floating", "cylinder",
-           "package_paths", "joints", "inputs", "bodies", "safety_distance", "braking", "pairs"});
+           "package_paths", "joints", "inputs", "bodies", "shapes", "safety_distance", "braking", "pairs"});
     if (root["version"] && r.integer(root["version"], "version") != 1)
       r.fail(root["version"], "version", "unsupported version (this reader knows version 1)");
     const Settings settings = read_settings(r, root);
@@ -696,6 +701,24 @@ ModelFile read_model_file(const std::string& path) {
     if (root["joints"]) add_file_joints(r, root["joints"], settings, *builder, file_joints);
     add_file_inputs(r, root, settings, *builder, file_joints);
     if (root["bodies"]) add_file_bodies(r, root["bodies"], settings, *builder);
+    if (const YAML::Node shapes = root["shapes"]) {
+      // Replacement SSCHs for existing bodies, e.g. written by `kinsweep fit`.
+      if (!shapes.IsMap()) r.fail(shapes, "shapes", "expected a mapping body -> {points, radius}");
+      for (const auto& entry : shapes) {
+        const std::string body = r.string(entry.first, "shapes");
+        const std::string skey = "shapes." + body;
+        r.map(entry.second, skey, {"points", "radius"});
+        if (builder->peek().find_body(body) < 0) r.fail(entry.first, skey, "unknown body '" + body + "'");
+        if (!entry.second["points"]) r.fail(entry.second, skey, "missing 'points'");
+        Ssch shape = points_ssch(r, entry.second["points"], Reader::join(skey, "points"));
+        shape.radius = entry.second["radius"] ? r.non_negative(entry.second["radius"], Reader::join(skey, "radius")) : 0.0;
+        try {
+          builder->set_body_shape(body, std::move(shape));
+        } catch (const Error& e) {
+          r.fail(entry.second, skey, e.what());
+        }
+      }
+    }
     if (root["safety_distance"])
       builder->set_safety_distance(r.non_negative(root["safety_distance"], "safety_distance"));
 
