@@ -36,6 +36,7 @@ target_link_libraries(kinsweep
 set_target_properties(kinsweep PROPERTIES EXPORT_NAME kinsweep)
 
 if(KINSWEEP_BUILD_CLI)
+  add_subdirectory(bench)
   add_subdirectory(cli)
 endif()
 
@@ -56,6 +57,7 @@ install(TARGETS kinsweep EXPORT kinsweepTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/kinsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kinsweep/models)
 install(EXPORT kinsweepTargets NAMESPACE kinsweep:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kinsweep)
 configure_package_config_file(cmake/kinsweepConfig.cmake.in
   ${PROJECT_BINARY_DIR}/kinsweepConfig.cmake

@@ -3,5 +3,6 @@ file(GLOB KINSWEEP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 add_executable(kinsweep_cli ${KINSWEEP_CLI_SOURCES})
 set_target_properties(kinsweep_cli PROPERTIES OUTPUT_NAME kinsweep RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(kinsweep_cli PRIVATE kinsweep::kinsweep CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(kinsweep_cli PRIVATE kinsweep_baselines)  # `kinsweep bench` (bench/)
 target_compile_definitions(kinsweep_cli PRIVATE KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS kinsweep_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,5 +34,12 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit);
 
 int run_demo(const ModelOptions& options, int steps, int every);
 int run_check(const ModelOptions& options, const std::string& state_path, bool json);
+struct BenchOptions {
+  bool json = false;
+  int cycles = 2000;              ///< timed cycles per row, after warm-up
+  std::vector<std::string> rows;  ///< run only these rows (all when empty)
+  bool baselines = true;          ///< time Bullet and FCL
+};
+int run_bench(const std::string& bench_path, const BenchOptions& options);
 
 }  // namespace kinsweep::cli

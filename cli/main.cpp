@@ -31,6 +31,16 @@ int main(int argc, char** argv) {
   sweep->add_option("--state", sweep_state, "STATE.json")->required();
   sweep->add_flag("--json", sweep_json, "Print the JSON contract (docs/cli.md)");
 
+  std::string bench_file;
+  BenchOptions bench_options;
+  bool bench_no_baselines = false;
+  CLI::App* bench = app.add_subcommand("bench", "Reproduce the paper's Fig. 8 from a benchmark file, with Bullet and FCL distance baselines");
+  bench->add_option("bench", bench_file, "Benchmark file (e.g. bench/fig8.json)")->required();
+  bench->add_flag("--json", bench_options.json, "Print JSON (docs/performance.md)");
+  bench->add_option("--cycles", bench_options.cycles, "Timed cycles per row, after warm-up")->check(CLI::PositiveNumber);
+  bench->add_option("--row", bench_options.rows, "Run only this row (repeatable)");
+  bench->add_flag("--no-baselines", bench_no_baselines, "Skip the Bullet and FCL distance baselines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +55,10 @@ int main(int argc, char** argv) {
     }
     if (*check) return run_check(check_options, check_state, false);
     if (*sweep) return run_check(sweep_options, sweep_state, sweep_json);
+    if (*bench) {
+      bench_options.baselines = !bench_no_baselines;
+      return run_bench(bench_file, bench_options);
+    }
   } catch (const kinsweep::Error& e) {
     std::cerr << "kinsweep: error: " << e.what() << "\nverdict: STOP\n";
     return kInputError;

@@ -1,0 +1,35 @@
+# Distance baselines of `kinsweep bench`: Bullet and FCL on the same SSCH pairs.
+# Benchmark dependencies only, never linked into the kinsweep library. A library that
+# is not found (or KINSWEEP_BENCH_BASELINES=OFF) gives a stub whose *_available()
+# returns false; `kinsweep bench` then runs the rows and reports the baseline as
+# unavailable. (distance_micro.cpp is a stand-alone program, built by hand.)
+option(KINSWEEP_BENCH_BASELINES "Build the Bullet and FCL distance baselines of kinsweep bench" ON)
+
+add_library(kinsweep_baselines STATIC baselines/bullet_distance.cpp baselines/fcl_distance.cpp)
+target_include_directories(kinsweep_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kinsweep_baselines PUBLIC kinsweep::kinsweep)
+target_compile_options(kinsweep_baselines PRIVATE -Wall -Wextra)
+
+set(KINSWEEP_HAVE_BULLET OFF)
+set(KINSWEEP_HAVE_FCL OFF)
+if(KINSWEEP_BENCH_BASELINES)
+  # Bullet's double-precision build: the comparison runs on the same doubles.
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(KINSWEEP_BULLET QUIET IMPORTED_TARGET GLOBAL bullet-float64)
+  endif()
+  if(KINSWEEP_BULLET_FOUND)
+    target_link_libraries(kinsweep_baselines PRIVATE PkgConfig::KINSWEEP_BULLET)
+    target_compile_definitions(kinsweep_baselines PRIVATE KINSWEEP_HAVE_BULLET)
+    set(KINSWEEP_HAVE_BULLET ON)
+  endif()
+
+  find_package(fcl CONFIG QUIET)
+  if(TARGET fcl AND TARGET Qhull::qhull_r)
+    set_target_properties(fcl PROPERTIES IMPORTED_GLOBAL TRUE)
+    target_link_libraries(kinsweep_baselines PRIVATE fcl Qhull::qhull_r)
+    target_compile_definitions(kinsweep_baselines PRIVATE KINSWEEP_HAVE_FCL)
+    set(KINSWEEP_HAVE_FCL ON)
+  endif()
+endif()
+message(STATUS "kinsweep bench baselines: Bullet ${KINSWEEP_HAVE_BULLET}, FCL ${KINSWEEP_HAVE_FCL}")

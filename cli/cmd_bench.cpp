@@ -1,0 +1,536 @@
+// `kinsweep bench BENCH.json`: the rows of the paper's Fig. 8 (swept-volume, distance
+// and cycle times, flops of the swept-volume step) and the exact SSCH distance beside
+// Bullet and FCL on the benchmark's own pairs. Method and figures: docs/performance.md.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "baselines/bullet_distance.hpp"
+#include "baselines/fcl_distance.hpp"
+#include "common.hpp"
+#include "flops.hpp"
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/distance/reference_distance.hpp"
+#include "kinsweep/io/load_model.hpp"
+#include "kinsweep/io/state_file.hpp"
+
+namespace kinsweep::cli {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+using bench::bullet_available;
+using bench::BulletSschDistance;
+using bench::fcl_available;
+using bench::FclSschDistance;
+
+double us_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Nearest-rank percentile (q in (0, 1]).
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+// x rounded to `decimals` places (division last, so the JSON shows the short form).
+double round_to(double x, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(x * scale) / scale;
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  require(in.good(), path.string() + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(path.string() + ": invalid JSON: " + e.what());
+  }
+}
+
+// "vehicle_op": "vehicle_circ:2" or {"type": "vehicle_circ", "L": 2}.
+std::string vehicle_op_spec(const json& v, const std::string& where) {
+  if (v.is_string()) return v.get<std::string>();
+  require(v.is_object() && v.contains("type") && v["type"].is_string(),
+          where + ": 'vehicle_op' must be a string or {\"type\": ..., \"L\": ...}");
+  std::string spec = v["type"].get<std::string>();
+  if (v.contains("L")) {
+    require(v["L"].is_number_integer(), where + ": 'vehicle_op.L' must be an integer");
+    spec += ":" + std::to_string(v["L"].get<int>());
+  }
+  return spec;
+}
+
+struct Row {
+  std::string name;
+  int circ1 = 0, circ2 = 0, circn = 0, vehicle = 0;
+  std::size_t bodies = 0, pairs = 0;
+  double sv_us = 0, dist_us = 0, dist_cold_us = 0, total_us = 0, p99_us = 0;
+  SweepFlops flops, flops_uncapped;
+  bool stop = false;
+  double min_distance = 0.0;
+  int stop_pairs = 0;  // pairs at or below the safety distance in the last cycle
+  json paper;  // the row's paper_* figures
+};
+
+// The pairs of one row, as owned copies of their two volumes in the common frame.
+struct PairVolumes {
+  std::string a, b, frame;
+  Ssch va, vb;
+};
+
+struct Loaded {
+  Model model;
+  State state;
+};
+
+Loaded load_row(const fs::path& model_path, const json& bench, const json& state_doc, const json& row,
+                const std::string& where) {
+  LoadOptions options;
+  options.revolute_op = "circ1";
+  if (row.contains("circ2")) {
+    require(row["circ2"].is_array(), where + ": 'circ2' must be an array of joint names");
+    for (const json& j : row["circ2"]) options.joint_ops[j.get<std::string>()] = "circ2";
+  }
+  const bool vehicle = row.value("vehicle", false);
+  if (vehicle) {
+    if (bench.contains("vehicle_op")) options.vehicle_op = vehicle_op_spec(bench["vehicle_op"], where);
+  } else {
+    options.urdf.planar.hold_fixed = true;
+  }
+  if (bench.contains("safety_distance")) options.safety_distance = bench["safety_distance"].get<double>();
+  Model model = load_model(model_path.string(), options);
+
+  json state = state_doc;
+  if (state.contains("joints") && state["joints"].is_object()) {
+    // A planar joint held fixed is no input any more: its key is dropped.
+    std::vector<std::string> fixed;
+    for (const auto& [name, value] : state["joints"].items()) {
+      const int j = model.find_joint(name);
+      if (model.find_input(name) < 0 && j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind == JointKind::Fixed)
+        fixed.push_back(name);
+    }
+    for (const std::string& name : fixed) state["joints"].erase(name);
+  }
+  State parsed = parse_state(state, model, where + ": state");
+  return {std::move(model), std::move(parsed)};
+}
+
+Row run_row(const Model& model, const State& state, int cycles, std::vector<PairVolumes>* keep_pairs) {
+  Row r;
+  for (const Joint& j : model.joints()) {
+    if (!j.op) continue;
+    const std::string op = j.op->name();
+    if (j.kind == JointKind::Revolute) {
+      if (op == "circ1") ++r.circ1;
+      else if (op == "circ2") ++r.circ2;
+      else ++r.circn;
+    }
+    if (j.kind == JointKind::Vehicle) ++r.vehicle;
+  }
+  r.bodies = model.bodies().size();
+  r.pairs = model.pairs().size();
+
+  Workspace ws(model);
+  const int warmup = std::max(10, cycles / 10);
+  for (int i = 0; i < warmup; ++i) {
+    const CycleResult c = run_cycle(model, state, ws);
+    if (c.error != StateError::None) throw Error(describe_error(model, c));
+  }
+  std::vector<double> sv(static_cast<std::size_t>(cycles)), dist(sv.size()), cold(sv.size()), total(sv.size());
+  CycleResult last;
+  for (std::size_t i = 0; i < sv.size(); ++i) {
+    // Steps 1+2 and step 3 timed apart; the distances warm-start from the last cycle.
+    const auto t0 = Clock::now();
+    compute_motions(model, state, ws, nullptr);
+    sweep(model, ws);
+    const auto t1 = Clock::now();
+    update_distances(model, ws);
+    const auto t2 = Clock::now();
+    // The whole cycle as a controller calls it.
+    last = run_cycle(model, state, ws);
+    const auto t3 = Clock::now();
+    // Distances from scratch (as the paper measured): warm starts cleared first.
+    for (PairResult& p : ws.pairs()) p.cache = DistanceCache{};
+    const auto t4 = Clock::now();
+    update_distances(model, ws);
+    const auto t5 = Clock::now();
+    sv[i] = us_between(t0, t1);
+    dist[i] = us_between(t1, t2);
+    total[i] = us_between(t2, t3);
+    cold[i] = us_between(t4, t5);
+  }
+  r.sv_us = median(sv);
+  r.dist_us = median(dist);
+  r.total_us = median(total);
+  r.p99_us = percentile(total, 0.99);
+  r.dist_cold_us = median(cold);
+  r.stop = last.verdict == Verdict::Stop;
+  r.min_distance = last.min_distance;
+  for (const PairResult& p : ws.pairs())
+    if (!(p.distance.lower_bound > model.safety_distance())) ++r.stop_pairs;
+
+  const std::size_t cap = WorkspaceOptions{}.max_points_per_volume;
+  r.flops = count_sweep_flops(model, ws, cap, &ws);
+  r.flops_uncapped = count_sweep_flops(model, ws, 0);
+
+  if (keep_pairs) {
+    keep_pairs->clear();
+    const auto pairs = model.pairs();
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const SschView a = ws.volume(pairs[p].a, ws.pair_level_a(static_cast<int>(p)));
+      const SschView b = ws.volume(pairs[p].b, ws.pair_level_b(static_cast<int>(p)));
+      keep_pairs->push_back({model.bodies()[static_cast<std::size_t>(pairs[p].a)].name,
+                             model.bodies()[static_cast<std::size_t>(pairs[p].b)].name,
+                             model.frames()[static_cast<std::size_t>(pairs[p].frame)].name,
+                             Ssch{{a.points.begin(), a.points.end()}, a.radius},
+                             Ssch{{b.points.begin(), b.points.end()}, b.radius}});
+    }
+  }
+  return r;
+}
+
+// ---- distance baselines ------------------------------------------------------------
+
+volatile double g_sink = 0.0;
+
+constexpr int kBatch = 8;        // queries per timing sample
+constexpr int kSamples = 15;     // timing samples per pair and library
+constexpr double kAgree = 1e-6;  // [m] larger differences are disagreements
+
+// ns per query of f on one pair: median of kSamples means of kBatch queries.
+template <class F>
+double time_query(F&& f, std::vector<double>& scratch) {
+  scratch.clear();
+  for (int s = 0; s < kSamples; ++s) {
+    double sum = 0.0;
+    const auto t0 = Clock::now();
+    for (int k = 0; k < kBatch; ++k) sum += f();
+    const auto t1 = Clock::now();
+    g_sink = g_sink + sum;
+    scratch.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kBatch);
+  }
+  return median(scratch);
+}
+
+struct Baseline {
+  std::string library;  // "bullet" or "fcl"
+  bool available = false;
+  std::string reason;
+  std::vector<double> ns, distance;
+};
+
+struct BaselineReport {
+  std::string row;
+  std::vector<double> kinsweep_ns, kinsweep_d, reference_d;
+  std::vector<int> kinsweep_iterations;
+  Baseline bullet{"bullet"}, fcl{"fcl"};
+};
+
+BaselineReport run_baselines(const std::string& row, const std::vector<PairVolumes>& pairs, bool wanted) {
+  BaselineReport rep;
+  rep.row = row;
+  std::vector<BulletSschDistance> bullet;
+  std::vector<FclSschDistance> fcl;
+  rep.bullet.available = bullet_available();
+  rep.fcl.available = fcl_available();
+  if (!rep.bullet.available) rep.bullet.reason = "kinsweep was built without Bullet (libbullet-dev)";
+  if (!rep.fcl.available) rep.fcl.reason = "kinsweep was built without FCL (libfcl-dev)";
+  if (!wanted || pairs.empty()) {
+    for (Baseline* bl : {&rep.bullet, &rep.fcl}) {
+      bl->available = false;
+      bl->reason = !wanted ? "not run (--no-baselines)" : "row '" + row + "' has no pairs or was not run";
+    }
+    return rep;
+  }
+  try {
+    if (rep.bullet.available)
+      for (const PairVolumes& p : pairs) bullet.emplace_back(p.va.view(), p.vb.view());
+  } catch (const std::exception& e) {
+    rep.bullet.available = false;
+    rep.bullet.reason = e.what();
+  }
+  try {
+    if (rep.fcl.available)
+      for (const PairVolumes& p : pairs) fcl.emplace_back(p.va.view(), p.vb.view());
+  } catch (const std::exception& e) {
+    rep.fcl.available = false;
+    rep.fcl.reason = e.what();
+  }
+  std::vector<double> scratch;
+  scratch.reserve(kSamples);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const SschView a = pairs[i].va.view(), b = pairs[i].vb.view();
+    // Every library from scratch: no warm start, identity transforms.
+    const DistanceResult d = ssch_distance(a, b);
+    rep.kinsweep_d.push_back(d.status == DistanceStatus::IterationLimit ? d.lower_bound : d.distance);
+    rep.kinsweep_iterations.push_back(d.iterations);
+    const ReferenceResult ref = reference_hull_distance(a.points, b.points);
+    rep.reference_d.push_back(std::max(0.0, ref.distance - a.radius - b.radius));
+    rep.kinsweep_ns.push_back(time_query([&] { return ssch_distance(a, b).distance; }, scratch));
+    if (rep.bullet.available) {
+      rep.bullet.distance.push_back(bullet[i].query());
+      rep.bullet.ns.push_back(time_query([&] { return bullet[i].query(); }, scratch));
+    }
+    if (rep.fcl.available) {
+      rep.fcl.distance.push_back(fcl[i].query());
+      rep.fcl.ns.push_back(time_query([&] { return fcl[i].query(); }, scratch));
+    }
+  }
+  return rep;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+json baseline_json(const BaselineReport& rep, const Baseline& bl, const std::vector<PairVolumes>& pairs) {
+  const std::string ns_key = bl.library + "_ns";
+  json j;
+  j["row"] = rep.row;
+  j["pairs"] = pairs.size();
+  j["available"] = bl.available;
+  if (!bl.available) {
+    j["reason"] = bl.reason;
+    for (const char* k : {"ratio", "max_abs_diff"}) j[k] = nullptr;
+    j[ns_key] = nullptr;
+    j["kinsweep_ns"] = rep.kinsweep_ns.empty() ? json(nullptr) : json(round_to(median(rep.kinsweep_ns), 1));
+    return j;
+  }
+  const double k_ns = median(rep.kinsweep_ns), b_ns = median(bl.ns);
+  j["kinsweep_ns"] = round_to(k_ns, 1);
+  j[ns_key] = round_to(b_ns, 1);
+  j["ratio"] = round_to(b_ns / k_ns, 2);
+  j["kinsweep_mean_ns"] = round_to(mean(rep.kinsweep_ns), 1);
+  double iterations = 0.0;
+  for (int it : rep.kinsweep_iterations) iterations += it;
+  j["kinsweep_mean_iterations"] = round_to(iterations / static_cast<double>(rep.kinsweep_iterations.size()), 2);
+  j[bl.library + "_mean_ns"] = round_to(mean(bl.ns), 1);
+  j["ratio_mean"] = round_to(mean(bl.ns) / mean(rep.kinsweep_ns), 2);
+  double max_diff = 0.0, k_err = 0.0, b_err = 0.0;
+  int disagreements = 0, kinsweep_right = 0, baseline_right = 0;
+  json examples = json::array();
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const double dk = rep.kinsweep_d[i], db = bl.distance[i], dr = rep.reference_d[i];
+    max_diff = std::max(max_diff, std::abs(dk - db));
+    k_err = std::max(k_err, std::abs(dk - dr));
+    b_err = std::max(b_err, std::abs(db - dr));
+    if (std::abs(dk - db) > kAgree) {
+      ++disagreements;
+      const bool k_right = std::abs(dk - dr) <= std::abs(db - dr);
+      k_right ? ++kinsweep_right : ++baseline_right;
+      if (examples.size() < 20)
+        examples.push_back({{"a", pairs[i].a}, {"b", pairs[i].b}, {"frame", pairs[i].frame},
+                            {"points", {pairs[i].va.points.size(), pairs[i].vb.points.size()}},
+                            {"kinsweep", dk}, {bl.library, db}, {"reference", dr}});
+    }
+  }
+  j["max_abs_diff"] = max_diff;
+  std::vector<double> sizes;
+  for (const PairVolumes& p : pairs) sizes.insert(sizes.end(), {double(p.va.points.size()), double(p.vb.points.size())});
+  j["volume_points"] = {{"min", *std::min_element(sizes.begin(), sizes.end())},
+                        {"median", median(sizes)},
+                        {"max", *std::max_element(sizes.begin(), sizes.end())}};
+  j["disagreements"] = {{"threshold", kAgree}, {"count", disagreements}, {"kinsweep_right", kinsweep_right},
+                        {bl.library + "_right", baseline_right}, {"examples", examples}};
+  j["max_err_vs_reference"] = {{"kinsweep", k_err}, {bl.library, b_err}};
+  return j;
+}
+
+std::string thousands(double x) {
+  const long long v = std::llround(x);
+  std::string s = std::to_string(v < 0 ? -v : v), out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
+    out += s[i];
+  }
+  return v < 0 ? "-" + out : out;
+}
+
+double paper(const Row& r, const char* key) {
+  return r.paper.contains(key) && r.paper[key].is_number() ? r.paper[key].get<double>() : std::nan("");
+}
+
+}  // namespace
+
+int run_bench(const std::string& path, const BenchOptions& options) {
+  const bool as_json = options.json;
+  const int cycles = options.cycles;
+  require(cycles >= 1, "--cycles must be at least 1");
+  const fs::path bench_path(path);
+  const json bench = read_json(bench_path);
+  require(bench.is_object() && bench.contains("model") && bench["model"].is_string(),
+          path + ": expected an object with a 'model' path");
+  require(bench.contains("rows") && bench["rows"].is_array() && !bench["rows"].empty(),
+          path + ": expected a non-empty 'rows' array");
+  // Paths inside a benchmark file are relative to the file.
+  fs::path model_path(bench["model"].get<std::string>());
+  if (model_path.is_relative()) model_path = bench_path.parent_path() / model_path;
+  model_path = model_path.lexically_normal();
+
+  // "state": a STATE.json object, or the path of one (relative to the benchmark file).
+  json state_doc = bench.value("state", json::object());
+  if (state_doc.is_string()) {
+    fs::path state_path(state_doc.get<std::string>());
+    if (state_path.is_relative()) state_path = bench_path.parent_path() / state_path;
+    state_doc = read_json(state_path);
+  }
+
+  // The baselines run on the pairs of `baseline_row` (default: the last row).
+  const std::string baseline_row =
+      bench.value("baseline_row", bench["rows"].back().value("name", std::string("row ") + std::to_string(bench["rows"].size())));
+
+  std::vector<Row> rows;
+  std::vector<PairVolumes> pairs;
+  for (std::size_t i = 0; i < bench["rows"].size(); ++i) {
+    const json& row = bench["rows"][i];
+    const std::string name = row.value("name", "row " + std::to_string(i + 1));
+    const std::string where = path + ": row '" + name + "'";
+    if (!options.rows.empty() && std::find(options.rows.begin(), options.rows.end(), name) == options.rows.end())
+      continue;
+    const Loaded loaded = load_row(model_path, bench, state_doc, row, where);
+    const bool keep = options.baselines && name == baseline_row;
+    Row r = run_row(loaded.model, loaded.state, cycles, keep ? &pairs : nullptr);
+    r.name = name;
+    r.paper = json::object();
+    for (const auto& [key, value] : row.items())
+      if (key.rfind("paper_", 0) == 0) r.paper[key.substr(6)] = value;
+    rows.push_back(std::move(r));
+  }
+  require(!rows.empty(), path + ": no row matches --row");
+  const BaselineReport rep = run_baselines(baseline_row, pairs, options.baselines);
+
+  if (as_json) {
+    json out;
+    out["benchmark"] = path;
+    out["model"] = model_path.string();
+    out["cycles"] = cycles;
+    out["max_points_per_volume"] = WorkspaceOptions{}.max_points_per_volume;
+    out["rows"] = json::array();
+    for (const Row& r : rows) {
+      json j = {{"name", r.name},
+                {"circ1", r.circ1},
+                {"circ2", r.circ2},
+                {"vehicle", r.vehicle},
+                {"bodies", r.bodies},
+                {"pairs", r.pairs},
+                {"sv_us", round_to(r.sv_us, 2)},
+                {"dist_us", round_to(r.dist_us, 2)},
+                {"total_us", round_to(r.total_us, 2)},
+                {"p99_us", round_to(r.p99_us, 2)},
+                {"flops_sv", r.flops.known ? json(std::llround(r.flops.total)) : json(nullptr)}};
+      if (r.circn) j["circn"] = r.circn;
+      j["dist_cold_us"] = round_to(r.dist_cold_us, 2);
+      j["flops_sv_parts"] = {{"operations", std::llround(r.flops.operations)},
+                             {"transforms", std::llround(r.flops.transforms)},
+                             {"reductions", std::llround(r.flops.reductions)},
+                             {"bounds", std::llround(r.flops.bounds)},
+                             {"radii", std::llround(r.flops.radii)},
+                             {"operation_inputs", r.flops.operation_inputs},
+                             {"points_out", r.flops.points_out},
+                             {"reduced_volumes", r.flops.reduced_volumes},
+                             {"one_point_substitutions", r.flops.one_point_substitutions}};
+      j["flops_sv_uncapped"] = r.flops_uncapped.known ? json(std::llround(r.flops_uncapped.total)) : json(nullptr);
+      if (!r.flops.known) j["flops_unknown_operation"] = r.flops.unknown_operation;
+      if (r.flops.mismatched_volumes || r.flops.mismatched_operations)
+        j["flops_replay_mismatch"] = {{"volumes", r.flops.mismatched_volumes},
+                                      {"operations", r.flops.mismatched_operations}};
+      j["verdict"] = r.stop ? "STOP" : "SAFE";
+      j["min_distance"] = r.min_distance;
+      j["stop_pairs"] = r.stop_pairs;
+      j["paper"] = r.paper;
+      const double pt = paper(r, "total_ms");
+      if (!std::isnan(pt)) j["speedup"] = round_to(1000.0 * pt / r.total_us, 1);
+      out["rows"].push_back(std::move(j));
+    }
+    out["distance_vs_bullet"] = baseline_json(rep, rep.bullet, pairs);
+    out["distance_vs_fcl"] = baseline_json(rep, rep.fcl, pairs);
+    std::cout << out.dump() << "\n";
+    return kSafe;
+  }
+
+  std::printf("kinsweep bench %s\nmodel %s, at most %zu points per volume, %d cycles per row after warm-up;\n"
+              "medians in us, the paper's figures in parentheses (Intel i7 @ 2.67 GHz, distances from scratch)\n\n",
+              path.c_str(), model_path.string().c_str(), WorkspaceOptions{}.max_points_per_volume, cycles);
+  std::printf("%-18s %5s %5s %3s %6s %5s  %-22s %-15s %-15s %-10s %-15s %8s %8s\n", "row", "circ1", "circ2", "veh",
+              "bodies", "pairs", "flops sv", "sv", "dist", "dist cold", "total", "p99", "speedup");
+  for (const Row& r : rows) {
+    char flops[64], sv[32], dist[32], total[32], speedup[32];
+    std::snprintf(flops, sizeof flops, "%s (%s)", r.flops.known ? thousands(r.flops.total).c_str() : "?",
+                  std::isnan(paper(r, "flops_sv")) ? "-" : thousands(paper(r, "flops_sv")).c_str());
+    const auto with_paper = [&](char* buf, std::size_t n, double us, const char* key) {
+      const double ms = paper(r, key);
+      if (std::isnan(ms)) std::snprintf(buf, n, "%.1f (-)", us);
+      else std::snprintf(buf, n, "%.1f (%.0f)", us, 1000.0 * ms);
+    };
+    with_paper(sv, sizeof sv, r.sv_us, "sv_ms");
+    with_paper(dist, sizeof dist, r.dist_us, "dist_ms");
+    with_paper(total, sizeof total, r.total_us, "total_ms");
+    if (std::isnan(paper(r, "total_ms"))) std::snprintf(speedup, sizeof speedup, "-");
+    else std::snprintf(speedup, sizeof speedup, "%.1fx", 1000.0 * paper(r, "total_ms") / r.total_us);
+    std::printf("%-18s %5d %5d %3d %6zu %5zu  %-22s %-15s %-15s %-10.1f %-15s %8.1f %8s\n", r.name.c_str(), r.circ1,
+                r.circ2, r.vehicle, r.bodies, r.pairs, flops, sv, dist, r.dist_cold_us, total, r.p99_us, speedup);
+  }
+  std::printf("\nsv = compute_motions + sweep, dist = update_distances (warm start from the previous cycle),\n"
+              "dist cold = update_distances from scratch, total = run_cycle, p99 of total. speedup = paper total / "
+              "total.\n");
+  std::printf("flops sv without the point cap (every point kept, as in the paper):");
+  for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total).c_str() : "?");
+  std::printf("\n");
+  for (const Row& r : rows)
+    if (r.flops.mismatched_volumes || r.flops.mismatched_operations)
+      std::printf("note: row %s: the flop replay differs from sweep() in %zu volumes, %zu operation calls\n",
+                  r.name.c_str(), r.flops.mismatched_volumes, r.flops.mismatched_operations);
+
+  if (pairs.empty()) {
+    std::printf("\ndistance baselines: %s\n", rep.bullet.reason.c_str());
+  } else {
+    std::printf("\nExact SSCH distance on the %zu pairs of row '%s' (their volumes in the common frame), every "
+                "library\nfrom scratch at identity transforms; ns per query, median over pairs (mean in parentheses):\n",
+                pairs.size(), rep.row.c_str());
+    std::printf("  %-10s %8.0f (%.0f)\n", "kinsweep", median(rep.kinsweep_ns), mean(rep.kinsweep_ns));
+    for (const Baseline* bl : {&rep.bullet, &rep.fcl}) {
+      const char* label = bl == &rep.bullet ? "Bullet" : "FCL";
+      if (!bl->available) {
+        std::printf("  %-10s unavailable: %s\n", label, bl->reason.c_str());
+        continue;
+      }
+      const json j = baseline_json(rep, *bl, pairs);
+      const json& d = j["disagreements"];
+      std::printf("  %-10s %8.0f (%.0f)  %.2fx kinsweep's time (mean %.2fx)\n", label, median(bl->ns), mean(bl->ns),
+                  j["ratio"].get<double>(), j["ratio_mean"].get<double>());
+      std::printf("  %-10s max |d - d_kinsweep| %.2e m; %d pairs differ by > 1e-6 m, kinsweep nearer the exact reference "
+                  "in %d;\n  %-10s max error vs reference %.2e m (kinsweep %.2e m)\n",
+                  "", j["max_abs_diff"].get<double>(), d["count"].get<int>(), d["kinsweep_right"].get<int>(), "",
+                  j["max_err_vs_reference"][bl->library].get<double>(),
+                  j["max_err_vs_reference"]["kinsweep"].get<double>());
+    }
+  }
+  std::printf("\nAbsolute times on a shared machine are noisy; ratios within one run are the robust figures.\n");
+  return kSafe;
+}
+
+}  // namespace kinsweep::cli
