@@ -34,6 +34,13 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit);
 
 int run_demo(const ModelOptions& options, int steps, int every);
 int run_check(const ModelOptions& options, const std::string& state_path, bool json);
+
+struct FitCommand {
+  int points = 12;             ///< most points per fitted body
+  std::string method = "greedy";
+  std::string out;             ///< output model file (default: beside the URDF)
+};
+int run_fit(const ModelOptions& options, const FitCommand& command);
 struct BenchOptions {
   bool json = false;
   int cycles = 2000;              ///< timed cycles per row, after warm-up

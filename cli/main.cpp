@@ -41,6 +41,14 @@ int main(int argc, char** argv) {
   bench->add_option("--row", bench_options.rows, "Run only this row (repeatable)");
   bench->add_flag("--no-baselines", bench_no_baselines, "Skip the Bullet and FCL distance baselines");
 
+  ModelOptions fit_options;
+  FitCommand fit_command;
+  CLI::App* fit = app.add_subcommand("fit", "Fit conservative SSCHs of at most N points to every collision body and write a model file");
+  add_model_options(*fit, fit_options);
+  fit->add_option("--points", fit_command.points, "Most points per body (default 12)");
+  fit->add_option("--method", fit_command.method, "greedy (tightest) or directions (fastest)");
+  fit->add_option("--out", fit_command.out, "Output model file (default: MODEL.fitted.yaml beside the URDF)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -55,6 +63,7 @@ int main(int argc, char** argv) {
     }
     if (*check) return run_check(check_options, check_state, false);
     if (*sweep) return run_check(sweep_options, sweep_state, sweep_json);
+    if (*fit) return run_fit(fit_options, fit_command);
     if (*bench) {
       bench_options.baselines = !bench_no_baselines;
       return run_bench(bench_file, bench_options);

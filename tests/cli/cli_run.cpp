@@ -24,9 +24,9 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path;
 }
 
-CliRun run_cli(const std::string& args) {
+CliRun run_cli(const std::string& args, const std::string& env) {
   const std::string out = write_temp("stdout.txt", ""), err = write_temp("stderr.txt", "");
-  const std::string cmd = std::string(KINSWEEP_CLI) + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd = env + " " + std::string(KINSWEEP_CLI) + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
