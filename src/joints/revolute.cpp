@@ -79,13 +79,7 @@ struct ArcPlan {
   }
 
   PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
-    PointSweep total;
-    for (const Vec3& p : in) {
-      const PointSweep one = apply(axis, p, out + total.count);
-      total.count += one.count;
-      total.radius = std::max(total.radius, one.radius);
-    }
-    return total;
+    return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return apply(axis, p, o); });
   }
 };
 

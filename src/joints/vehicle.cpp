@@ -255,13 +255,7 @@ PointSweep VehicleCirc::apply(const JointMotion& motion, const Vec3& p_child, Ve
 PointSweep VehicleCirc::apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
   CircPlan plan;
   plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
-  PointSweep total;
-  for (const Vec3& p : in) {
-    const PointSweep one = plan.apply(p, out + total.count);
-    total.count += one.count;
-    total.radius = std::max(total.radius, one.radius);
-  }
-  return total;
+  return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
 }
 
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)

@@ -16,16 +16,13 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/monitor/batch.hpp"
+#include "support/models.hpp"
 #include "support/sampling.hpp"
 
 namespace kinsweep {
 namespace {
 
-Model panda() {
-  LoadOptions o;
-  o.srdf = std::string(KINSWEEP_TEST_DATA) + "/panda/panda.srdf";
-  return load_model(std::string(KINSWEEP_TEST_DATA) + "/panda/panda_primitives.urdf", o);
-}
+Model panda() { return testing::panda_primitives(); }
 
 Model justin() { return load_model(std::string(KINSWEEP_TEST_DATA) + "/justin_like/justin_like.urdf"); }
 

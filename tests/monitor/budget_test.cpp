@@ -6,16 +6,13 @@
 
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/monitor/monitor.hpp"
+#include "support/models.hpp"
 #include "support/sampling.hpp"
 
 namespace kinsweep {
 namespace {
 
-Model panda() {
-  LoadOptions o;
-  o.srdf = std::string(KINSWEEP_TEST_DATA) + "/panda/panda.srdf";
-  return load_model(std::string(KINSWEEP_TEST_DATA) + "/panda/panda_primitives.urdf", o);
-}
+Model panda() { return testing::panda_primitives(); }
 
 State random_state(testing::Rng& rng, const Model& m) {
   State s = State::null(m);

@@ -1,5 +1,6 @@
 #include "support/models.hpp"
 
+#include "kinsweep/io/load_model.hpp"
 #include "kinsweep/joints/operation_factory.hpp"
 
 namespace kinsweep::testing {
@@ -24,6 +25,12 @@ ModelBuilder small_arm(PairFilter filter) {
   for (const char* link : {"link1", "link2", "link3", "table"}) b.add_body(link, link, cube(0.1));
   b.set_pair_filter(std::move(filter));
   return b;
+}
+
+Model panda_primitives() {
+  LoadOptions o;
+  o.srdf = std::string(KINSWEEP_TEST_DATA) + "/panda/panda.srdf";
+  return load_model(std::string(KINSWEEP_TEST_DATA) + "/panda/panda_primitives.urdf", o);
 }
 
 }  // namespace kinsweep::testing

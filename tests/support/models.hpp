@@ -13,4 +13,7 @@ Ssch cube(double h);
 /// One cube body per link.
 ModelBuilder small_arm(PairFilter filter = {});
 
+/// tests/data/panda/panda_primitives.urdf with the Panda SRDF's disabled pairs.
+Model panda_primitives();
+
 }  // namespace kinsweep::testing

@@ -17,6 +17,20 @@ struct PointSweep {
   double radius = 0.0;
 };
 
+/// Applies `one(p, out)` (-> PointSweep) to every point of `in`, the outputs of each
+/// point written after those of the previous one: the batch loop shared by every
+/// apply_all(). Returns the total count and the largest radius.
+template <class OnePoint>
+PointSweep apply_each(std::span<const Vec3> in, Vec3* out, OnePoint&& one) {
+  PointSweep total;
+  for (const Vec3& p : in) {
+    const PointSweep r = one(p, out + total.count);
+    total.count += r.count;
+    total.radius = std::max(total.radius, r.radius);
+  }
+  return total;
+}
+
 /// OP_X(a, Q, p) -> (r; p^1..p^L), eq. (6).
 ///
 /// Contract (eq. (5)): for every q in the motion set Q described by `motion`,
@@ -50,13 +64,7 @@ class JointOperation {
   /// Results must equal apply() point by point; built-in operations override it to do
   /// the per-motion work (trigonometry of the interval) once instead of per point.
   virtual PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
-    PointSweep total;
-    for (const Vec3& p : in) {
-      const PointSweep one = apply(motion, p, out + total.count);
-      total.count += one.count;
-      total.radius = std::max(total.radius, one.radius);
-    }
-    return total;
+    return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return apply(motion, p, o); });
   }
 };
 
