@@ -33,3 +33,7 @@ if(KINSWEEP_BENCH_BASELINES)
   endif()
 endif()
 message(STATUS "kinsweep bench baselines: Bullet ${KINSWEEP_HAVE_BULLET}, FCL ${KINSWEEP_HAVE_FCL}")
+
+# Fitted against hull-vertex models (bench/fit_compare.sh, docs/fitting.md).
+add_executable(kinsweep_fit_compare fit_compare.cpp)
+target_link_libraries(kinsweep_fit_compare PRIVATE kinsweep::kinsweep)
