@@ -24,6 +24,7 @@ try:
         Model,
         Monitor,
         braking_interval,
+        fit_ssch,
         load_model,
         ssch_distance,
         vehicle_braking_intervals,
@@ -39,7 +40,7 @@ Error.__doc__ = """Invalid input: malformed files, unknown names, NaN or infinit
 inverted intervals. The message names the file, joint or key, as the command line does."""
 
 # Public names read as kinsweep.X (help(), repr, tracebacks).
-for _obj in (CycleResult, Error, Model, Monitor, braking_interval, load_model, ssch_distance,
+for _obj in (CycleResult, Error, Model, Monitor, braking_interval, fit_ssch, load_model, ssch_distance,
              vehicle_braking_intervals):
     try:
         _obj.__module__ = __name__
@@ -53,6 +54,7 @@ __all__ = [
     "Model",
     "Monitor",
     "braking_interval",
+    "fit_ssch",
     "load_model",
     "ssch_distance",
     "vehicle_braking_intervals",

@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/geometry/fit.hpp"
 #include "kinsweep/monitor/braking.hpp"
 
 namespace kinsweep::python {
@@ -136,6 +137,37 @@ the hulls overlap), status ('converged', 'overlap' or 'iteration_limit', when
 distance is only the certified lower_bound), core_distance (between the hulls),
 lower_bound, iterations.
 Raises kinsweep.Error for empty, misshapen or non-finite input.
+)doc");
+
+  m.def(
+      "fit_ssch",
+      [](const Array& vertices, int max_points, const std::string& method) {
+        const std::vector<Vec3> v = points_arg(vertices, "fit_ssch: vertices");
+        require(method == "greedy" || method == "directions",
+                "fit_ssch: method must be 'greedy' or 'directions', got '" + method + "'");
+        FitOptions options;
+        options.max_points = max_points;
+        options.method = method == "greedy" ? FitOptions::Method::Greedy : FitOptions::Method::Directions;
+        FitResult r;
+        {
+          py::gil_scoped_release release;
+          r = fit_ssch(v, options);
+        }
+        py::dict out;
+        out["points"] = points_array(r.ssch.points);
+        out["radius"] = r.ssch.radius;
+        out["hull_volume"] = r.hull_volume;
+        out["ssch_volume_estimate"] = r.ssch_volume_estimate;
+        return out;
+      },
+      py::arg("vertices"), py::arg("max_points") = 12, py::arg("method") = "greedy",
+      R"doc(Conservative SSCH of at most max_points points containing every vertex (docs/fitting.md).
+vertices: array (n, 3) [m], e.g. a mesh's vertices. method: 'greedy' (tightest) or
+'directions' (fastest). Every vertex is checked exactly after fitting and the radius
+grown where needed.
+
+Returns a dict: points (numpy (m, 3), m <= max_points), radius, hull_volume,
+ssch_volume_estimate. Raises kinsweep.Error for empty or non-finite input.
 )doc");
 }
 

@@ -99,3 +99,15 @@ def test_ssch_distance_errors():
         kinsweep.ssch_distance([[0.0, math.nan, 0.0]], 0.0, np.zeros((1, 3)), 0.0)
     with pytest.raises(kinsweep.Error, match="radius_b"):
         kinsweep.ssch_distance(np.zeros((1, 3)), 0.0, np.ones((1, 3)), -0.1)
+
+
+def test_fit_ssch_contains_every_vertex():
+    rng = np.random.default_rng(3)
+    vertices = rng.normal(size=(300, 3)) * np.array([0.1, 0.05, 0.2])
+    fit = kinsweep.fit_ssch(vertices, max_points=8)
+    assert fit["points"].shape[1] == 3 and 1 <= fit["points"].shape[0] <= 8
+    for v in vertices[:60]:
+        d = kinsweep.ssch_distance(fit["points"], fit["radius"], v, 0.0)["distance"]
+        assert d <= 1e-9
+    with pytest.raises(kinsweep.Error):
+        kinsweep.fit_ssch(np.full((4, 3), np.nan))
