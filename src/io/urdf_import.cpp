@@ -523,11 +523,15 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
 // ---------------------------------------------------------------------------------
 // Public entry points
 
-std::vector<std::string> add_planar_joints(ModelBuilder& builder, const std::string& name, const std::string& parent,
-                                           const std::string& child, const Isometry& X_parent_joint,
-                                           const PlanarOptions& options,
-                                           const std::map<std::string, OperationSpec>& joint_ops) {
-  const std::string loc = name + "/location", ori = name + "/orientation", veh = name + "/vehicle";
+namespace {
+
+// parent --<name>/location--> frame <name>/location --<name>/orientation--> `child`:
+// the location + orientation pair shared by planar and floating joints (Fig. 4).
+void add_pose_joints(ModelBuilder& builder, const std::string& name, const std::string& parent,
+                     const std::string& child, bool child_is_link, const Isometry& X_parent_joint,
+                     const OperationSpec& location, const OperationSpec& orientation,
+                     const std::map<std::string, OperationSpec>& joint_ops) {
+  const std::string loc = name + "/location", ori = name + "/orientation";
   ModelBuilder::JointSpec l;
   l.name = loc;
   l.kind = JointKind::Location;
@@ -535,16 +539,26 @@ std::vector<std::string> add_planar_joints(ModelBuilder& builder, const std::str
   l.child = loc;
   l.child_is_link = false;
   l.X_parent_joint = X_parent_joint;
-  l.op = make_joint_operation(loc, l.kind, op_for(joint_ops, loc, options.location), Vec3::UnitZ(), std::nullopt);
+  l.op = make_joint_operation(loc, l.kind, op_for(joint_ops, loc, location), Vec3::UnitZ(), std::nullopt);
   builder.add_joint(l);
   ModelBuilder::JointSpec o;
   o.name = ori;
   o.kind = JointKind::Orientation;
   o.parent = loc;
-  o.child = ori;
-  o.child_is_link = false;
-  o.op = make_joint_operation(ori, o.kind, op_for(joint_ops, ori, options.orientation), Vec3::UnitZ(), std::nullopt);
+  o.child = child;
+  o.child_is_link = child_is_link;
+  o.op = make_joint_operation(ori, o.kind, op_for(joint_ops, ori, orientation), Vec3::UnitZ(), std::nullopt);
   builder.add_joint(o);
+}
+
+}  // namespace
+
+std::vector<std::string> add_planar_joints(ModelBuilder& builder, const std::string& name, const std::string& parent,
+                                           const std::string& child, const Isometry& X_parent_joint,
+                                           const PlanarOptions& options,
+                                           const std::map<std::string, OperationSpec>& joint_ops) {
+  const std::string loc = name + "/location", ori = name + "/orientation", veh = name + "/vehicle";
+  add_pose_joints(builder, name, parent, ori, false, X_parent_joint, options.location, options.orientation, joint_ops);
   ModelBuilder::JointSpec v;
   v.name = veh;
   v.kind = JointKind::Vehicle;
@@ -559,24 +573,8 @@ std::vector<std::string> add_floating_joints(ModelBuilder& builder, const std::s
                                              const std::string& parent, const std::string& child,
                                              const Isometry& X_parent_joint, const FloatingOptions& options,
                                              const std::map<std::string, OperationSpec>& joint_ops) {
-  const std::string loc = name + "/location", ori = name + "/orientation";
-  ModelBuilder::JointSpec l;
-  l.name = loc;
-  l.kind = JointKind::Location;
-  l.parent = parent;
-  l.child = loc;
-  l.child_is_link = false;
-  l.X_parent_joint = X_parent_joint;
-  l.op = make_joint_operation(loc, l.kind, op_for(joint_ops, loc, options.location), Vec3::UnitZ(), std::nullopt);
-  builder.add_joint(l);
-  ModelBuilder::JointSpec o;
-  o.name = ori;
-  o.kind = JointKind::Orientation;
-  o.parent = loc;
-  o.child = child;
-  o.op = make_joint_operation(ori, o.kind, op_for(joint_ops, ori, options.orientation), Vec3::UnitZ(), std::nullopt);
-  builder.add_joint(o);
-  return {loc, ori};
+  add_pose_joints(builder, name, parent, child, true, X_parent_joint, options.location, options.orientation, joint_ops);
+  return {name + "/location", name + "/orientation"};
 }
 
 std::vector<UrdfCollision> read_urdf_collisions(const std::string& path, const UrdfImportOptions& options) {

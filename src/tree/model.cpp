@@ -55,13 +55,6 @@ int Model::parent_link(int frame) const {
   return f;
 }
 
-int Model::max_operation_points() const {
-  int n = 1;
-  for (const Joint& j : joints_)
-    if (j.op) n = std::max(n, j.op->max_points());
-  return n;
-}
-
 ModelBuilder::ModelBuilder(std::string root_frame, std::string model_name) {
   require(!root_frame.empty(), "model: the root frame needs a name");
   model_.name_ = std::move(model_name);

@@ -57,7 +57,6 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     s.radius = shape.radius + growth;
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
   }
-  scratch_.assign(static_cast<std::size_t>(model.max_operation_points()), Vec3::Zero());
   motions_.assign(joints.size(), JointMotion{});
   pairs_.assign(model.pairs().size(), PairResult{});
   pair_order_.assign(model.pairs().size(), 0);

@@ -104,9 +104,6 @@ class Model {
   /// Nearest proper ancestor of `frame` that is a link (skips intermediate frames), -1 at the root.
   int parent_link(int frame) const;
 
-  /// Largest number of points one operation writes for one point (scratch size).
-  int max_operation_points() const;
-
  private:
   friend class ModelBuilder;
   std::string name_;

@@ -75,7 +75,6 @@ class Workspace {
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
-  std::vector<Vec3> scratch_;    // one operation's output
   PointReducer reducer_{0, 0};  // cap 0: no cap
   std::vector<JointMotion> motions_;
   std::vector<PairResult> pairs_;
