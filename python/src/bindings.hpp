@@ -10,6 +10,7 @@
 #include <string>
 
 #include "kinsweep/core/types.hpp"
+#include "kinsweep/distance/ssch_distance.hpp"
 
 namespace kinsweep::python {
 
@@ -31,5 +32,16 @@ py::array_t<double> points_array(std::span<const Vec3> points);
 
 /// A new (3,) float64 array.
 py::array_t<double> vec3_array(const Vec3& v);
+
+/// The Python name of a distance status ('converged', 'overlap', ...).
+inline const char* status_name(DistanceStatus s) {
+  switch (s) {
+    case DistanceStatus::Converged: return "converged";
+    case DistanceStatus::Overlap: return "overlap";
+    case DistanceStatus::IterationLimit: return "iteration_limit";
+    case DistanceStatus::LowerBoundOnly: return "lower_bound_only";
+  }
+  return "unknown";
+}
 
 }  // namespace kinsweep::python

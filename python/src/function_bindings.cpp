@@ -45,15 +45,6 @@ std::vector<Vec3> points_arg(const Array& a, const std::string& where) {
   return points;
 }
 
-const char* status_name(DistanceStatus s) {
-  switch (s) {
-    case DistanceStatus::Converged: return "converged";
-    case DistanceStatus::Overlap: return "overlap";
-    case DistanceStatus::IterationLimit: return "iteration_limit";
-    case DistanceStatus::LowerBoundOnly: return "lower_bound_only";
-  }
-  return "unknown";
-}
 
 }  // namespace
 

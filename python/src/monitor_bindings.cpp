@@ -21,15 +21,6 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-const char* status_name(DistanceStatus s) {
-  switch (s) {
-    case DistanceStatus::Converged: return "converged";
-    case DistanceStatus::Overlap: return "overlap";
-    case DistanceStatus::IterationLimit: return "iteration_limit";
-    case DistanceStatus::LowerBoundOnly: return "lower_bound_only";
-  }
-  return "unknown";
-}
 
 // The distance a pair reports: exact, or its certified lower bound when not is_exact.
 double reported(const DistanceResult& d) { return is_exact(d.status) ? d.distance : d.lower_bound; }
