@@ -11,6 +11,7 @@
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/model_file.hpp"
 #include "kinsweep/io/urdf_import.hpp"
+#include "support/scratch.hpp"
 
 namespace kinsweep {
 namespace {
@@ -20,31 +21,8 @@ namespace fs = std::filesystem;
 std::string data(const std::string& rel) { return std::string(KINSWEEP_TEST_DATA) + "/" + rel; }
 std::string source(const std::string& rel) { return std::string(KINSWEEP_SOURCE_DIR) + "/" + rel; }
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("kinsweep_yaml_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string write(const std::string& rel, const std::string& text) const {
-    const fs::path p = path / rel;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-};
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no kinsweep::Error thrown";
-  return "";
-}
+using testing::error_of;
+using testing::TempDir;
 
 const Joint& joint(const Model& m, const std::string& name) {
   const int j = m.find_joint(name);
@@ -211,7 +189,7 @@ bodies:
 )";
 
 TEST(ModelFile, PureYamlTreeEqualsTheSameUrdf) {
-  TempDir dir("pure");
+  TempDir dir("yaml_pure");
   const Model from_urdf = load_model(dir.write("cart.urdf", kCartUrdf));
   const Model from_yaml = load_model(dir.write("cart.yaml", kCartYaml));
   expect_same_model(from_urdf, from_yaml);
@@ -223,7 +201,7 @@ TEST(ModelFile, PureYamlTreeEqualsTheSameUrdf) {
 }
 
 TEST(ModelFile, UrdfWithOverridesEqualsTheImporterWithTheSameOptions) {
-  TempDir dir("overrides");
+  TempDir dir("yaml_overrides");
   dir.write("cart.urdf", kCartUrdf);
   const std::string yaml = dir.write("cart.yml", R"(urdf: cart.urdf
 operations:
@@ -269,7 +247,7 @@ pairs: {skip_adjacent: false, disable: [[base, tool]], allow: [[slider, finger]]
 }
 
 TEST(ModelFile, MountsAUrdfOnAVehicleAndGroupsExplicitInputs) {
-  TempDir dir("mount");
+  TempDir dir("yaml_mount");
   const std::string yaml = dir.write("ur5_on_base.yaml", R"(urdf: )" + data("ur5/ur5.urdf") + R"(
 srdf: )" + data("ur5/ur5.srdf") + R"(
 mount:
@@ -331,7 +309,7 @@ TEST(ModelFile, LoadModelDispatchesAndOverrides) {
 }
 
 TEST(ModelFile, ErrorsNameFileLineAndKey) {
-  TempDir dir("errors");
+  TempDir dir("yaml_errors");
   dir.write("cart.urdf", kCartUrdf);
   struct Case {
     const char* label;

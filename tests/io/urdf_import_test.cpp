@@ -14,6 +14,7 @@
 #include "kinsweep/geometry/mesh_hull.hpp"
 #include "kinsweep/io/urdf_import.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
+#include "support/scratch.hpp"
 
 namespace kinsweep {
 namespace {
@@ -27,33 +28,8 @@ namespace fs = std::filesystem;
 
 std::string data(const std::string& rel) { return std::string(KINSWEEP_TEST_DATA) + "/" + rel; }
 
-/// A scratch folder for the test, removed at the end.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("kinsweep_io_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string write(const std::string& rel, const std::string& text) const {
-    const fs::path p = path / rel;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-};
-
-/// The message of the Error `f` throws; fails the test when it throws nothing.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no kinsweep::Error thrown";
-  return "";
-}
+using testing::error_of;
+using testing::TempDir;
 
 const char* kTinyHeader = R"(<?xml version="1.0"?>
 <robot name="tiny">
@@ -253,7 +229,7 @@ TEST(UrdfImport, OptionsSelectOperationsBrakingAndShapes) {
 }
 
 TEST(UrdfImport, FloatingJointExpandsIntoLocationAndOrientation) {
-  TempDir dir("floating");
+  TempDir dir("io_floating");
   const std::string file = dir.write("f.urdf", tiny_urdf(R"(  <joint name="free" type="floating"><parent link="base"/><child link="arm"/>
     <origin xyz="1 2 3" rpy="0 0 0"/></joint>
 )"));
@@ -270,7 +246,7 @@ TEST(UrdfImport, FloatingJointExpandsIntoLocationAndOrientation) {
 }
 
 TEST(UrdfImport, AxisIsNormalisedAndOriginApplied) {
-  TempDir dir("axis");
+  TempDir dir("io_axis");
   const Model model = load_urdf(dir.write("a.urdf", tiny_urdf(kRevolute)));
   const Joint& j = model.joints()[0];
   EXPECT_EQ(j.kind, JointKind::Revolute);
@@ -396,7 +372,7 @@ TEST(UrdfImport, StretchNonUniformScale) {
 }
 
 TEST(UrdfImport, PackageUrisResolve) {
-  TempDir dir("package");
+  TempDir dir("io_package");
   const std::string stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
                           "endfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\n"
                           "endfacet\nendsolid t\n";
@@ -410,7 +386,7 @@ TEST(UrdfImport, PackageUrisResolve) {
   ASSERT_EQ(a.bodies().size(), 1u);
   EXPECT_EQ(a.bodies()[0].shape.points.size(), 4u);
   // Found through package_paths, from a folder with no such package around it.
-  TempDir other("package_other");
+  TempDir other("io_package_other");
   const std::string elsewhere = other.write("p.urdf", robot);
   UrdfImportOptions o;
   o.package_paths["my_pkg"] = (dir.path / "my_pkg").string();
@@ -425,7 +401,7 @@ TEST(UrdfImport, PackageUrisResolve) {
 // Errors name the file and the element.
 
 TEST(UrdfImport, ErrorsNameFileAndElement) {
-  TempDir dir("errors");
+  TempDir dir("io_errors");
   struct Case {
     const char* label;
     std::string urdf;
