@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "common.hpp"
+#include "registry.hpp"
 #include "kinsweep/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
   fit->add_option("--method", fit_command.method, "greedy (tightest) or directions (fastest)");
   fit->add_option("--out", fit_command.out, "Output model file (default: MODEL.fitted.yaml beside the URDF)");
 
+  // Commands that register themselves (cli/registry.hpp), in link order.
+  std::vector<std::pair<CLI::App*, CommandRunner>> registered;
+  for (const CommandSetup& setup : registered_commands()) registered.push_back(setup(app));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,6 +69,8 @@ int main(int argc, char** argv) {
     if (*check) return run_check(check_options, check_state, false);
     if (*sweep) return run_check(sweep_options, sweep_state, sweep_json);
     if (*fit) return run_fit(fit_options, fit_command);
+    for (const auto& [sub, runner] : registered)
+      if (sub->parsed()) return runner();
     if (*bench) {
       bench_options.baselines = !bench_no_baselines;
       return run_bench(bench_file, bench_options);
