@@ -22,7 +22,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(assimp REQUIRED)
 
+# The core library: what a control loop links. Visualisation (src/viz) is apart, so the
+# real-time core never depends on OpenCV.
 file(GLOB_RECURSE KINSWEEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/viz/")
 add_library(kinsweep ${KINSWEEP_SOURCES})
 add_library(kinsweep::kinsweep ALIAS kinsweep)
 target_include_directories(kinsweep PUBLIC
@@ -34,6 +37,16 @@ target_link_libraries(kinsweep
   PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp nlohmann_json::nlohmann_json
           Qhull::qhull_r assimp::assimp)
 set_target_properties(kinsweep PROPERTIES EXPORT_NAME kinsweep)
+
+# Visualisation and camera tools: meshes of volumes, exports, camera pose, overlays.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+file(GLOB_RECURSE KINSWEEP_VIZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/viz/*.cpp)
+add_library(kinsweep_viz ${KINSWEEP_VIZ_SOURCES})
+add_library(kinsweep::viz ALIAS kinsweep_viz)
+target_compile_options(kinsweep_viz PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(kinsweep_viz PUBLIC kinsweep ${OpenCV_LIBS}
+  PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r)
+target_include_directories(kinsweep_viz SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(KINSWEEP_BUILD_CLI)
   add_subdirectory(bench)

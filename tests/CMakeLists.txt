@@ -11,7 +11,7 @@ target_compile_definitions(kinsweep_test_support PUBLIC
   KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One executable per source module, mirroring src/.
-foreach(module core geometry joints tree distance monitor io cli)
+foreach(module core geometry joints tree distance monitor io viz cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
     add_executable(test_${module} ${sources})
@@ -20,6 +20,9 @@ foreach(module core geometry joints tree distance monitor io cli)
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
+if(TARGET test_viz)
+  target_link_libraries(test_viz PRIVATE kinsweep::viz)
+endif()
 if(TARGET test_cli AND TARGET kinsweep_cli)
   target_compile_definitions(test_cli PRIVATE KINSWEEP_CLI="$<TARGET_FILE:kinsweep_cli>")
   add_dependencies(test_cli kinsweep_cli)
