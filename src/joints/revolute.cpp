@@ -205,6 +205,11 @@ void CircN::plan(const Interval& q, ArcPlan& plan) const {
     ArcPlan plan;                                                                                  \
     this->plan(motion.q, plan);                                                                    \
     return plan.apply_all(axis_, in, out);                                                         \
+  }                                                                                                \
+  void Op::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {              \
+    ArcPlan plan;                                                                                  \
+    this->plan(motion.q, plan);                                                                    \
+    for (SweepTask& t : tasks) t.result = plan.apply_all(axis_, t.in, t.out);                      \
   }
 
 KINSWEEP_REVOLUTE_ENTRY_POINTS(Circ1)

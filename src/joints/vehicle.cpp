@@ -258,6 +258,13 @@ PointSweep VehicleCirc::apply_all(const JointMotion& motion, std::span<const Vec
   return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
 }
 
+void VehicleCirc::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {
+  CircPlan plan;
+  plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
+  for (SweepTask& t : tasks)
+    t.result = apply_each(t.in, t.out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
+}
+
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
     : L_(checked_L(L, "vehicle_circ_omni")),
       max_subarcs_(checked(max_subarcs, 1, "vehicle_circ_omni", "max_subarcs")) {}

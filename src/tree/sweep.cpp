@@ -9,46 +9,69 @@ namespace kinsweep {
 // Eq. (7): V(r + max_k r_k; [T_{j<-i*} p_k^l]) contains T_{j<-i} V(r; [p_k]), applied
 // joint by joint from the body's frame to the root (eq. (8)).
 void sweep(const Model& model, Workspace& ws) {
-  const auto bodies = model.bodies();
-  const auto frames = model.frames();
   const auto joints = model.joints();
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const auto path = model.body_path(static_cast<int>(b));
-    // Level 0 (the static shape) was stored by the Workspace constructor.
-    Workspace::Slot* slot = &ws.slots_[static_cast<std::size_t>(ws.slot_begin_[b])];
-
-    for (std::size_t level = 1; level < path.size(); ++level) {
-      const Workspace::Slot& from = slot[level - 1];
-      Workspace::Slot& to = slot[level];
-      const Vec3* in = ws.pool_.data() + from.offset;
-      Vec3* dst = ws.pool_.data() + to.offset;
-      const int j = frames[path[level - 1]].parent_joint;
-      const Joint& joint = joints[j];
-      const Isometry& X = joint.X_parent_joint;
-      std::size_t count = 0;
-      double extra = 0.0;
-      if (!joint.op) {
-        for (std::size_t k = 0; k < from.count; ++k) dst[k] = X * in[k];
-        count = from.count;
-      } else {
-        const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
-        // Over the cap, a non-multiplying variant (Circ1 for Circ2) costs less tightness
-        // than dropping points afterwards.
-        const JointOperation* op = joint.op.get();
-        const std::size_t cap = ws.reducer_.cap();
-        if (cap != 0 && from.count * static_cast<std::size_t>(op->max_points()) > cap)
-          if (const JointOperation* one = op->one_point_variant()) op = one;
-        const PointSweep ps = op->apply_all(motion, std::span<const Vec3>(in, from.count), dst);
-        for (int l = 0; l < ps.count; ++l) dst[l] = X * dst[l];
-        count = static_cast<std::size_t>(ps.count);
-        extra = ps.radius;
-      }
+  const std::size_t cap = ws.reducer_.cap();
+  Workspace::Slot* slots = ws.slots_.data();
+  Vec3* pool = ws.pool_.data();
+  const auto from_slot = [&](const Workspace::Step& s) -> Workspace::Slot& {
+    return slots[static_cast<std::size_t>(ws.slot_begin_[static_cast<std::size_t>(s.body)] + s.level - 1)];
+  };
+  // Level 0 (the static shape) was stored by the Workspace constructor; groups run
+  // deepest joint first (see Workspace), so each step's input level is ready.
+  for (const Workspace::JointGroup& g : ws.groups_) {
+    const Joint& joint = joints[static_cast<std::size_t>(g.joint)];
+    const Isometry& X = joint.X_parent_joint;
+    const auto finish = [&](const Workspace::Step& s, std::size_t count, double extra) {
+      Workspace::Slot& from = from_slot(s);
+      Workspace::Slot& to = (&from)[1];
+      Vec3* dst = pool + to.offset;
       double growth = 0.0;
       count = ws.reducer_.reduce(dst, count, &growth);
       to.count = count;
       to.radius = from.radius + extra + growth;
       to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});
+    };
+    if (!joint.op) {
+      for (int i = g.begin; i < g.end; ++i) {
+        const Workspace::Step& s = ws.steps_[static_cast<std::size_t>(i)];
+        const Workspace::Slot& from = from_slot(s);
+        const Vec3* in = pool + from.offset;
+        Vec3* dst = pool + (&from)[1].offset;
+        for (std::size_t k = 0; k < from.count; ++k) dst[k] = X * in[k];
+        finish(s, from.count, 0.0);
+      }
+      continue;
     }
+    // Over the cap, a non-multiplying variant (Circ1 for Circ2) costs less tightness
+    // than dropping points afterwards.
+    const JointOperation* op = joint.op.get();
+    const JointOperation* one = op->one_point_variant();
+    const auto max_points = static_cast<std::size_t>(op->max_points());
+    std::size_t n_op = 0, n_one = 0;
+    for (int i = g.begin; i < g.end; ++i) {
+      const Workspace::Step& s = ws.steps_[static_cast<std::size_t>(i)];
+      const Workspace::Slot& from = from_slot(s);
+      const SweepTask t{std::span<const Vec3>(pool + from.offset, from.count), pool + (&from)[1].offset, {}};
+      if (one && cap != 0 && from.count * max_points > cap) {
+        ws.variant_tasks_[n_one] = t;
+        ws.variant_steps_[n_one++] = i;
+      } else {
+        ws.tasks_[n_op] = t;
+        ws.task_steps_[n_op++] = i;
+      }
+    }
+    const JointMotion& motion = ws.motions_[static_cast<std::size_t>(g.joint)];
+    const auto run = [&](const JointOperation& o, std::vector<SweepTask>& tasks, const std::vector<int>& steps, std::size_t n) {
+      if (n == 0) return;
+      o.apply_batch(motion, std::span<SweepTask>(tasks.data(), n));
+      for (std::size_t k = 0; k < n; ++k) {
+        const SweepTask& t = tasks[k];
+        for (int l = 0; l < t.result.count; ++l) t.out[l] = X * t.out[l];
+        finish(ws.steps_[static_cast<std::size_t>(steps[k])], static_cast<std::size_t>(t.result.count), t.result.radius);
+      }
+    };
+    run(*op, ws.tasks_, ws.task_steps_, n_op);
+    if (one) run(*one, ws.variant_tasks_, ws.variant_steps_, n_one);
   }
 }
 

@@ -36,7 +36,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
         capacity = kept(capacity) * factor;
       }
       largest = std::max(largest, capacity);
-      slots_.push_back(Slot{total, capacity, 0, 0.0});
+      slots_.push_back(Slot{total, capacity, 0, 0.0, {}});
       total += capacity;
       if (total > max_total_points)
         throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
@@ -57,6 +57,34 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     s.radius = shape.radius + growth;
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
   }
+  // Schedule: a frame at depth k (joints between it and the root) is crossed by its
+  // parent joint only after every joint below it, so sort groups by depth, deepest first.
+  std::vector<std::vector<Step>> by_joint(joints.size());
+  std::vector<int> depth(joints.size(), 0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const auto path = model.body_path(static_cast<int>(b));
+    for (std::size_t level = 1; level < path.size(); ++level) {
+      const int j = frames[path[level - 1]].parent_joint;
+      by_joint[static_cast<std::size_t>(j)].push_back(Step{static_cast<int>(b), static_cast<int>(level)});
+      depth[static_cast<std::size_t>(j)] = static_cast<int>(path.size() - level);
+    }
+  }
+  std::vector<int> joint_order;
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    if (!by_joint[j].empty()) joint_order.push_back(static_cast<int>(j));
+  std::stable_sort(joint_order.begin(), joint_order.end(), [&](int x, int y) { return depth[x] > depth[y]; });
+  std::size_t largest_group = 0;
+  for (const int j : joint_order) {
+    const auto& steps = by_joint[static_cast<std::size_t>(j)];
+    groups_.push_back(JointGroup{j, static_cast<int>(steps_.size()), static_cast<int>(steps_.size() + steps.size())});
+    steps_.insert(steps_.end(), steps.begin(), steps.end());
+    largest_group = std::max(largest_group, steps.size());
+  }
+  tasks_.assign(largest_group, SweepTask{});
+  variant_tasks_.assign(largest_group, SweepTask{});
+  task_steps_.assign(largest_group, 0);
+  variant_steps_.assign(largest_group, 0);
+
   motions_.assign(joints.size(), JointMotion{});
   pairs_.assign(model.pairs().size(), PairResult{});
   pair_order_.assign(model.pairs().size(), 0);

@@ -22,7 +22,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-TEST(JointOperations, ApplyDoesNotAllocate) {
+std::vector<JointOperationPtr> every_operation() {
   std::vector<JointOperationPtr> ops;
   for (const std::string& type : operation_types())
     if (type != "fixed") ops.push_back(make_operation(parse_operation_spec(type), Vec3(0, 0.6, 0.8)));
@@ -30,7 +30,10 @@ TEST(JointOperations, ApplyDoesNotAllocate) {
   ops.push_back(std::make_shared<VehicleCirc>(3, 3));
   ops.push_back(std::make_shared<VehicleCircOmni>(2, 3));
   ops.push_back(std::make_shared<VehicleXOmni>(2));
+  return ops;
+}
 
+std::vector<JointMotion> every_regime() {
   std::vector<JointMotion> motions;
   for (const double w : {0.0, 1e-9, 1.0, kPi, 4.0, 2 * kPi, 20.0}) {
     JointMotion m;
@@ -44,6 +47,12 @@ TEST(JointOperations, ApplyDoesNotAllocate) {
     m.position_error = 0.1 * w;
     motions.push_back(m);
   }
+  return motions;
+}
+
+TEST(JointOperations, ApplyDoesNotAllocate) {
+  const std::vector<JointOperationPtr> ops = every_operation();
+  const std::vector<JointMotion> motions = every_regime();
   std::vector<Vec3> out(1000);
   const std::vector<Vec3> points{Vec3(0.3, -0.7, 0.2), Vec3::Zero(), Vec3(0, 0, 1.5), Vec3(2, 0, 0)};
 
@@ -61,6 +70,35 @@ TEST(JointOperations, ApplyDoesNotAllocate) {
   std::vector<JointOperationPtr> copy = ops;
   EXPECT_GT(kinsweep::testing::allocations.load(), probe);
   EXPECT_EQ(calls, long(ops.size() * motions.size() * points.size()));
+}
+
+// The sweep's batch form plans each motion once for many bodies: its results must be
+// apply_all()'s, bit for bit, task by task, and it must not allocate either.
+TEST(JointOperations, ApplyBatchEqualsApplyAllAndDoesNotAllocate) {
+  const std::vector<JointOperationPtr> ops = every_operation();
+  const std::vector<JointMotion> motions = every_regime();
+  const std::vector<Vec3> set_a{Vec3(0.3, -0.7, 0.2), Vec3::Zero()};
+  const std::vector<Vec3> set_b{Vec3(0, 0, 1.5), Vec3(2, 0, 0), Vec3(-1, 0.5, 0.25)};
+  std::vector<Vec3> expected(2000), batched(2000);
+  long allocations = 0, compared = 0;
+  for (const JointOperationPtr& op : ops)
+    for (const JointMotion& m : motions) {
+      const PointSweep ea = op->apply_all(m, set_a, expected.data());
+      const PointSweep eb = op->apply_all(m, set_b, expected.data() + 1000);
+      SweepTask tasks[2] = {{set_a, batched.data(), {}}, {set_b, batched.data() + 1000, {}}};
+      const long before = kinsweep::testing::allocations.load();
+      op->apply_batch(m, tasks);
+      allocations += kinsweep::testing::allocations.load() - before;
+      ASSERT_EQ(tasks[0].result.count, ea.count) << op->name();
+      ASSERT_EQ(tasks[1].result.count, eb.count) << op->name();
+      EXPECT_EQ(tasks[0].result.radius, ea.radius) << op->name();
+      EXPECT_EQ(tasks[1].result.radius, eb.radius) << op->name();
+      for (int i = 0; i < ea.count; ++i) EXPECT_EQ(batched[i], expected[i]) << op->name();
+      for (int i = 0; i < eb.count; ++i) EXPECT_EQ(batched[1000 + i], expected[1000 + i]) << op->name();
+      compared += ea.count + eb.count;
+    }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(compared, 1000);
 }
 
 }  // namespace

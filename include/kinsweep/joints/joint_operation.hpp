@@ -17,6 +17,14 @@ struct PointSweep {
   double radius = 0.0;
 };
 
+/// One point set of a batch (apply_batch): the sweep applies one joint's motion to the
+/// volumes of every body below the joint at once.
+struct SweepTask {
+  std::span<const Vec3> in;
+  Vec3* out = nullptr;
+  PointSweep result;
+};
+
 /// Applies `one(p, out)` (-> PointSweep) to every point of `in`, the outputs of each
 /// point written after those of the previous one: the batch loop shared by every
 /// apply_all(). Returns the total count and the largest radius.
@@ -66,7 +74,16 @@ class JointOperation {
   virtual PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
     return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return apply(motion, p, o); });
   }
+
+  /// apply_all() on every task under the same motion; results must equal it task by
+  /// task. Built-in operations override it to plan the motion (its trigonometry) once
+  /// per cycle rather than once per body.
+  virtual void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const;
 };
+
+inline void JointOperation::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {
+  for (SweepTask& t : tasks) t.result = apply_all(motion, t.in, t.out);
+}
 
 using JointOperationPtr = std::shared_ptr<const JointOperation>;
 

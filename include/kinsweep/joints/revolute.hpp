@@ -48,6 +48,7 @@ class Circ1 final : public JointOperation {
   int max_points() const override { return max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
 
  private:
   void plan(const Interval& q, detail::ArcPlan& plan) const;
@@ -77,6 +78,7 @@ class Circ2 final : public JointOperation {
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
@@ -113,6 +115,7 @@ class CircN final : public JointOperation {
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:

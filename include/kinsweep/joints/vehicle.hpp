@@ -108,6 +108,7 @@ class VehicleCirc final : public JointOperation {
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
+  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
 
   int segments() const { return L_; }
   int max_subarcs() const { return max_subarcs_; }

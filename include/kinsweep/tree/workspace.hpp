@@ -11,6 +11,7 @@
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
+#include "kinsweep/joints/joint_operation.hpp"
 
 namespace kinsweep {
 
@@ -81,6 +82,22 @@ class Workspace {
   std::vector<int> pair_level_a_, pair_level_b_;
   std::vector<int> pair_order_;
   std::vector<double> pair_lower_;
+
+  // Sweep schedule: one step per (body, level >= 1), grouped by the joint it crosses,
+  // deepest joints first, so every step's input is ready and each joint's motion is
+  // planned once per cycle (JointOperation::apply_batch) rather than once per body.
+  struct Step {
+    int body = 0;
+    int level = 0;  // destination level
+  };
+  struct JointGroup {
+    int joint = 0;
+    int begin = 0, end = 0;  // into steps_
+  };
+  std::vector<Step> steps_;
+  std::vector<JointGroup> groups_;
+  std::vector<SweepTask> tasks_, variant_tasks_;  // capacity: the largest group
+  std::vector<int> task_steps_, variant_steps_;
 };
 
 /// The sphere around an SSCH: centre of the points' bounding box, radius reaching
