@@ -170,22 +170,25 @@ CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, con
 
 namespace {
 
-// max(sphere gap, support gap along the last direction), both certified lower bounds of
-// the SSCH distance (docs/realtime.md).
-double cheap_lower_bound(const BoundingSphere& sa, const BoundingSphere& sb, SschView a, SschView b,
-                         const Vec3& direction) {
-  double lb = (sb.center - sa.center).norm() - sa.radius - sb.radius;
-  const double n = direction.norm();
-  if (n > 0.0) {
-    const Vec3 d = direction / n;
-    double max_a = -std::numeric_limits<double>::infinity(), min_b = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : a.points) max_a = std::max(max_a, d.dot(p));
-    for (const Vec3& p : b.points) min_b = std::min(min_b, d.dot(p));
-    // Rounding of the dot products: shave a relative margin off the gap.
-    const double scale = std::max({std::abs(max_a), std::abs(min_b), 1.0});
-    lb = std::max(lb, min_b - max_a - a.radius - b.radius - 1e-12 * scale);
-  }
+// Gap of the two bounding spheres: a certified lower bound of the SSCH distance, O(1).
+double sphere_lower_bound(const BoundingSphere& sa, const BoundingSphere& sb) {
+  const double lb = (sb.center - sa.center).norm() - sa.radius - sb.radius;
   return lb > 0.0 ? lb : 0.0;  // NaN (non-finite volumes) becomes 0: refine, or stop
+}
+
+// Support gap along the last separating direction: a certified lower bound for any
+// direction (docs/realtime.md), O(points). Used where no exact distance is computed.
+double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
+  const double n = direction.norm();
+  if (!(n > 0.0)) return 0.0;
+  const Vec3 d = direction / n;
+  double max_a = -std::numeric_limits<double>::infinity(), min_b = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : a.points) max_a = std::max(max_a, d.dot(p));
+  for (const Vec3& p : b.points) min_b = std::min(min_b, d.dot(p));
+  // Rounding of the dot products: shave a relative margin off the gap.
+  const double scale = std::max({std::abs(max_a), std::abs(min_b), 1.0});
+  const double lb = min_b - max_a - a.radius - b.radius - 1e-12 * scale;
+  return lb > 0.0 ? lb : 0.0;
 }
 
 }  // namespace
@@ -199,44 +202,74 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   auto order = ws.pair_order();
   auto lower = ws.pair_lower_bounds();
   const double safety = model.safety_distance();
+  const auto volume = [&](int p, bool a) {
+    const BodyPair& bp = pairs[static_cast<std::size_t>(p)];
+    return a ? ws.volume(bp.a, ws.pair_level_a(p)) : ws.volume(bp.b, ws.pair_level_b(p));
+  };
 
+  // Broadphase: every pair gets the O(1) sphere bound; only pairs it cannot clear of
+  // refine_below are candidates for refinement.
+  int candidates = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const int la = ws.pair_level_a(static_cast<int>(p)), lb = ws.pair_level_b(static_cast<int>(p));
-    lower[p] = cheap_lower_bound(ws.bounds(pairs[p].a, la), ws.bounds(pairs[p].b, lb), ws.volume(pairs[p].a, la),
-                                 ws.volume(pairs[p].b, lb), results[p].cache.direction);
-    order[p] = static_cast<int>(p);
-  }
-  // Smallest lower bound first; ties by index, so the order is deterministic.
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
-
-  int refined = 0;
-  bool stop = false;
-  double min_d = std::numeric_limits<double>::infinity();
-  for (const int p : order) {
-    PairResult& pr = results[static_cast<std::size_t>(p)];
-    const bool budget_left = (options.max_refinements < 0 || refined < options.max_refinements) &&
-                             !(options.budget_us > 0 &&
-                               std::chrono::duration<double, std::micro>(Clock::now() - start).count() >= options.budget_us);
-    if (budget_left && lower[p] <= options.refine_below) {
-      const int la = ws.pair_level_a(p), lb = ws.pair_level_b(p);
-      pr.distance = ssch_distance(ws.volume(pairs[p].a, la), ws.volume(pairs[p].b, lb), DistanceOptions{}, &pr.cache);
-      ++refined;
-      if (!is_exact(pr.distance.status)) pr.distance.distance = pr.distance.lower_bound = std::max(pr.distance.lower_bound, lower[p]);
+    const int pi = static_cast<int>(p);
+    lower[p] = sphere_lower_bound(ws.bounds(pairs[p].a, ws.pair_level_a(pi)), ws.bounds(pairs[p].b, ws.pair_level_b(pi)));
+    // A finite refine_below: the last separating direction often clears the pair for the
+    // cost of one support scan, well below a GJK run.
+    if (lower[p] <= options.refine_below && options.refine_below < std::numeric_limits<double>::infinity())
+      lower[p] = std::max(lower[p], support_lower_bound(volume(pi, true), volume(pi, false), results[p].cache.direction));
+    if (lower[p] <= options.refine_below) {
+      order[static_cast<std::size_t>(candidates++)] = pi;
     } else {
       // Witnesses and direction stay from the last refinement; the status says they are stale.
+      PairResult& pr = results[p];
       pr.distance.status = DistanceStatus::LowerBoundOnly;
       pr.distance.distance = pr.distance.lower_bound = lower[p];
     }
-    if (is_exact(pr.distance.status))
+  }
+  const bool limited = options.budget_us > 0 || options.max_refinements >= 0;
+  if (limited) {
+    // Refinement may stop early: take the support gap along the last direction too, so
+    // pairs left unrefined keep the better bound, and refine the smallest bound first.
+    // Ties go by index, so the order is deterministic.
+    if (!(options.refine_below < std::numeric_limits<double>::infinity()))
+      for (int c = 0; c < candidates; ++c) {
+        const int p = order[static_cast<std::size_t>(c)];
+        lower[p] = std::max(lower[p], support_lower_bound(volume(p, true), volume(p, false), results[p].cache.direction));
+      }
+    std::sort(order.begin(), order.begin() + candidates,
+              [&](int x, int y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
+  }
+
+  int refined = 0;
+  for (int c = 0; c < candidates; ++c) {
+    const int p = order[static_cast<std::size_t>(c)];
+    PairResult& pr = results[static_cast<std::size_t>(p)];
+    const bool budget_left = !limited || ((options.max_refinements < 0 || refined < options.max_refinements) &&
+                                          !(options.budget_us > 0 && std::chrono::duration<double, std::micro>(
+                                                                         Clock::now() - start).count() >= options.budget_us));
+    if (budget_left) {
+      pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
+      ++refined;
+      if (!is_exact(pr.distance.status)) pr.distance.distance = pr.distance.lower_bound = std::max(pr.distance.lower_bound, lower[p]);
+    } else {
+      pr.distance.status = DistanceStatus::LowerBoundOnly;
+      pr.distance.distance = pr.distance.lower_bound = lower[p];
+    }
+  }
+
+  bool stop = false;
+  double min_d = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const DistanceResult& d = results[p].distance;
+    if (is_exact(d.status))
       ++r.pairs_converged;
     else
       ++r.pairs_bounded;
-    const double d = pr.distance.distance;
     // `!(d > safety)` is also true for NaN: an undefined distance stops the robot.
-    if (!(d > safety)) stop = true;
-    if (d < min_d || r.closest_pair < 0) {
-      min_d = d;
-      r.closest_pair = p;
+    if (!(d.distance > safety)) stop = true;
+    if (d.distance < min_d || r.closest_pair < 0) {
+      min_d = d.distance;
+      r.closest_pair = static_cast<int>(p);
     }
   }
   r.min_distance = min_d;
