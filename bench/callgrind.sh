@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Instructions (Ir) per monitor cycle for every row of a benchmark file, by callgrind:
+# Instructions (Ir) per monitor cycle (of kinsweep-rt: valgrind cannot run OpenCV's start-up code) for every row of a benchmark file, by callgrind:
 #   bench/callgrind.sh [BUILD_DIR] [BENCH.json] [CYCLES]
 # Collects inside run_cycle only (--toggle-collect), so model loading, the split
 # timings and the flop replay of `kinsweep bench` are not counted. run_cycle runs
@@ -14,7 +14,7 @@ rows=$(python3 -c 'import json,sys; print("\n".join(r["name"] for r in json.load
 printf '%-18s %14s %14s %14s %14s\n' row "Ir/cycle" "sweep" "reduction" "update_dist"
 while IFS= read -r row; do
   valgrind --tool=callgrind --callgrind-out-file="$out/cg.out" --toggle-collect='kinsweep::run_cycle*' \
-    "$build/kinsweep" bench "$bench" --row "$row" --cycles "$cycles" --no-baselines >/dev/null 2>"$out/err"
+    "$build/kinsweep-rt" bench "$bench" --row "$row" --cycles "$cycles" --no-baselines >/dev/null 2>"$out/err"
   callgrind_annotate --inclusive=yes "$out/cg.out" 2>/dev/null >"$out/ann"
   ir() { { grep -E "$1" "$out/ann" || true; } | head -1 | awk '{gsub(",", "", $1); print $1}'; }
   total=$(grep -E '^summary:' "$out/cg.out" | awk '{print $2}')

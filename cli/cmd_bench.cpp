@@ -91,6 +91,11 @@ struct Row {
   bool stop = false;
   double min_distance = 0.0;
   int stop_pairs = 0;  // pairs at or below the safety distance in the last cycle
+  // The verdict cycle: exact distances only for pairs the broadphase cannot clear of the
+  // safety distance (CycleOptions::refine_below); the same verdict, certified bounds elsewhere.
+  double verdict_dist_us = 0, verdict_total_us = 0, verdict_p99_us = 0;
+  int verdict_exact = 0, verdict_bounded = 0;
+  bool verdict_stop = false;
   json paper;  // the row's paper_* figures
 };
 
@@ -137,7 +142,8 @@ Loaded load_row(const fs::path& model_path, const json& bench, const json& state
   return {std::move(model), std::move(parsed)};
 }
 
-Row run_row(const Model& model, const State& state, int cycles, std::vector<PairVolumes>* keep_pairs) {
+Row run_row(const Model& model, const State& state, const BenchOptions& options, std::vector<PairVolumes>* keep_pairs) {
+  const int cycles = options.cycles;
   Row r;
   for (const Joint& j : model.joints()) {
     if (!j.op) continue;
@@ -152,10 +158,14 @@ Row run_row(const Model& model, const State& state, int cycles, std::vector<Pair
   r.bodies = model.bodies().size();
   r.pairs = model.pairs().size();
 
-  Workspace ws(model);
+  WorkspaceOptions wo;
+  wo.max_points_per_volume = options.max_points;
+  Workspace ws(model, wo);
+  CycleOptions co;
+  co.refine_below = options.refine_below;
   const int warmup = std::max(10, cycles / 10);
   for (int i = 0; i < warmup; ++i) {
-    const CycleResult c = run_cycle(model, state, ws);
+    const CycleResult c = run_cycle(model, state, ws, co);
     if (c.error != StateError::None) throw Error(describe_error(model, c));
   }
   std::vector<double> sv(static_cast<std::size_t>(cycles)), dist(sv.size()), cold(sv.size()), total(sv.size());
@@ -166,15 +176,15 @@ Row run_row(const Model& model, const State& state, int cycles, std::vector<Pair
     compute_motions(model, state, ws, nullptr);
     sweep(model, ws);
     const auto t1 = Clock::now();
-    update_distances(model, ws);
+    update_distances(model, ws, co);
     const auto t2 = Clock::now();
     // The whole cycle as a controller calls it.
-    last = run_cycle(model, state, ws);
+    last = run_cycle(model, state, ws, co);
     const auto t3 = Clock::now();
     // Distances from scratch (as the paper measured): warm starts cleared first.
     for (PairResult& p : ws.pairs()) p.cache = DistanceCache{};
     const auto t4 = Clock::now();
-    update_distances(model, ws);
+    update_distances(model, ws, co);
     const auto t5 = Clock::now();
     sv[i] = us_between(t0, t1);
     dist[i] = us_between(t1, t2);
@@ -191,7 +201,32 @@ Row run_row(const Model& model, const State& state, int cycles, std::vector<Pair
   for (const PairResult& p : ws.pairs())
     if (!(p.distance.lower_bound > model.safety_distance())) ++r.stop_pairs;
 
-  const std::size_t cap = WorkspaceOptions{}.max_points_per_volume;
+  {
+    CycleOptions verdict = co;
+    verdict.refine_below = std::min(co.refine_below, model.safety_distance());
+    std::vector<double> vd(sv.size()), vt(sv.size());
+    CycleResult v;
+    for (int i = 0; i < warmup; ++i) run_cycle(model, state, ws, verdict);
+    for (std::size_t i = 0; i < vd.size(); ++i) {
+      const auto t0 = Clock::now();
+      v = run_cycle(model, state, ws, verdict);
+      const auto t1 = Clock::now();
+      update_distances(model, ws, verdict);
+      const auto t2 = Clock::now();
+      vt[i] = us_between(t0, t1);
+      vd[i] = us_between(t1, t2);
+    }
+    r.verdict_dist_us = median(vd);
+    r.verdict_total_us = median(vt);
+    r.verdict_p99_us = percentile(vt, 0.99);
+    r.verdict_exact = v.pairs_converged;
+    r.verdict_bounded = v.pairs_bounded;
+    r.verdict_stop = v.verdict == Verdict::Stop;
+    // The last cycle leaves the exact distances for the flop count and the baselines.
+    run_cycle(model, state, ws, co);
+  }
+
+  const std::size_t cap = options.max_points;
   r.flops = count_sweep_flops(model, ws, cap, &ws);
   r.flops_uncapped = count_sweep_flops(model, ws, 0);
 
@@ -413,7 +448,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
       continue;
     const Loaded loaded = load_row(model_path, bench, state_doc, row, where);
     const bool keep = options.baselines && name == baseline_row;
-    Row r = run_row(loaded.model, loaded.state, cycles, keep ? &pairs : nullptr);
+    Row r = run_row(loaded.model, loaded.state, options, keep ? &pairs : nullptr);
     r.name = name;
     r.paper = json::object();
     for (const auto& [key, value] : row.items())
@@ -428,7 +463,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
     out["benchmark"] = path;
     out["model"] = model_path.string();
     out["cycles"] = cycles;
-    out["max_points_per_volume"] = WorkspaceOptions{}.max_points_per_volume;
+    out["max_points_per_volume"] = options.max_points;
     out["rows"] = json::array();
     for (const Row& r : rows) {
       json j = {{"name", r.name},
@@ -464,6 +499,13 @@ int run_bench(const std::string& path, const BenchOptions& options) {
       j["paper"] = r.paper;
       const double pt = paper(r, "total_ms");
       if (!std::isnan(pt)) j["speedup"] = round_to(1000.0 * pt / r.total_us, 1);
+      j["verdict_cycle"] = {{"dist_us", round_to(r.verdict_dist_us, 2)},
+                            {"total_us", round_to(r.verdict_total_us, 2)},
+                            {"p99_us", round_to(r.verdict_p99_us, 2)},
+                            {"pairs_exact", r.verdict_exact},
+                            {"pairs_bounded", r.verdict_bounded},
+                            {"verdict", r.verdict_stop ? "STOP" : "SAFE"}};
+      if (!std::isnan(pt)) j["verdict_cycle"]["speedup"] = round_to(1000.0 * pt / r.verdict_total_us, 1);
       out["rows"].push_back(std::move(j));
     }
     out["distance_vs_bullet"] = baseline_json(rep, rep.bullet, pairs);
@@ -474,7 +516,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
 
   std::printf("kinsweep bench %s\nmodel %s, at most %zu points per volume, %d cycles per row after warm-up;\n"
               "medians in us, the paper's figures in parentheses (Intel i7 @ 2.67 GHz, distances from scratch)\n\n",
-              path.c_str(), model_path.string().c_str(), WorkspaceOptions{}.max_points_per_volume, cycles);
+              path.c_str(), model_path.string().c_str(), options.max_points, cycles);
   std::printf("%-18s %5s %5s %3s %6s %5s  %-22s %-15s %-15s %-10s %-15s %8s %8s\n", "row", "circ1", "circ2", "veh",
               "bodies", "pairs", "flops sv", "sv", "dist", "dist cold", "total", "p99", "speedup");
   for (const Row& r : rows) {
@@ -497,7 +539,19 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   std::printf("\nsv = compute_motions + sweep, dist = update_distances (warm start from the previous cycle),\n"
               "dist cold = update_distances from scratch, total = run_cycle, p99 of total. speedup = paper total / "
               "total.\n");
-  std::printf("flops sv without the point cap (every point kept, as in the paper):");
+  std::printf("\nVerdict cycle (refine only pairs whose sphere bound is at most the safety distance; the\n"
+              "same verdict, exact distances there, certified lower bounds for the rest):\n");
+  std::printf("%-18s %-15s %-15s %8s %8s %8s %8s\n", "row", "dist", "total", "p99", "exact", "bounded", "speedup");
+  for (const Row& r : rows) {
+    char total[32], speedup[32];
+    const double ms = paper(r, "total_ms");
+    std::snprintf(total, sizeof total, std::isnan(ms) ? "%.1f (-)" : "%.1f (%.0f)", r.verdict_total_us, 1000.0 * ms);
+    if (std::isnan(ms)) std::snprintf(speedup, sizeof speedup, "-");
+    else std::snprintf(speedup, sizeof speedup, "%.1fx", 1000.0 * ms / r.verdict_total_us);
+    std::printf("%-18s %-15.1f %-15s %8.1f %8d %8d %8s\n", r.name.c_str(), r.verdict_dist_us, total, r.verdict_p99_us,
+                r.verdict_exact, r.verdict_bounded, speedup);
+  }
+  std::printf("\nflops sv without the point cap (every point kept, as in the paper):");
   for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total).c_str() : "?");
   std::printf("\n");
   for (const Row& r : rows)

@@ -46,6 +46,8 @@ struct BenchOptions {
   int cycles = 2000;              ///< timed cycles per row, after warm-up
   std::vector<std::string> rows;  ///< run only these rows (all when empty)
   bool baselines = true;          ///< time Bullet and FCL
+  std::size_t max_points = WorkspaceOptions{}.max_points_per_volume;  ///< per-volume point cap
+  double refine_below = CycleOptions{}.refine_below;  ///< [m] pairs bounded above this are not refined
 };
 int run_bench(const std::string& bench_path, const BenchOptions& options);
 

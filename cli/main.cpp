@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   bench->add_option("--cycles", bench_options.cycles, "Timed cycles per row, after warm-up")->check(CLI::PositiveNumber);
   bench->add_option("--row", bench_options.rows, "Run only this row (repeatable)");
   bench->add_flag("--no-baselines", bench_no_baselines, "Skip the Bullet and FCL distance baselines");
+  bench->add_option("--max-points", bench_options.max_points, "Point cap per swept volume (0: none)");
+  bench->add_option("--refine-below", bench_options.refine_below, "Refine only pairs whose lower bound is below this [m]");
 
   ModelOptions fit_options;
   FitCommand fit_command;
