@@ -194,8 +194,11 @@ double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
 }  // namespace
 
 CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = options.budget_us > 0 ? Clock::now() : Clock::time_point{};
+  const auto now_us = [&options]() {
+    if (options.clock_us) return options.clock_us();
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  };
+  const double start_us = options.budget_us > 0 ? now_us() : 0.0;
   CycleResult r;
   const auto pairs = model.pairs();
   auto results = ws.pairs();
@@ -228,14 +231,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   }
   const bool limited = options.budget_us > 0 || options.max_refinements >= 0;
   if (limited) {
-    // Refinement may stop early: take the support gap along the last direction too, so
-    // pairs left unrefined keep the better bound, and refine the smallest bound first.
-    // Ties go by index, so the order is deterministic.
-    if (!(options.refine_below < std::numeric_limits<double>::infinity()))
-      for (int c = 0; c < candidates; ++c) {
-        const int p = order[static_cast<std::size_t>(c)];
-        lower[p] = std::max(lower[p], support_lower_bound(volume(p, true), volume(p, false), results[p].cache.direction));
-      }
+    // Refinement may stop early: refine the smallest bound first. Ties go by index, so
+    // the order is deterministic.
     std::sort(order.begin(), order.begin() + candidates,
               [&](int x, int y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
   }
@@ -244,14 +241,18 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   for (int c = 0; c < candidates; ++c) {
     const int p = order[static_cast<std::size_t>(c)];
     PairResult& pr = results[static_cast<std::size_t>(p)];
+    // The budget is read before each refinement: a cycle overruns it by at most one GJK run.
     const bool budget_left = !limited || ((options.max_refinements < 0 || refined < options.max_refinements) &&
-                                          !(options.budget_us > 0 && std::chrono::duration<double, std::micro>(
-                                                                         Clock::now() - start).count() >= options.budget_us));
+                                          !(options.budget_us > 0 && now_us() - start_us >= options.budget_us));
     if (budget_left) {
       pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
       ++refined;
       if (!is_exact(pr.distance.status)) pr.distance.distance = pr.distance.lower_bound = std::max(pr.distance.lower_bound, lower[p]);
     } else {
+      // Out of budget. Where the sphere bound cannot clear the safety distance, one
+      // support scan along the last direction often can: O(points), no iteration.
+      if (!(lower[p] > safety))
+        lower[p] = std::max(lower[p], support_lower_bound(volume(p, true), volume(p, false), pr.cache.direction));
       pr.distance.status = DistanceStatus::LowerBoundOnly;
       pr.distance.distance = pr.distance.lower_bound = lower[p];
     }

@@ -2,6 +2,7 @@
 // bound, refined pairs are exact, and the verdict stays conservative at any budget.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "kinsweep/io/load_model.hpp"
@@ -100,6 +101,37 @@ TEST(Budget, WallClockBudgetStillCertifiesEveryPair) {
   o.budget_us = 1.0;  // far too little to refine everything
   const CycleResult r = run_cycle(m, random_state(rng, m), ws, o);
   EXPECT_EQ(r.pairs_converged + r.pairs_bounded, static_cast<int>(m.pairs().size()));
+}
+
+// The budget is checked before every refinement and nowhere skipped: with a clock that
+// advances 10 µs per reading, a 35 µs budget allows readings at 10, 20, 30 after the start
+// at 0, so exactly three pairs are refined, the nearest three, and every other pair keeps
+// a certified bound. This is what bounds a cycle by B plus one GJK run (docs/realtime.md).
+double g_fake_us = 0.0;
+double fake_clock() { return g_fake_us += 10.0; }
+
+TEST(Budget, RefinementStopsAtTheFirstReadingPastTheBudget) {
+  const Model m = panda();
+  Workspace ws(m);
+  testing::Rng rng(21);
+  CycleOptions o;
+  o.budget_us = 35.0;
+  o.clock_us = &fake_clock;
+  for (int trial = 0; trial < 20; ++trial) {
+    g_fake_us = 0.0;
+    const CycleResult r = run_cycle(m, random_state(rng, m), ws, o);
+    ASSERT_EQ(r.error, StateError::None);
+    EXPECT_EQ(r.pairs_converged, 3) << "trial " << trial;
+    EXPECT_EQ(r.pairs_converged + r.pairs_bounded, static_cast<int>(m.pairs().size()));
+    // The refined pairs are those with the smallest lower bounds.
+    double worst_refined = 0.0, best_unrefined = std::numeric_limits<double>::infinity();
+    const auto lower = ws.pair_lower_bounds();
+    for (std::size_t p = 0; p < m.pairs().size(); ++p) {
+      if (is_exact(ws.pairs()[p].distance.status)) worst_refined = std::max(worst_refined, lower[p]);
+      else best_unrefined = std::min(best_unrefined, lower[p]);
+    }
+    EXPECT_LE(worst_refined, best_unrefined) << "trial " << trial;
+  }
 }
 
 }  // namespace

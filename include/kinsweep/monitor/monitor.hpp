@@ -41,6 +41,9 @@ struct CycleOptions {
   /// Pairs whose lower bound exceeds this [m] are not refined: their distance is not
   /// needed for the verdict. Infinity (the default) refines every pair.
   double refine_below = std::numeric_limits<double>::infinity();
+  /// The clock the budget is read from [µs, any origin]; null: std::chrono::steady_clock.
+  /// Tests substitute a scripted clock to check where refinement stops.
+  double (*clock_us)() = nullptr;
 };
 
 /// Human-readable description of a cycle error, naming the input.
