@@ -96,6 +96,9 @@ struct Row {
   double verdict_dist_us = 0, verdict_total_us = 0, verdict_p99_us = 0;
   int verdict_exact = 0, verdict_bounded = 0;
   bool verdict_stop = false;
+  // --budget-us B: cycles whose exact distances stop when B is spent.
+  double budget_us = 0, budget_dist_p999_us = 0, budget_total_p999_us = 0, budget_dist_max_us = 0;
+  double budget_exact_median = 0;
   json paper;  // the row's paper_* figures
 };
 
@@ -223,6 +226,27 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     r.verdict_bounded = v.pairs_bounded;
     r.verdict_stop = v.verdict == Verdict::Stop;
     // The last cycle leaves the exact distances for the flop count and the baselines.
+    run_cycle(model, state, ws, co);
+  }
+  if (options.budget_us > 0) {
+    CycleOptions budgeted = co;
+    budgeted.budget_us = options.budget_us;
+    std::vector<double> bd(sv.size()), bt(sv.size()), exact(sv.size());
+    for (std::size_t i = 0; i < bd.size(); ++i) {
+      const auto t0 = Clock::now();
+      run_cycle(model, state, ws, budgeted);
+      const auto t1 = Clock::now();
+      const CycleResult c = update_distances(model, ws, budgeted);
+      const auto t2 = Clock::now();
+      bt[i] = us_between(t0, t1);
+      bd[i] = us_between(t1, t2);
+      exact[i] = c.pairs_converged;
+    }
+    r.budget_us = options.budget_us;
+    r.budget_dist_p999_us = percentile(bd, 0.999);
+    r.budget_total_p999_us = percentile(bt, 0.999);
+    r.budget_dist_max_us = *std::max_element(bd.begin(), bd.end());
+    r.budget_exact_median = median(exact);
     run_cycle(model, state, ws, co);
   }
 
@@ -506,6 +530,13 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                             {"pairs_bounded", r.verdict_bounded},
                             {"verdict", r.verdict_stop ? "STOP" : "SAFE"}};
       if (!std::isnan(pt)) j["verdict_cycle"]["speedup"] = round_to(1000.0 * pt / r.verdict_total_us, 1);
+      if (r.budget_us > 0)
+        j["budget_cycle"] = {{"budget_us", r.budget_us},
+                             {"dist_p999_us", round_to(r.budget_dist_p999_us, 2)},
+                             {"dist_max_us", round_to(r.budget_dist_max_us, 2)},
+                             {"total_p999_us", round_to(r.budget_total_p999_us, 2)},
+                             {"overhead_p999_us", round_to(r.budget_dist_p999_us - r.budget_us, 2)},
+                             {"pairs_exact_median", r.budget_exact_median}};
       out["rows"].push_back(std::move(j));
     }
     out["distance_vs_bullet"] = baseline_json(rep, rep.bullet, pairs);
@@ -550,6 +581,16 @@ int run_bench(const std::string& path, const BenchOptions& options) {
     else std::snprintf(speedup, sizeof speedup, "%.1fx", 1000.0 * ms / r.verdict_total_us);
     std::printf("%-18s %-15.1f %-15s %8.1f %8d %8d %8s\n", r.name.c_str(), r.verdict_dist_us, total, r.verdict_p99_us,
                 r.verdict_exact, r.verdict_bounded, speedup);
+  }
+  if (options.budget_us > 0) {
+    std::printf("\nBudgeted cycle (--budget-us %.1f: exact distances until the budget is spent, smallest bound first):\n",
+                options.budget_us);
+    std::printf("%-18s %12s %12s %12s %12s %12s\n", "row", "dist p99.9", "dist max", "overhead", "total p99.9",
+                "exact pairs");
+    for (const Row& r : rows)
+      std::printf("%-18s %12.1f %12.1f %12.1f %12.1f %12.0f\n", r.name.c_str(), r.budget_dist_p999_us,
+                  r.budget_dist_max_us, r.budget_dist_p999_us - r.budget_us, r.budget_total_p999_us,
+                  r.budget_exact_median);
   }
   std::printf("\nflops sv without the point cap (every point kept, as in the paper):");
   for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total).c_str() : "?");

@@ -10,13 +10,13 @@
 
 namespace kinsweep::cli {
 
-int run_check(const ModelOptions& options, const std::string& state_path, bool json) {
+int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle) {
   const Model model = load(options);
   const State state = load_state(state_path, model);
   Workspace ws(model);
-  run_cycle(model, state, ws);  // warms caches; the timed cycle below is the reported one
+  run_cycle(model, state, ws, cycle);  // warms caches; the timed cycle below is the reported one
   const auto t0 = std::chrono::steady_clock::now();
-  const CycleResult result = run_cycle(model, state, ws);
+  const CycleResult result = run_cycle(model, state, ws, cycle);
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (result.error != StateError::None) {
     std::cerr << "kinsweep: error: " << describe_error(model, result) << "\nverdict: STOP\n";

@@ -72,4 +72,12 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit) {
   }
 }
 
+void add_cycle_options(CLI::App& app, CycleOptions& cycle) {
+  app.add_option("--budget-us", cycle.budget_us,
+                 "Wall-clock budget for exact distances [us]; pairs left over keep certified lower bounds")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--refine-below", cycle.refine_below,
+                 "Exact distances only for pairs whose lower bound is at most this [m] (default: all)");
+}
+
 }  // namespace kinsweep::cli

@@ -33,7 +33,9 @@ std::string bundled_model_path();
 void print_pair_table(const Model& model, const Workspace& ws, int limit);
 
 int run_demo(const ModelOptions& options, int steps, int every);
-int run_check(const ModelOptions& options, const std::string& state_path, bool json);
+/// Adds --budget-us and --refine-below (CycleOptions) to a subcommand.
+void add_cycle_options(CLI::App& app, CycleOptions& cycle);
+int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle = {});
 
 struct FitCommand {
   int points = 12;             ///< most points per fitted body
@@ -48,6 +50,7 @@ struct BenchOptions {
   bool baselines = true;          ///< time Bullet and FCL
   std::size_t max_points = WorkspaceOptions{}.max_points_per_volume;  ///< per-volume point cap
   double refine_below = CycleOptions{}.refine_below;  ///< [m] pairs bounded above this are not refined
+  double budget_us = 0.0;  ///< > 0: also time budgeted cycles and report their p99.9
 };
 int run_bench(const std::string& bench_path, const BenchOptions& options);
 

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "One monitor cycle: pair table, nearest first, and the verdict (exit 0 safe, 3 stop, 2 input error)");
   add_model_options(*check, check_options);
   check->add_option("--state", check_state, "STATE.json")->required();
+  kinsweep::CycleOptions check_cycle;
+  add_cycle_options(*check, check_cycle);
 
   ModelOptions sweep_options;
   std::string sweep_state;
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   add_model_options(*sweep, sweep_options);
   sweep->add_option("--state", sweep_state, "STATE.json")->required();
   sweep->add_flag("--json", sweep_json, "Print the JSON contract (docs/cli.md)");
+  kinsweep::CycleOptions sweep_cycle;
+  add_cycle_options(*sweep, sweep_cycle);
 
   std::string bench_file;
   BenchOptions bench_options;
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
   bench->add_flag("--no-baselines", bench_no_baselines, "Skip the Bullet and FCL distance baselines");
   bench->add_option("--max-points", bench_options.max_points, "Point cap per swept volume (0: none)");
   bench->add_option("--refine-below", bench_options.refine_below, "Refine only pairs whose lower bound is below this [m]");
+  bench->add_option("--budget-us", bench_options.budget_us, "Also time cycles with this distance budget [us] and report p99.9")
+      ->check(CLI::PositiveNumber);
 
   ModelOptions fit_options;
   FitCommand fit_command;
@@ -68,8 +74,8 @@ int main(int argc, char** argv) {
       if (demo_options.model.empty()) demo_options.model = bundled_model_path();
       return run_demo(demo_options, demo_steps, demo_every);
     }
-    if (*check) return run_check(check_options, check_state, false);
-    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json);
+    if (*check) return run_check(check_options, check_state, false, check_cycle);
+    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle);
     if (*fit) return run_fit(fit_options, fit_command);
     for (const auto& [sub, runner] : registered)
       if (sub->parsed()) return runner();
