@@ -266,8 +266,9 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
       ++r.pairs_converged;
     else
       ++r.pairs_bounded;
-    // `!(d > safety)` is also true for NaN: an undefined distance stops the robot.
-    if (!(d.distance > safety)) stop = true;
+    // The verdict reads the certified bound, which GJK's rounding cannot push above the
+    // true distance; `!(x > safety)` is also true for NaN: an undefined distance stops.
+    if (!(d.lower_bound > safety)) stop = true;
     if (d.distance < min_d || r.closest_pair < 0) {
       min_d = d.distance;
       r.closest_pair = static_cast<int>(p);
