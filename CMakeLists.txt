@@ -11,6 +11,23 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(KINSWEEP_BUILD_TESTS "Build the test suite" ON)
 option(KINSWEEP_BUILD_CLI "Build the kinsweep command-line tool" ON)
+option(KINSWEEP_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; docs/hardening.md)" OFF)
+# Sanitizers for every target of the tree, e.g. "address,undefined" or "thread"
+# (scripts/hardening). The fuzz build adds coverage instrumentation on top.
+set(KINSWEEP_SANITIZE "" CACHE STRING "Sanitizers for the whole tree (-fsanitize=...)")
+if(KINSWEEP_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KINSWEEP_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT KINSWEEP_SANITIZE)
+    set(KINSWEEP_SANITIZE "address,undefined")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(KINSWEEP_SANITIZE)
+  add_compile_options(-fsanitize=${KINSWEEP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${KINSWEEP_SANITIZE})
+endif()
 
 include(GNUInstallDirs)
 
@@ -51,6 +68,7 @@ target_include_directories(kinsweep_viz SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 if(KINSWEEP_BUILD_CLI)
   add_subdirectory(bench)
   add_subdirectory(cli)
+  add_subdirectory(web)  # the page of `kinsweep serve`, embedded in the binary
 endif()
 
 if(KINSWEEP_BUILD_TESTS)
@@ -62,6 +80,10 @@ endif()
 option(KINSWEEP_BUILD_PYTHON "Build the Python bindings (skipped when pybind11 is not found)" ON)
 if(KINSWEEP_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+
+if(KINSWEEP_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Installed CMake package: find_package(kinsweep) gives kinsweep::kinsweep.

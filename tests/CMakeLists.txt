@@ -13,7 +13,8 @@ target_compile_definitions(kinsweep_test_support PUBLIC
 # One executable per source module, mirroring src/.
 foreach(module core geometry joints tree distance monitor io viz cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
-  if(sources)
+  # The CLI tests run the kinsweep executable: none without it (KINSWEEP_BUILD_CLI=OFF).
+  if(sources AND NOT (module STREQUAL "cli" AND NOT TARGET kinsweep_cli))
     add_executable(test_${module} ${sources})
     target_link_libraries(test_${module} PRIVATE kinsweep_test_support GTest::gtest_main
                           nlohmann_json::nlohmann_json)
@@ -21,9 +22,11 @@ foreach(module core geometry joints tree distance monitor io viz cli)
   endif()
 endforeach()
 if(TARGET test_viz)
-  target_link_libraries(test_viz PRIVATE kinsweep::viz)
+  target_link_libraries(test_viz PRIVATE kinsweep::viz assimp::assimp)  # reloads exported meshes
 endif()
 if(TARGET test_cli AND TARGET kinsweep_cli)
   target_compile_definitions(test_cli PRIVATE KINSWEEP_CLI="$<TARGET_FILE:kinsweep_cli>")
   add_dependencies(test_cli kinsweep_cli)
+  target_link_libraries(test_cli PRIVATE kinsweep::viz)  # reads the images `overlay` and `render` write
 endif()
+add_subdirectory(web)  # browser test of `kinsweep serve` (node + chromium, not gtest)
