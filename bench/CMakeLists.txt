@@ -37,3 +37,15 @@ message(STATUS "kinsweep bench baselines: Bullet ${KINSWEEP_HAVE_BULLET}, FCL ${
 # Fitted against hull-vertex models (bench/fit_compare.sh, docs/fitting.md).
 add_executable(kinsweep_fit_compare fit_compare.cpp)
 target_link_libraries(kinsweep_fit_compare PRIVATE kinsweep::kinsweep)
+add_subdirectory(fig6)  # Fig. 6: camera pose error due to labelling
+
+# Cycle cost against bodies and chain depth (bench/scaling.sh, docs/performance.md#scaling).
+# Core library only, so valgrind can run it.
+add_executable(kinsweep_scaling scaling.cpp)
+target_link_libraries(kinsweep_scaling PRIVATE kinsweep::kinsweep)
+target_compile_options(kinsweep_scaling PRIVATE -Wall -Wextra)
+if(KINSWEEP_BUILD_TESTS)
+  enable_testing()
+  add_test(NAME scaling_smoke COMMAND kinsweep_scaling --quick)
+  set_tests_properties(scaling_smoke PROPERTIES TIMEOUT 60)
+endif()
