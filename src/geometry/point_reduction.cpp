@@ -40,6 +40,24 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return (p - (a + v * ab + w * ac)).norm();
 }
 
+// The extreme point of every direction: points outer, directions inner, so the inner loop
+// vectorises. Built for AVX2 too where the CPU has it (chosen at load time): the same
+// multiplies and adds in wider lanes (no FMA contraction in ISO C++), so bit-identical.
+__attribute__((target_clones("avx2", "default")))
+void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, const double* dx, const double* dy,
+                    const double* dz, std::size_t cap, double* best, double* index) {
+  for (std::size_t i = 1; i < count; ++i) {
+    const double x = points[i].x() - origin.x(), y = points[i].y() - origin.y(), z = points[i].z() - origin.z();
+    const auto ii = static_cast<double>(i);
+    for (std::size_t k = 0; k < cap; ++k) {
+      const double sc = dx[k] * x + dy[k] * y + dz[k] * z;
+      const bool better = sc > best[k];
+      best[k] = better ? sc : best[k];
+      index[k] = better ? ii : index[k];
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Vec3> reduction_directions(std::size_t count) {
@@ -79,16 +97,7 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
   const double *dx = dx_.data(), *dy = dy_.data(), *dz = dz_.data();
   std::fill(best, best + cap, 0.0);
   std::fill(index, index + cap, 0.0);
-  for (std::size_t i = 1; i < count; ++i) {
-    const double x = points[i].x() - origin.x(), y = points[i].y() - origin.y(), z = points[i].z() - origin.z();
-    const auto ii = static_cast<double>(i);
-    for (std::size_t k = 0; k < cap; ++k) {
-      const double sc = dx[k] * x + dy[k] * y + dz[k] * z;
-      const bool better = sc > best[k];
-      best[k] = better ? sc : best[k];
-      index[k] = better ? ii : index[k];
-    }
-  }
+  extreme_points(points, count, origin, dx, dy, dz, cap, best, index);
   for (std::size_t k = 0; k < cap; ++k) keep_[static_cast<std::size_t>(index[k])] = 1;
   // Move kept points to the front (stable), dropped ones behind them.
   std::size_t kept = 0;
@@ -100,8 +109,14 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
   // O(n·cap), no hull query in the cycle.
   double e = 0.0;
   double* d2 = d2_.data();
+  // Neighbouring points are usually close (an operation writes each input's outputs
+  // together), so the last point's triangle often already bounds this one within e: any
+  // triangle of kept points lies in their hull, so this only skips work, never tightness.
+  bool have_last = false;
+  std::size_t l0 = 0, l1 = 0, l2 = 0;
   for (std::size_t i = kept; i < count; ++i) {
     const Vec3& p = points[i];
+    if (have_last && e > 0.0 && point_triangle_distance(p, points[l0], points[l1], points[l2]) <= e) continue;
     const double x = p.x(), y = p.y(), z = p.z();
     for (std::size_t k = 0; k < kept; ++k) {
       const double ex = kx_[k] - x, ey = ky_[k] - y, ez = kz_[k] - z;
@@ -121,7 +136,10 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
     }
     if (d0 <= e * e) continue;  // the nearest vertex is close enough already
     double bound = std::sqrt(d0);
-    if (kept >= 3) bound = std::min(bound, point_triangle_distance(p, points[n0], points[n1], points[n2]));
+    if (kept >= 3) {
+      bound = std::min(bound, point_triangle_distance(p, points[n0], points[n1], points[n2]));
+      have_last = true, l0 = n0, l1 = n1, l2 = n2;
+    }
     else if (kept == 2) bound = std::min(bound, point_segment_distance(p, points[n0], points[n1]));
     e = std::max(e, bound);
   }
