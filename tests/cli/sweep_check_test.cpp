@@ -5,6 +5,8 @@
 // distance of the two reported volumes and be at most every sampled true distance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
@@ -28,6 +30,7 @@ struct Robot {
 const Robot kRobots[] = {
     {"panda/panda.urdf", "panda/panda.srdf"},
     {"panda/panda_primitives.urdf", ""},
+    {"panda/panda.fitted.yaml", ""},  // `kinsweep fit` output: fitted SSCHs, the SRDF named inside
     {"ur5/ur5.urdf", "ur5/ur5.srdf"},
     {"stretch/stretch_re2.urdf", "stretch/stretch_description_standard.srdf"},
     {"talos/talos.urdf", "talos/talos.srdf"},
@@ -154,7 +157,8 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
 INSTANTIATE_TEST_SUITE_P(Robots, SweepCheck, ::testing::ValuesIn(kRobots), [](const auto& info) {
   std::string n = info.param.urdf;
   n = n.substr(n.find('/') + 1);
-  n = n.substr(0, n.find('.'));
+  n = n.substr(0, n.rfind('.'));
+  std::replace(n.begin(), n.end(), '.', '_');
   return n;
 });
 
