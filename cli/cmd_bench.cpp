@@ -97,7 +97,7 @@ struct Row {
   int verdict_exact = 0, verdict_bounded = 0;
   bool verdict_stop = false;
   // --budget-us B: cycles whose exact distances stop when B is spent.
-  double budget_us = 0, budget_dist_p999_us = 0, budget_total_p999_us = 0, budget_dist_max_us = 0;
+  double budget_us = 0, budget_dist_median_us = 0, budget_dist_p999_us = 0, budget_total_p999_us = 0, budget_dist_max_us = 0;
   double budget_exact_median = 0;
   json paper;  // the row's paper_* figures
 };
@@ -243,6 +243,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
       exact[i] = c.pairs_converged;
     }
     r.budget_us = options.budget_us;
+    r.budget_dist_median_us = median(bd);
     r.budget_dist_p999_us = percentile(bd, 0.999);
     r.budget_total_p999_us = percentile(bt, 0.999);
     r.budget_dist_max_us = *std::max_element(bd.begin(), bd.end());
@@ -532,6 +533,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
       if (!std::isnan(pt)) j["verdict_cycle"]["speedup"] = round_to(1000.0 * pt / r.verdict_total_us, 1);
       if (r.budget_us > 0)
         j["budget_cycle"] = {{"budget_us", r.budget_us},
+                             {"dist_median_us", round_to(r.budget_dist_median_us, 2)},
                              {"dist_p999_us", round_to(r.budget_dist_p999_us, 2)},
                              {"dist_max_us", round_to(r.budget_dist_max_us, 2)},
                              {"total_p999_us", round_to(r.budget_total_p999_us, 2)},
@@ -585,10 +587,10 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   if (options.budget_us > 0) {
     std::printf("\nBudgeted cycle (--budget-us %.1f: exact distances until the budget is spent, smallest bound first):\n",
                 options.budget_us);
-    std::printf("%-18s %12s %12s %12s %12s %12s\n", "row", "dist p99.9", "dist max", "overhead", "total p99.9",
-                "exact pairs");
+    std::printf("%-18s %12s %12s %12s %12s %12s %12s\n", "row", "dist median", "dist p99.9", "dist max", "overhead",
+                "total p99.9", "exact pairs");
     for (const Row& r : rows)
-      std::printf("%-18s %12.1f %12.1f %12.1f %12.1f %12.0f\n", r.name.c_str(), r.budget_dist_p999_us,
+      std::printf("%-18s %12.1f %12.1f %12.1f %12.1f %12.1f %12.0f\n", r.name.c_str(), r.budget_dist_median_us, r.budget_dist_p999_us,
                   r.budget_dist_max_us, r.budget_dist_p999_us - r.budget_us, r.budget_total_p999_us,
                   r.budget_exact_median);
   }

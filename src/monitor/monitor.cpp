@@ -238,12 +238,15 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   }
 
   int refined = 0;
+  bool out_of_budget = false;  // latched: no clock reads once the budget is spent
   for (int c = 0; c < candidates; ++c) {
     const int p = order[static_cast<std::size_t>(c)];
     PairResult& pr = results[static_cast<std::size_t>(p)];
     // The budget is read before each refinement: a cycle overruns it by at most one GJK run.
-    const bool budget_left = !limited || ((options.max_refinements < 0 || refined < options.max_refinements) &&
-                                          !(options.budget_us > 0 && now_us() - start_us >= options.budget_us));
+    if (limited && !out_of_budget)
+      out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
+                      (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
+    const bool budget_left = !out_of_budget;
     if (budget_left) {
       pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
       ++refined;
