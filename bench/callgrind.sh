@@ -14,7 +14,7 @@ rows=$(python3 -c 'import json,sys; print("\n".join(r["name"] for r in json.load
 printf '%-18s %14s %14s %14s %14s\n' row "Ir/cycle" "sweep" "reduction" "update_dist"
 while IFS= read -r row; do
   valgrind --tool=callgrind --callgrind-out-file="$out/cg.out" --toggle-collect='kinsweep::run_cycle*' \
-    "$build/kinsweep-rt" bench "$bench" --row "$row" --cycles "$cycles" --no-baselines >/dev/null 2>"$out/err"
+    "$build/kinsweep-rt" bench "$bench" --row "$row" --cycles "$cycles" --no-baselines --no-verdict >/dev/null 2>"$out/err"
   callgrind_annotate --inclusive=yes "$out/cg.out" 2>/dev/null >"$out/ann"
   ir() { { grep -E "$1" "$out/ann" || true; } | head -1 | awk '{gsub(",", "", $1); print $1}'; }
   total=$(grep -E '^summary:' "$out/cg.out" | awk '{print $2}')

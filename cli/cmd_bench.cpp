@@ -204,7 +204,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
   for (const PairResult& p : ws.pairs())
     if (!(p.distance.lower_bound > model.safety_distance())) ++r.stop_pairs;
 
-  {
+  if (options.verdict) {
     CycleOptions verdict = co;
     verdict.refine_below = std::min(co.refine_below, model.safety_distance());
     std::vector<double> vd(sv.size()), vt(sv.size());

@@ -51,6 +51,7 @@ struct BenchOptions {
   std::size_t max_points = WorkspaceOptions{}.max_points_per_volume;  ///< per-volume point cap
   double refine_below = CycleOptions{}.refine_below;  ///< [m] pairs bounded above this are not refined
   double budget_us = 0.0;  ///< > 0: also time budgeted cycles and report their p99.9
+  bool verdict = true;     ///< also time the verdict cycle
 };
 int run_bench(const std::string& bench_path, const BenchOptions& options);
 
