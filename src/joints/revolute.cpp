@@ -94,8 +94,12 @@ using detail::ArcPlan;
 // in units of ρ (the same for every sub-arc).
 template <class ArcFn, class RadiusFn>
 void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, ArcPlan& plan) {
-  const double lo = std::min(q.lo, q.hi);
+  double lo = std::min(q.lo, q.hi);
   const double width = std::max(q.lo, q.hi) - lo;
+  // Far from 0, lo + 2ψj would round to a multiple of ulp(lo) (16 rad at 1e17) and the
+  // sub-arcs would miss part of the interval: start from lo reduced to [-π, π], which
+  // sin and cos compute exactly (the rotation by lo is the same).
+  if (std::abs(lo) > kTwoPi) lo = std::atan2(std::sin(lo), std::cos(lo));
   plan.count = 0;
   if (!(width > 0.0)) {
     plan.kind = ArcPlan::Kind::Point;
