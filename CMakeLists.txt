@@ -27,6 +27,11 @@ endif()
 if(KINSWEEP_SANITIZE)
   add_compile_options(-fsanitize=${KINSWEEP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${KINSWEEP_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND KINSWEEP_SANITIZE MATCHES "undefined")
+    # object-size repeats what ASan checks; Eigen's headers skip UBSan (see the file).
+    add_compile_options(-fno-sanitize=object-size
+                        -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/ubsan-ignorelist.txt)
+  endif()
 endif()
 
 include(GNUInstallDirs)

@@ -16,7 +16,9 @@ Model load_model(const std::string& path, const LoadOptions& options) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
 
   std::vector<std::string> warnings;
-  auto [builder, filter] = [&]() -> std::pair<ModelBuilder, PairFilter> {
+  // Named references, not a structured binding: clang 14 (the fuzz build) cannot
+  // capture bindings in the lambda below.
+  auto loaded = [&]() -> std::pair<ModelBuilder, PairFilter> {
     if (ext == ".urdf") return {import_urdf(path, options.urdf), PairFilter{}};
     if (ext == ".yaml" || ext == ".yml") {
       ModelFile file = read_model_file(path);
@@ -25,6 +27,8 @@ Model load_model(const std::string& path, const LoadOptions& options) {
     }
     throw Error(path + ": unknown model file extension '" + ext + "' (.urdf, .yaml, .yml)");
   }();
+  ModelBuilder& builder = loaded.first;
+  PairFilter& filter = loaded.second;
 
   if (options.srdf && !options.srdf->empty()) {
     const SrdfDisabledCollisions d = read_srdf_disabled_collisions(*options.srdf, builder.peek());

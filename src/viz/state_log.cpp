@@ -106,7 +106,10 @@ json state_doc(const Model& model, const std::vector<Column>& columns, const std
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (columns[c].input >= 0) by_input[columns[c].input][columns[c].field] = values[c];
   json joints = json::object();
-  for (const auto& [i, f] : by_input) {
+  for (const auto& entry : by_input) {
+    // Not a structured binding: clang 14 (the sanitizer and fuzz builds) cannot capture one.
+    const int i = entry.first;
+    const auto& f = entry.second;
     const Input& input = model.inputs()[static_cast<std::size_t>(i)];
     const auto get = [&](const char* key) { return f.count(key) ? f.at(key) : 0.0; };
     json spec = json::object();
