@@ -19,6 +19,7 @@
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/support.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/scale.hpp"
 
 
 namespace kinsweep {
@@ -177,7 +178,7 @@ bool nearly_coplanar(const Pair& p) {
 // ssch_distance must instead be certified by its own direction: L(n_gjk) >= d − tol.
 TEST(SschDistance, MatchesReferenceOnRandomPairs) {
   Generator gen(0xd157a9ce);
-  constexpr int kPairs = 12000;
+  const int kPairs = testing::scaled(12000, 600);  // KINSWEEP_TEST_SCALE; bounds below are relative
   double worst_band = 0.0;                      // err / tol
   double worst_rel[3] = {}, worst_abs[3] = {};  // per variant: plain, offset 1e3, scale 1e-4
   double worst_cert[3] = {};  // per variant: (d − L)/d, d > 0.1·scale: certified error bound

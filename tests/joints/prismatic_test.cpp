@@ -40,7 +40,7 @@ TEST(Trans2, ExactSegmentAndZeroWidth) {
 }
 
 TEST(Prismatic, RejectsInvalidAxis) {
-  EXPECT_THROW(Trans1(Vec3::Zero()), Error);
+  EXPECT_THROW((void)Trans1(Vec3::Zero()), Error);  // (void): not a declaration for clang
   EXPECT_THROW(Trans2(Vec3(1, 1, 0)), Error);
 }
 

@@ -132,7 +132,7 @@ TEST(Revolute, SubarcsAndFallback) {
 }
 
 TEST(Revolute, RejectsInvalidParameters) {
-  EXPECT_THROW(Circ1(Vec3::Zero()), Error);
+  EXPECT_THROW((void)Circ1(Vec3::Zero()), Error);  // (void): not a declaration for clang
   EXPECT_THROW(Circ2(Vec3(0, 0, 2)), Error);
   EXPECT_THROW(Circ2(Vec3(0, 0, std::nan(""))), Error);
   EXPECT_THROW(CircN(Vec3::UnitZ(), 1), Error);

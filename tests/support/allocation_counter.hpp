@@ -3,14 +3,10 @@
 // executable's global operator new and delete.
 #pragma once
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
-namespace kinsweep::testing {
-/// Every global allocation of the executable so far: compare before and after.
-inline std::atomic<long> allocations{0};
-}  // namespace kinsweep::testing
+#include "support/allocation_count.hpp"
 
 void* operator new(std::size_t n) {
   kinsweep::testing::allocations.fetch_add(1, std::memory_order_relaxed);
@@ -22,3 +18,12 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// The nothrow forms too (std::stable_sort's buffer): memory from the library's own
+// operator new must never reach the std::free above.
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  kinsweep::testing::allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }

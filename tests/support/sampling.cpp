@@ -1,6 +1,7 @@
 #include "support/sampling.hpp"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace kinsweep::testing {
@@ -53,7 +54,9 @@ Isometry sample_joint(Rng& rng, const Joint& j, const JointMotion& m) {
     }
     case JointKind::Vehicle: {
       const double lambda = (rng() % 4 == 0) ? double(rng() % 2) : uniform(rng, 0, 1);
-      X = vehicle_pose(lambda * pick(m.s), lambda * pick(m.alpha), pick(m.phi));
+      // Only the omnidirectional operations read phi; the others travel along x.
+      const bool omni = j.op && j.op->name().find("omni") != std::string::npos;
+      X = vehicle_pose(lambda * pick(m.s), lambda * pick(m.alpha), omni ? pick(m.phi) : 0.0);
       break;
     }
     case JointKind::Fixed:

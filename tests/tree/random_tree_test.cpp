@@ -12,6 +12,7 @@
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 #include "support/sampling.hpp"
+#include "support/scale.hpp"
 
 namespace kinsweep {
 namespace {
@@ -110,6 +111,7 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
   Rng rng(20261213);
   long samples = 0, near_boundary = 0, checks_level1 = 0, near_level1 = 0;
   double worst = -1e9;
+  const int per_level = scaled(200, 20);  // samples per volume; KINSWEEP_TEST_SCALE
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 2 + trial % 6);
     Workspace ws(t.model);
@@ -120,7 +122,7 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
       const auto path = t.model.body_path(body);
       for (int level = 1; level < ws.levels(body); ++level) {
         const SschView v = ws.volume(body, level);
-        for (int k = 0; k < 200; ++k) {
+        for (int k = 0; k < per_level; ++k) {
           // Forward kinematics of one sampled motion from the body frame to path[level].
           std::vector<Isometry> config(joints.size(), Isometry::Identity());
           for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
@@ -142,7 +144,7 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
   }
   std::printf("random trees: %ld samples, worst excess %.3e m, %.1f%% within 2%% of the boundary\n", samples,
               worst, 100.0 * near_boundary / samples);
-  EXPECT_GE(samples, 80000);
+  EXPECT_GE(samples, 400L * per_level);
   // Not vacuous: one-joint volumes are tight, so samples must reach their boundary.
   EXPECT_GT(near_level1, checks_level1 / 200);
 }
