@@ -1,0 +1,13 @@
+# libFuzzer targets (docs/hardening.md). The whole tree is built with ASan, UBSan and
+# coverage instrumentation when KINSWEEP_BUILD_FUZZ is on (top-level CMakeLists.txt);
+# only these executables link the fuzzer's main.
+find_package(console_bridge REQUIRED)
+
+foreach(target urdf srdf model_file state labels)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE kinsweep::kinsweep ${console_bridge_LIBRARIES})
+  target_include_directories(fuzz_${target} PRIVATE ${console_bridge_INCLUDE_DIRS})
+  target_compile_definitions(fuzz_${target} PRIVATE KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_labels PRIVATE kinsweep::viz nlohmann_json::nlohmann_json)
