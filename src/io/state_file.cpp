@@ -6,29 +6,25 @@
 #include <set>
 
 #include "kinsweep/core/error.hpp"
+#include "json_values.hpp"
 
 namespace kinsweep {
 namespace {
 
 using json = nlohmann::json;
 
-double number(const json& v, const std::string& where) {
-  require(v.is_number(), where + ": expected a number, got " + std::string(v.type_name()));
-  const double x = v.get<double>();
-  require(std::isfinite(x), where + ": NaN or infinite value");
-  return x;
-}
+using detail::json_number;
 
 Interval interval(const json& v, const std::string& where) {
   require(v.is_array() && v.size() == 2, where + ": expected [lo, hi]");
-  const Interval i{number(v[0], where + "[0]"), number(v[1], where + "[1]")};
+  const Interval i{json_number(v[0], where + "[0]"), json_number(v[1], where + "[1]")};
   require(i.lo <= i.hi, where + ": inverted interval [" + std::to_string(i.lo) + ", " + std::to_string(i.hi) + "]");
   return i;
 }
 
 Vec3 vec3(const json& v, const std::string& where) {
   require(v.is_array() && v.size() == 3, where + ": expected [x, y, z]");
-  return {number(v[0], where + "[0]"), number(v[1], where + "[1]"), number(v[2], where + "[2]")};
+  return {json_number(v[0], where + "[0]"), json_number(v[1], where + "[1]"), json_number(v[2], where + "[2]")};
 }
 
 void only_keys(const json& obj, const std::set<std::string>& allowed, const std::string& where) {
@@ -70,8 +66,8 @@ State parse_state(const json& doc, const Model& model, const std::string& source
         s.interval = interval(spec["interval"], where + ".interval");
       } else if (spec.contains("position") || spec.contains("velocity")) {
         s.mode = InputState::Mode::PositionVelocity;
-        if (spec.contains("position")) s.position = number(spec["position"], where + ".position");
-        if (spec.contains("velocity")) s.velocity = number(spec["velocity"], where + ".velocity");
+        if (spec.contains("position")) s.position = json_number(spec["position"], where + ".position");
+        if (spec.contains("velocity")) s.velocity = json_number(spec["velocity"], where + ".velocity");
       }
       continue;
     }
@@ -89,8 +85,8 @@ State parse_state(const json& doc, const Model& model, const std::string& source
         const json& v = spec["velocity"];
         require(v.is_array() && v.size() == 2, where + ".velocity: expected [v, omega]");
         s.from_velocity = true;
-        s.linear_velocity = number(v[0], where + ".velocity[0]");
-        s.angular_velocity = number(v[1], where + ".velocity[1]");
+        s.linear_velocity = json_number(v[0], where + ".velocity[0]");
+        s.angular_velocity = json_number(v[1], where + ".velocity[1]");
       }
       if (spec.contains("s")) s.s = interval(spec["s"], where + ".s");
       if (spec.contains("alpha")) s.alpha = interval(spec["alpha"], where + ".alpha");
@@ -99,7 +95,7 @@ State parse_state(const json& doc, const Model& model, const std::string& source
         if (phi.is_array()) {
           s.phi = interval(phi, where + ".phi");
         } else {
-          const double f = number(phi, where + ".phi");
+          const double f = json_number(phi, where + ".phi");
           s.phi = {f, f};
         }
       }
@@ -109,11 +105,11 @@ State parse_state(const json& doc, const Model& model, const std::string& source
       if (spec.contains("rpy")) s.rpy = vec3(spec["rpy"], where + ".rpy");
     }
     if (spec.contains("position_error")) {
-      s.position_error = number(spec["position_error"], where + ".position_error");
+      s.position_error = json_number(spec["position_error"], where + ".position_error");
       require(s.position_error >= 0, where + ".position_error: must be >= 0");
     }
     if (spec.contains("angle_error")) {
-      s.angle_error = number(spec["angle_error"], where + ".angle_error");
+      s.angle_error = json_number(spec["angle_error"], where + ".angle_error");
       require(s.angle_error >= 0, where + ".angle_error: must be >= 0");
     }
   }

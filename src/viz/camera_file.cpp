@@ -7,21 +7,17 @@
 #include <nlohmann/json.hpp>
 
 #include "kinsweep/core/error.hpp"
+#include "../io/json_values.hpp"
 
 namespace kinsweep::viz {
 namespace {
 
 using json = nlohmann::json;
 
-double number(const json& v, const std::string& where) {
-  require(v.is_number(), where + ": expected a number, got " + std::string(v.type_name()));
-  const double x = v.get<double>();
-  require(std::isfinite(x), where + ": NaN or infinite value");
-  return x;
-}
+using detail::json_number;
 
 int positive_int(const json& v, const std::string& where) {
-  const double x = number(v, where);
+  const double x = json_number(v, where);
   require(x == std::floor(x) && x > 0 && x < 1e9, where + ": expected a positive integer, got " + v.dump());
   return static_cast<int>(x);
 }
@@ -47,10 +43,10 @@ Intrinsics parse_intrinsics(const json& doc, const std::string& source) {
   require(doc.is_object(), source + ": expected an object {fx, fy, cx, cy, width, height}");
   only_keys(doc, {"fx", "fy", "cx", "cy", "width", "height", "distortion"}, source);
   Intrinsics in;
-  in.fx = number(field(doc, "fx", source), source + ".fx");
-  in.fy = number(field(doc, "fy", source), source + ".fy");
-  in.cx = number(field(doc, "cx", source), source + ".cx");
-  in.cy = number(field(doc, "cy", source), source + ".cy");
+  in.fx = json_number(field(doc, "fx", source), source + ".fx");
+  in.fy = json_number(field(doc, "fy", source), source + ".fy");
+  in.cx = json_number(field(doc, "cx", source), source + ".cx");
+  in.cy = json_number(field(doc, "cy", source), source + ".cy");
   in.width = positive_int(field(doc, "width", source), source + ".width");
   in.height = positive_int(field(doc, "height", source), source + ".height");
   if (doc.contains("distortion")) {
@@ -58,7 +54,7 @@ Intrinsics parse_intrinsics(const json& doc, const std::string& source) {
     require(d.is_array() && d.size() <= 5,
             source + ".distortion: expected [k1, k2, p1, p2, k3] (up to 5 numbers)");
     for (std::size_t i = 0; i < d.size(); ++i)
-      in.distortion[i] = number(d[i], source + ".distortion[" + std::to_string(i) + "]");
+      in.distortion[i] = json_number(d[i], source + ".distortion[" + std::to_string(i) + "]");
   }
   validate(in, source);
   return in;
@@ -79,7 +75,7 @@ Isometry parse_transform(const json& doc, const std::string& source) {
     const json& row = doc[static_cast<std::size_t>(r)];
     require(row.is_array() && row.size() == 4, source + "[" + std::to_string(r) + "]: expected a row of 4 numbers");
     for (int c = 0; c < 4; ++c)
-      m(r, c) = number(row[static_cast<std::size_t>(c)], source + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+      m(r, c) = json_number(row[static_cast<std::size_t>(c)], source + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
   }
   require((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() < 1e-9,
           source + ": last row must be [0, 0, 0, 1]");

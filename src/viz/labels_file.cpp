@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinsweep/core/error.hpp"
+#include "../io/json_values.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/viz/camera_file.hpp"
 #include "kinsweep/viz/frame_poses.hpp"
@@ -18,12 +19,7 @@ namespace {
 
 using json = nlohmann::json;
 
-double number(const json& v, const std::string& where) {
-  require(v.is_number(), where + ": expected a number, got " + std::string(v.type_name()));
-  const double x = v.get<double>();
-  require(std::isfinite(x), where + ": NaN or infinite value");
-  return x;
-}
+using detail::json_number;
 
 void only_keys(const json& obj, const std::set<std::string>& allowed, const std::string& where) {
   for (const auto& item : obj.items()) {
@@ -116,11 +112,11 @@ Labels parse_labels(const json& doc, const LabelsContext& context, const std::st
     require(l.contains("point"), where + ": missing 'point'");
     const json& px = l["pixel"];
     require(px.is_array() && px.size() == 2, where + ".pixel: expected [u, v]");
-    c.pixel = {number(px[0], where + ".pixel[0]"), number(px[1], where + ".pixel[1]")};
+    c.pixel = {json_number(px[0], where + ".pixel[0]"), json_number(px[1], where + ".pixel[1]")};
     const json& pt = l["point"];
     require(pt.is_array() && pt.size() == 3, where + ".point: expected [x, y, z]");
-    const Vec3 p(number(pt[0], where + ".point[0]"), number(pt[1], where + ".point[1]"),
-                 number(pt[2], where + ".point[2]"));
+    const Vec3 p(json_number(pt[0], where + ".point[0]"), json_number(pt[1], where + ".point[1]"),
+                 json_number(pt[2], where + ".point[2]"));
 
     int link = 0;
     if (l.contains("link")) {
