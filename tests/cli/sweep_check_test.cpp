@@ -35,6 +35,9 @@ const Robot kRobots[] = {
     {"stretch/stretch_re2.urdf", "stretch/stretch_description_standard.srdf"},
     {"talos/talos.urdf", "talos/talos.srdf"},
     {"justin_like/justin_like.urdf", ""},
+    {"ur5/ur5.fitted.yaml", ""},
+    {"stretch/stretch_re2.fitted.yaml", ""},
+    {"talos/talos.fitted.yaml", ""},
 };
 
 std::string data(const std::string& rel) { return std::string(KINSWEEP_TEST_DATA) + "/" + rel; }
