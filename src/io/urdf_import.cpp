@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -163,6 +164,7 @@ ParsedUrdf parse_urdf(const std::string& path) {
 
   static const std::set<std::string> known_types = {"revolute", "continuous", "prismatic",
                                                     "fixed",    "floating",   "planar"};
+  std::map<std::string, std::string> parent_of;  // child link -> parent link, by the joints
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag != "link" && tag != "joint") continue;
@@ -185,7 +187,19 @@ ParsedUrdf parse_urdf(const std::string& path) {
       const tinyxml2::XMLElement* r = e->FirstChildElement(role);
       require(r != nullptr && r->Attribute("link") != nullptr, where + ": missing <" + role + " link=...>" + line);
     }
+    const std::string child = e->FirstChildElement("child")->Attribute("link");
+    require(parent_of.emplace(child, e->FirstChildElement("parent")->Attribute("link")).second,
+            where + ": link '" + child + "' is already the child of another joint" + line);
     out.joint_order.push_back(name);
+  }
+  // urdfdom leaks the links of a kinematic loop when it rejects the file: refuse loops here.
+  for (const auto& entry : parent_of) {
+    std::string link = entry.first;
+    for (std::size_t steps = 0; parent_of.count(link); ++steps) {
+      link = parent_of.at(link);
+      require(steps < parent_of.size() && link != entry.first,
+              path + ": kinematic loop through link '" + entry.first + "' (a URDF must be a tree)");
+    }
   }
 
   out.model = urdf::parseURDF(text);

@@ -134,7 +134,7 @@ Camera load_camera(const std::string& path) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e309
     throw Error(path + ": malformed JSON: " + e.what());
   }
   return parse_camera(doc, path);

@@ -36,7 +36,7 @@ json read_json(const std::string& path, const char* what) {
   require(in.good(), path + ": cannot open " + what);
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e309
     throw Error(path + ": malformed JSON: " + e.what());
   }
 }
