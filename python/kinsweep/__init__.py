@@ -18,6 +18,7 @@ ValueError) with the message the command line prints. See docs/python.md.
 """
 
 try:
+    from ._version import __version__
     from ._kinsweep import (
         CycleResult,
         Error,
@@ -59,4 +60,3 @@ __all__ = [
     "ssch_distance",
     "vehicle_braking_intervals",
 ]
-__version__ = "0.1.0"
