@@ -224,8 +224,8 @@ void check_sampled_configuration(Rng& rng, const Model& model, const Workspace& 
     const double reported = ws.pairs()[p].distance.distance;
     // Distances are exact to rounding, which grows with the coordinates of the volumes
     // (docs/hardening.md: volumes reaching 10^17 m are off by millimetres).
-    const BoundingSphere& sa = ws.bounds(pairs[p].a, ws.pair_level_a(pi));
-    const BoundingSphere& sb = ws.bounds(pairs[p].b, ws.pair_level_b(pi));
+    const BoundingSphere& sa = ws.pair_bounds_a(pi);
+    const BoundingSphere& sb = ws.pair_bounds_b(pi);
     const double scale = 1.0 + std::max(sa.center.norm() + sa.radius, sb.center.norm() + sb.radius);
     if (scale > 1e6) ++f.huge_pairs;
     ASSERT_GE(exact.lower_bound, reported - 1e-9 * scale)

@@ -33,4 +33,31 @@ struct JointMotion {
   Interval phi;
 };
 
+// The motion sets of the inverse transforms, {X(q)^-1 : q ∈ Q}, for the joint kinds
+// whose inverse set has the same form (docs/realtime.md#lifted-pairs).
+
+/// Revolute and prismatic: X(q)^-1 = X(−q).
+inline JointMotion inverse_axis_motion(JointMotion m) {
+  m.q = {-m.q.hi, -m.q.lo};
+  return m;
+}
+/// Location: translation −t' for every t' in the ball about t, i.e. the ball about −t.
+inline JointMotion inverse_location_motion(JointMotion m) {
+  m.translation = -m.translation;
+  return m;
+}
+/// Orientation: the angle metric is bi-invariant, so the inverses of the rotations
+/// within β of R are the rotations within β of Rᵀ.
+inline JointMotion inverse_orientation_motion(JointMotion m) {
+  m.rotation.transposeInPlace();
+  return m;
+}
+/// Vehicle (eq. (21), (23)): X_veh(s, α)^-1 = X_veh(−s, −α) (the same arc driven
+/// back), and X_veh+(φ, s, α)^-1 = X_veh+(φ, −s, −α).
+inline JointMotion inverse_vehicle_motion(JointMotion m) {
+  m.s = {-m.s.hi, -m.s.lo};
+  m.alpha = {-m.alpha.hi, -m.alpha.lo};
+  return m;
+}
+
 }  // namespace kinsweep

@@ -66,6 +66,16 @@ class JointOperation {
   /// stop multiplying, at the cost of a larger radius.
   virtual const JointOperation* one_point_variant() const { return nullptr; }
 
+  /// Rewrites `motion` into the motion set of the inverse transforms,
+  /// {X(q)^-1 : q ∈ Q}, and returns true when this operation covers that set under
+  /// the rewritten motion; false (the default) when it cannot. The sweep uses it to
+  /// carry a body fixed in a pair's common frame up through the joint instead of the
+  /// other body down (WorkspaceOptions::lift_fixed_bodies).
+  virtual bool invert(JointMotion& motion) const {
+    (void)motion;
+    return false;
+  }
+
   /// Batch form used by the sweep: apply() to every point of `in` under the same
   /// motion, the outputs of point k written right after those of point k-1 (at most
   /// in.size()·max_points() in all). Returns the total count and the largest radius.

@@ -23,6 +23,7 @@ class Rot3D1 final : public JointOperation {
   std::string name() const override { return "rot3d1"; }
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 };
 
 /// Rot3D4, eq. (16) as corrected in docs/joints.md#rot3d4. Motion set: the cap of
@@ -39,6 +40,7 @@ class Rot3D4 final : public JointOperation {
   std::string name() const override { return "rot3d4"; }
   int max_points() const override { return 4; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 
   /// The β from which Rot3D4 returns the origin ball: cos β = (2√2 − 3)/3.
   static double ball_switch_angle();

@@ -22,6 +22,7 @@ class Trans1 final : public JointOperation {
   std::string name() const override { return "trans1"; }
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
 
   const Vec3& axis() const { return axis_; }
 
@@ -40,6 +41,7 @@ class Trans2 final : public JointOperation {
   std::string name() const override { return "trans2"; }
   int max_points() const override { return 2; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
 
   const Vec3& axis() const { return axis_; }
 

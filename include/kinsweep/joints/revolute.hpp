@@ -47,6 +47,7 @@ class Circ1 final : public JointOperation {
   std::string name() const override { return "circ1"; }
   int max_points() const override { return max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
 
@@ -77,6 +78,7 @@ class Circ2 final : public JointOperation {
   std::string name() const override { return "circ2"; }
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
@@ -114,6 +116,7 @@ class CircN final : public JointOperation {
   std::string name() const override;
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }

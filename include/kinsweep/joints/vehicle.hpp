@@ -43,6 +43,8 @@ Isometry omni_vehicle_transform(double phi, double s, double alpha);
 /// A heading range wider than π needs 2 sub-arcs; beyond the capacity, A falls back to
 /// the ball of radius ρ = |p_xy| about (0, 0, p_z) and D to the ball of radius
 /// max(s_max, −s_min) about 0. max_points() = 2c·(1 + 4c), c = min(max_subarcs, 2).
+/// No invert(): driven back from its end, a motion's heading spans H − θ_end, a set
+/// of another form.
 class VehicleX final : public JointOperation {
  public:
   /// Throws Error unless max_subarcs >= 1.
@@ -107,6 +109,7 @@ class VehicleCirc final : public JointOperation {
   std::string name() const override;
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
 
@@ -137,6 +140,7 @@ class VehicleCircOmni final : public JointOperation {
   std::string name() const override;
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
 
   int segments() const { return L_; }
   int max_subarcs() const { return max_subarcs_; }
