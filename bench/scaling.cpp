@@ -256,7 +256,7 @@ Figures measure(const Model& model, const std::vector<State>& states, double tim
     f.sv = t.sv, f.dist_exact = t.dist, f.total_exact = t.total, f.total_exact_wall = t.total_wall;
     f.samples = t.samples, f.batch = t.batch;
     for (int b = 0; b < f.bodies; ++b)
-      for (int level = 1; level < ws.levels(b); ++level) {
+      for (int level = 1; level < ws.levels(b) && ws.has_volume(b, level); ++level) {  // the swept ones
         const std::size_t n = ws.volume(b, level).points.size();
         ++f.volumes;
         f.points += n;

@@ -13,7 +13,8 @@ namespace kinsweep::cli {
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle) {
   const Model model = load(options);
   const State state = load_state(state_path, model);
-  Workspace ws(model);
+  // The JSON form lists every body's volume in every frame.
+  Workspace ws(model, WorkspaceOptions{.volumes = json ? VolumeSet::Every : VolumeSet::Checked});
   run_cycle(model, state, ws, cycle);  // warms caches; the timed cycle below is the reported one
   const auto t0 = std::chrono::steady_clock::now();
   const CycleResult result = run_cycle(model, state, ws, cycle);

@@ -25,7 +25,7 @@ int run_export(const ExportCommand& command) {
   const Model model = load(command.model);
   const State state = load_state(command.state, model);
   const viz::TessellationOptions tessellation{command.segments};
-  Workspace ws(model);
+  Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});  // every frame: the meshes are in the root frame
   const CycleResult cycle = run_cycle(model, state, ws);
   if (cycle.error != StateError::None) {
     std::cerr << "kinsweep: error: " << describe_error(model, cycle) << "\nverdict: STOP\n";

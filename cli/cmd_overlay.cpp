@@ -241,7 +241,7 @@ int run_overlay_video(const Model& model, const viz::Camera& camera, const Overl
   const int total = source.count();
   const bool tty = isatty(STDERR_FILENO) != 0;
   cv::VideoWriter writer;
-  Workspace ws(model);
+  Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});  // drawn in the root frame
   cv::Mat frame;
   int done = 0, before_log = 0, after_log = 0, stops = 0;
   while (source.next(frame)) {
@@ -299,7 +299,7 @@ int run_overlay(const OverlayOptions& o) {
   cv::Mat image = cv::imread(o.image, cv::IMREAD_COLOR);
   require(!image.empty(), "--image '" + o.image + "': cannot read the image");
   require_size(image, camera.intrinsics, "--image '" + o.image + "'");
-  Workspace ws(model);
+  Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});  // drawn in the root frame
   const CycleResult result = overlay_frame(image, model, state, ws, camera, o);
   require(cv::imwrite(o.out, image), "--out '" + o.out + "': cannot write the image");
   std::printf("verdict: %s\n", result.verdict == Verdict::Stop ? "STOP" : "SAFE");

@@ -408,7 +408,8 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
     const auto path = model.body_path(static_cast<int>(b));
     in = bodies[b].shape.points;
     reduce(in);  // set-up, not counted
-    for (std::size_t level = 1; level < path.size(); ++level) {
+    for (std::size_t level = 1; level < path.size() && motions_ws.has_volume(static_cast<int>(b), static_cast<int>(level));
+         ++level) {
       const int j = frames[static_cast<std::size_t>(path[level - 1])].parent_joint;
       const Joint& joint = joints[static_cast<std::size_t>(j)];
       if (!joint.op) {
@@ -442,10 +443,43 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
       // bounding_sphere (workspace.cpp): box centre, farthest squared distance, radius.
       f.bounds += 6 + (3 + kDot) * static_cast<double>(out.size()) + 3;
       if (ws_check && static_cast<int>(level) < ws_check->levels(static_cast<int>(b)) &&
+          ws_check->has_volume(static_cast<int>(b), static_cast<int>(level)) &&
           ws_check->volume(static_cast<int>(b), static_cast<int>(level)).points.size() != out.size())
         ++f.mismatched_volumes;
       std::swap(in, out);
     }
+  }
+  // Lifted volumes (the workspace's own inputs): the transform into the joint frame
+  // first, then the operation under the inverse motion.
+  for (const Workspace::LiftStep& s : motions_ws.lift_steps()) {
+    const SschView from = motions_ws.lifted_volume(s.from);
+    in.assign(from.points.begin(), from.points.end());
+    for (Vec3& p : in) p = s.X_joint_parent * p;
+    f.transforms += kTransform * static_cast<double>(in.size());
+    const Joint& joint = joints[static_cast<std::size_t>(s.joint)];
+    if (joint.op) {
+      JointMotion m = motions[static_cast<std::size_t>(s.joint)];
+      joint.op->invert(m);
+      const OperationFlops of = operation_flops(*joint.op, m, in);
+      if (!of.known && f.known) {
+        f.known = false;
+        f.unknown_operation = joint.op->name();
+      }
+      f.operations += of.flops;
+      f.operation_inputs += in.size();
+      out.resize(in.size() * static_cast<std::size_t>(joint.op->max_points()));
+      out.resize(static_cast<std::size_t>(joint.op->apply_all(m, in, out.data()).count));
+    } else {
+      out = in;
+    }
+    f.points_out += out.size();
+    f.radii += 2;
+    if (cap != 0 && out.size() > cap) {
+      f.reductions += reduction_flops(out.data(), out.size(), cap);
+      ++f.reduced_volumes;
+      reduce(out);
+    }
+    f.bounds += 6 + (3 + kDot) * static_cast<double>(out.size()) + 3;
   }
   f.total = f.operations + f.transforms + f.reductions + f.bounds + f.radii;
   return f;

@@ -97,7 +97,7 @@ void require_inline_states(const json& doc, const std::string& where) {
 }  // namespace
 
 ServeApi::ServeApi(Model model, ServeOptions options)
-    : model_(std::move(model)), options_(std::move(options)), ws_(model_) {
+    : model_(std::move(model)), options_(std::move(options)), ws_(model_, WorkspaceOptions{.volumes = VolumeSet::Every}) {
   require(options_.segments >= 4, "--segments must be at least 4");
   if (!options_.image.empty()) {
     image_mime_ = mime_of(options_.image);

@@ -37,6 +37,7 @@ struct CycleOutcome {
   CycleResult result;
   std::string error;                     ///< empty when the state was valid
   std::vector<DistanceResult> distances;  ///< per model pair; empty on error
+  std::vector<int> frames;                ///< per model pair: the frame it was checked in
 
   py::dict pair(std::size_t p) const {
     const BodyPair& bp = model->pairs()[p];
@@ -44,7 +45,7 @@ struct CycleOutcome {
     py::dict out;
     out["a"] = model->bodies()[bp.a].name;
     out["b"] = model->bodies()[bp.b].name;
-    out["frame"] = model->frames()[bp.frame].name;
+    out["frame"] = model->frames()[frames[p]].name;
     out["distance"] = reported(d);
     out["witness_a"] = vec3_array(d.witness_a);
     out["witness_b"] = vec3_array(d.witness_b);
@@ -59,7 +60,8 @@ class Monitor {
  public:
   Monitor(std::shared_ptr<Model> model, std::size_t max_points_per_volume)
       : model_(std::move(model)),
-        ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume}),
+        // Every frame: volumes() reads any of them.
+        ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume, .volumes = VolumeSet::Every}),
         state_(State::null(*model_)) {}
 
   std::shared_ptr<Model> model() const { return model_; }
@@ -89,7 +91,8 @@ class Monitor {
 
   CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options) {
     if (state) set_state(*state);
-    CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size())};
+    CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size()),
+                     std::vector<int>(model_->pairs().size())};
     {
       // The GIL is released first and re-taken only after the lock is dropped, so no
       // thread ever waits for the GIL while holding the lock.
@@ -105,7 +108,10 @@ class Monitor {
       last_error_ = out.error;
       has_cycle_ = true;
       if (out.error.empty())
-        for (std::size_t p = 0; p < out.distances.size(); ++p) out.distances[p] = ws_.pairs()[p].distance;
+        for (std::size_t p = 0; p < out.distances.size(); ++p) {
+          out.distances[p] = ws_.pairs()[p].distance;
+          out.frames[p] = ws_.pair_frame(static_cast<int>(p));
+        }
     }
     if (!out.error.empty()) out.distances.clear();
     return out;

@@ -12,7 +12,7 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
     const Body& body = model.bodies()[static_cast<std::size_t>(b)];
     const auto path = model.body_path(b);
     json volumes = json::array();
-    for (int level = 0; level < ws.levels(b); ++level) {
+    for (int level = 0; level < ws.levels(b) && ws.has_volume(b, level); ++level) {
       const SschView v = ws.volume(b, level);
       json points = json::array();
       for (const Vec3& p : v.points) points.push_back({p.x(), p.y(), p.z()});
@@ -26,9 +26,19 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
     const DistanceResult& d = ws.pairs()[p].distance;
     json entry = {{"a", model.bodies()[model_pairs[p].a].name},
                   {"b", model.bodies()[model_pairs[p].b].name},
-                  {"frame", frames[model_pairs[p].frame].name},
+                  {"frame", frames[ws.pair_frame(static_cast<int>(p))].name},
                   {"distance", d.distance}};
     if (!is_exact(d.status)) entry["lower_bound_only"] = true;
+    if (const int lifted = ws.pair_lifted_body(static_cast<int>(p)); lifted >= 0) {
+      // The fixed body swept up into `frame` (docs/realtime.md#lifted-pairs): the volume
+      // this pair was checked with in place of that body's own.
+      const SschView v = lifted == model_pairs[p].a ? ws.pair_volume_a(static_cast<int>(p)) : ws.pair_volume_b(static_cast<int>(p));
+      json points = json::array();
+      for (const Vec3& x : v.points) points.push_back({x.x(), x.y(), x.z()});
+      entry["lifted"] = {{"body", model.bodies()[static_cast<std::size_t>(lifted)].name},
+                         {"radius", v.radius},
+                         {"points", std::move(points)}};
+    }
     pairs.push_back(std::move(entry));
   }
   return json{{"root", frames[0].name},

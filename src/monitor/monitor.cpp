@@ -205,17 +205,14 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   auto order = ws.pair_order();
   auto lower = ws.pair_lower_bounds();
   const double safety = model.safety_distance();
-  const auto volume = [&](int p, bool a) {
-    const BodyPair& bp = pairs[static_cast<std::size_t>(p)];
-    return a ? ws.volume(bp.a, ws.pair_level_a(p)) : ws.volume(bp.b, ws.pair_level_b(p));
-  };
+  const auto volume = [&](int p, bool a) { return a ? ws.pair_volume_a(p) : ws.pair_volume_b(p); };
 
   // Broadphase: every pair gets the O(1) sphere bound; only pairs it cannot clear of
   // refine_below are candidates for refinement.
   int candidates = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const int pi = static_cast<int>(p);
-    lower[p] = sphere_lower_bound(ws.bounds(pairs[p].a, ws.pair_level_a(pi)), ws.bounds(pairs[p].b, ws.pair_level_b(pi)));
+    lower[p] = sphere_lower_bound(ws.pair_bounds_a(pi), ws.pair_bounds_b(pi));
     // A finite refine_below: the last separating direction often clears the pair for the
     // cost of one support scan, well below a GJK run.
     if (lower[p] <= options.refine_below && options.refine_below < std::numeric_limits<double>::infinity())

@@ -73,6 +73,31 @@ void sweep(const Model& model, Workspace& ws) {
     run(*op, ws.tasks_, ws.task_steps_, n_op);
     if (one) run(*one, ws.variant_tasks_, ws.variant_steps_, n_one);
   }
+
+  // Lifted volumes (WorkspaceOptions::lift_fixed_bodies): X(q)^-1 = M(q)^-1·X_joint_parent
+  // for a joint X(q) = X_parent_joint·M(q), so a point of the parent frame is taken into
+  // the joint frame and swept by the operation under the inverse motion set.
+  Vec3* in = ws.lift_input_.data();
+  for (const Workspace::LiftStep& s : ws.lift_steps_) {
+    const Joint& joint = joints[static_cast<std::size_t>(s.joint)];
+    const Workspace::Slot& from = slots[static_cast<std::size_t>(s.from)];
+    Workspace::Slot& to = slots[static_cast<std::size_t>(s.to)];
+    const Vec3* src = pool + from.offset;
+    Vec3* dst = pool + to.offset;
+    PointSweep r{static_cast<int>(from.count), 0.0};
+    if (joint.op) {
+      for (std::size_t k = 0; k < from.count; ++k) in[k] = s.X_joint_parent * src[k];
+      JointMotion inverse = ws.motions_[static_cast<std::size_t>(s.joint)];
+      joint.op->invert(inverse);  // true: checked when the lift was planned
+      r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
+    } else {
+      for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
+    }
+    double growth = 0.0;
+    to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
+    to.radius = from.radius + r.radius + growth;
+    to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius});
+  }
 }
 
 }  // namespace kinsweep

@@ -10,42 +10,163 @@
 
 namespace kinsweep {
 
+namespace {
+
+// Joint kinds a fixed body is lifted through: the mobile-base chain, whose operations
+// multiply the points of every body riding on it.
+bool liftable_kind(JointKind kind) {
+  return kind == JointKind::Location || kind == JointKind::Orientation || kind == JointKind::Vehicle;
+}
+
+}  // namespace
+
 Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   const std::size_t max_total_points = options.max_total_points;
   const std::size_t cap = options.max_points_per_volume;
   if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
   const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
-  std::size_t largest = 0;
   const auto bodies = model.bodies();
   const auto frames = model.frames();
   const auto joints = model.joints();
-  std::size_t total = 0;
+  const auto pairs = model.pairs();
+  const bool every = options.volumes == VolumeSet::Every;
+  const auto joint_below = [&](int body, std::size_t level) {  // joint between levels level and level + 1
+    return frames[static_cast<std::size_t>(model.body_path(body)[level])].parent_joint;
+  };
+
+  // Where each pair is checked. A side whose path to the common frame crosses only
+  // fixed joints may be lifted through the other side's liftable joints below it.
+  struct Lift {
+    int body = 0, frame = 0;  // the fixed body, and the frame it is lifted to
+    int level_from = 0;       // level of the common frame in the fixed body's path
+    std::vector<int> joints;  // crossed parent to child
+  };
+  std::vector<Lift> lifts;
+  std::vector<int> pair_lift(pairs.size(), -1);
+  std::vector<int> check_level_a(pairs.size()), check_level_b(pairs.size());
+  std::vector<int> needed(bodies.size(), every ? -1 : 0);
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    if (every) needed[b] = static_cast<int>(model.body_path(static_cast<int>(b)).size()) - 1;
+  const auto level_of = [&](int body, int frame) {
+    const auto path = model.body_path(body);
+    return static_cast<int>(std::find(path.begin(), path.end(), frame) - path.begin());
+  };
+  const auto fixed_below = [&](int body, int level) {
+    for (int l = 0; l < level; ++l)
+      if (joints[static_cast<std::size_t>(joint_below(body, static_cast<std::size_t>(l)))].op) return false;
+    return true;
+  };
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const BodyPair& bp = pairs[p];
+    const int la = level_of(bp.a, bp.frame), lb = level_of(bp.b, bp.frame);
+    pair_level_a_.push_back(la);
+    pair_level_b_.push_back(lb);
+    check_level_a[p] = la;
+    check_level_b[p] = lb;
+    if (options.lift_fixed_bodies) {
+      const bool fa = fixed_below(bp.a, la), fb = fixed_below(bp.b, lb);
+      if (fa != fb) {
+        const int fixed = fa ? bp.a : bp.b, moving = fa ? bp.b : bp.a, lm = fa ? lb : la;
+        // Deepest level of the moving side reached through liftable joints only (fixed
+        // joints may sit between them).
+        int deepest = -1;
+        for (int k = lm - 1; k >= 0; --k) {
+          const Joint& j = joints[static_cast<std::size_t>(joint_below(moving, static_cast<std::size_t>(k)))];
+          if (!j.op) continue;
+          JointMotion probe;
+          if (!liftable_kind(j.kind) || !j.op->invert(probe)) break;
+          deepest = k;
+        }
+        if (deepest >= 0) {
+          const int frame = model.body_path(moving)[static_cast<std::size_t>(deepest)];
+          auto it = std::find_if(lifts.begin(), lifts.end(), [&](const Lift& l) { return l.body == fixed && l.frame == frame; });
+          if (it == lifts.end()) {
+            Lift l{fixed, frame, fa ? la : lb, {}};
+            for (int k = lm - 1; k >= deepest; --k) l.joints.push_back(joint_below(moving, static_cast<std::size_t>(k)));
+            lifts.push_back(std::move(l));
+            it = lifts.end() - 1;
+          }
+          pair_lift[p] = static_cast<int>(it - lifts.begin());
+          (fa ? check_level_b : check_level_a)[p] = deepest;
+        }
+      }
+    }
+    for (const int side : {0, 1}) {
+      const int body = side == 0 ? bp.a : bp.b;
+      const int level = side == 0 ? check_level_a[p] : check_level_b[p];
+      needed[static_cast<std::size_t>(body)] = std::max(needed[static_cast<std::size_t>(body)], level);
+    }
+  }
+
+  // Slots: each body's levels up to the last one needed, then the lifted volumes.
+  std::size_t largest = 0, total = 0;
+  const auto add_slot = [&](std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
+    largest = std::max(largest, capacity);
+    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, swept});
+    total += capacity;
+    if (total > max_total_points)
+      throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
+                  " points in total (at body '" + body + "', frame '" + frame + "')");
+  };
+  // Points multiply along the chain: refuse up front rather than explode.
+  const auto grown = [&](std::size_t capacity, const Joint& j, const std::string& body, const std::string& frame) {
+    const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
+    if (kept(capacity) > max_total_points / std::max<std::size_t>(factor, 1))
+      throw Error("body '" + body + "': its swept volume in frame '" + frame + "' could need more than " +
+                  std::to_string(max_total_points) + " points; use cheaper operations (circ1, trans1) or fewer points per body");
+    return kept(capacity) * factor;
+  };
   slot_begin_.assign(1, 0);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto path = model.body_path(static_cast<int>(b));
     std::size_t capacity = bodies[b].shape.points.size();  // level 0 may exceed the cap before reduction
     for (std::size_t level = 0; level < path.size(); ++level) {
-      if (level > 0) {
-        const Joint& j = joints[frames[path[level - 1]].parent_joint];
-        const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
-        // Points multiply along the chain: refuse up front rather than explode.
-        if (kept(capacity) > max_total_points / std::max<std::size_t>(factor, 1))
-          throw Error("body '" + bodies[b].name + "': its swept volume in frame '" + frames[path[level]].name +
-                      "' could need more than " + std::to_string(max_total_points) +
-                      " points; use cheaper operations (circ1, trans1) or fewer points per body");
-        capacity = kept(capacity) * factor;
-      }
-      largest = std::max(largest, capacity);
-      slots_.push_back(Slot{total, capacity, 0, 0.0, {}});
-      total += capacity;
-      if (total > max_total_points)
-        throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
-                    " points in total (at body '" + bodies[b].name + "')");
+      const bool swept = static_cast<int>(level) <= needed[b];
+      if (level > 0 && swept)
+        capacity = grown(capacity, joints[static_cast<std::size_t>(joint_below(static_cast<int>(b), level - 1))],
+                         bodies[b].name, frames[path[level]].name);
+      add_slot(swept ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
     }
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
+  std::vector<int> lift_slot(lifts.size());
+  std::size_t largest_lift_input = 0;
+  for (std::size_t i = 0; i < lifts.size(); ++i) {
+    const Lift& l = lifts[i];
+    int from = slot_begin_[static_cast<std::size_t>(l.body)] + l.level_from;
+    std::size_t capacity = slots_[static_cast<std::size_t>(from)].capacity;
+    for (const int j : l.joints) {
+      const Joint& joint = joints[static_cast<std::size_t>(j)];
+      largest_lift_input = std::max(largest_lift_input, capacity);
+      const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
+      capacity = grown(capacity, joint, bodies[static_cast<std::size_t>(l.body)].name, frame);
+      add_slot(capacity, true, bodies[static_cast<std::size_t>(l.body)].name, frame);
+      const int to = static_cast<int>(slots_.size()) - 1;
+      lift_steps_.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
+      from = to;
+    }
+    lift_slot[i] = from;
+  }
   pool_.assign(total, Vec3::Zero());
+  lift_input_.assign(largest_lift_input, Vec3::Zero());
   reducer_ = PointReducer(cap, largest);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const BodyPair& bp = pairs[p];
+    int sa = slot_begin_[static_cast<std::size_t>(bp.a)] + check_level_a[p];
+    int sb = slot_begin_[static_cast<std::size_t>(bp.b)] + check_level_b[p];
+    int frame = bp.frame, lifted = -1;
+    if (pair_lift[p] >= 0) {
+      const Lift& l = lifts[static_cast<std::size_t>(pair_lift[p])];
+      (l.body == bp.a ? sa : sb) = lift_slot[static_cast<std::size_t>(pair_lift[p])];
+      frame = l.frame;
+      lifted = l.body;
+    }
+    pair_slot_a_.push_back(sa);
+    pair_slot_b_.push_back(sb);
+    pair_frame_.push_back(frame);
+    pair_lifted_body_.push_back(lifted);
+  }
+
   // Level 0 is the static shape: constant, so stored (and reduced) once here.
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b])];
@@ -63,8 +184,8 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   std::vector<int> depth(joints.size(), 0);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto path = model.body_path(static_cast<int>(b));
-    for (std::size_t level = 1; level < path.size(); ++level) {
-      const int j = frames[path[level - 1]].parent_joint;
+    for (std::size_t level = 1; level < path.size() && static_cast<int>(level) <= needed[b]; ++level) {
+      const int j = joint_below(static_cast<int>(b), level - 1);
       by_joint[static_cast<std::size_t>(j)].push_back(Step{static_cast<int>(b), static_cast<int>(level)});
       depth[static_cast<std::size_t>(j)] = static_cast<int>(path.size() - level);
     }
@@ -86,26 +207,31 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   variant_steps_.assign(largest_group, 0);
 
   motions_.assign(joints.size(), JointMotion{});
-  pairs_.assign(model.pairs().size(), PairResult{});
-  pair_order_.assign(model.pairs().size(), 0);
-  pair_lower_.assign(model.pairs().size(), 0.0);
-  const auto pairs = model.pairs();
-  for (const BodyPair& p : pairs) {
-    const auto level_of = [&](int body) {
-      const auto path = model.body_path(body);
-      return static_cast<int>(std::find(path.begin(), path.end(), p.frame) - path.begin());
-    };
-    pair_level_a_.push_back(level_of(p.a));
-    pair_level_b_.push_back(level_of(p.b));
-  }
+  pairs_.assign(pairs.size(), PairResult{});
+  pair_order_.assign(pairs.size(), 0);
+  pair_lower_.assign(pairs.size(), 0.0);
 }
 
-SschView Workspace::volume(int body, int level) const {
-  const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
+SschView Workspace::slot_view(int slot) const {
+  const Slot& s = slots_[static_cast<std::size_t>(slot)];
   return SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius};
 }
 
+bool Workspace::has_volume(int body, int level) const {
+  return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].swept;
+}
+
+SschView Workspace::volume(int body, int level) const {
+  if (!has_volume(body, level))
+    throw Error("volume of body " + std::to_string(body) + " at level " + std::to_string(level) +
+                " is not swept: the workspace computes the checked volumes only (WorkspaceOptions::volumes)");
+  return slot_view(slot_begin_[body] + level);
+}
+
 const BoundingSphere& Workspace::bounds(int body, int level) const {
+  if (!has_volume(body, level))
+    throw Error("bounds of body " + std::to_string(body) + " at level " + std::to_string(level) +
+                " are not swept: the workspace computes the checked volumes only (WorkspaceOptions::volumes)");
   return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].bounds;
 }
 

@@ -47,10 +47,14 @@ TEST(Cli, SweepJsonContract) {
   }
   EXPECT_EQ(out["stop"].get<bool>(), any_stop);
   EXPECT_EQ(r.exit_code, any_stop ? 3 : 0);
-  // Adjacent links are never paired; the environment is paired in the root frame.
+  // Adjacent links are never paired; the environment is fixed in the root frame and
+  // lifted through the mobile base's joints into base_link.
   for (const json& p : out["pairs"]) {
     EXPECT_FALSE(p["a"] == "base_link" && p["b"] == "torso_1");
-    if (p["a"] == "table" && p["b"] == "left_hand") EXPECT_EQ(p["frame"], "world");
+    if (p["a"] == "table" && p["b"] == "left_hand") {
+      EXPECT_EQ(p["frame"], "base_link");
+      EXPECT_EQ(p["lifted"]["body"], "table");
+    }
   }
 }
 

@@ -128,6 +128,8 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
       const BodyPair& bp = model.pairs()[p];
       ASSERT_EQ(pairs[p]["a"], model.bodies()[bp.a].name);
       const auto volume_in = [&](int body) -> const json& {
+        if (pairs[p].contains("lifted") && pairs[p]["lifted"]["body"] == model.bodies()[body].name)
+          return pairs[p]["lifted"];  // swept up into the pair's frame
         for (const json& v : out["bodies"][body]["volumes"])
           if (v["frame"] == pairs[p]["frame"]) return v;
         throw std::runtime_error("pair frame not on the body's path");
@@ -144,7 +146,7 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
       const auto place = [&](int body) {
         const auto path = model.body_path(body);
         const int level = static_cast<int>(std::find(path.begin(), path.end(), bp.frame) - path.begin());
-        std::vector<Vec3> pts;
+        std::vector<Vec3> pts;  // in the common frame
         for (const Vec3& x : model.bodies()[body].shape.points) pts.push_back(forward(model, path, level, config, x));
         return pts;
       };

@@ -98,6 +98,7 @@ TEST(Workspace, PointExplosionIsRefusedUpFront) {
   const Model m = b.build();
   WorkspaceOptions uncapped;
   uncapped.max_points_per_volume = 0;
+  uncapped.volumes = VolumeSet::Every;  // no pairs: only every-frame volumes would explode
   try {
     Workspace ws(m, uncapped);
     FAIL() << "expected refusal";

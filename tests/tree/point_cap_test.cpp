@@ -20,6 +20,7 @@ struct Row {
 Row measure(const Model& m, const State& s, std::size_t cap) {
   WorkspaceOptions o;
   o.max_points_per_volume = cap;
+  o.volumes = VolumeSet::Every;  // the root volumes are measured
   Workspace ws(m, o);
   CycleResult r = run_cycle(m, s, ws);
   std::vector<double> t;

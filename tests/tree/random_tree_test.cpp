@@ -3,6 +3,7 @@
 // frame on its way to the root (eq. (7)-(8) composed along the tree).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -24,19 +25,24 @@ struct RandomTree {
   State state;
 };
 
-RandomTree make_tree(Rng& rng, int joints) {
+// `mobile`: a mobile base first (location, orientation and an invertible vehicle
+// operation in a chain from the root, as URDF planar joints expand), the other joints
+// below it, and obstacles fixed to the root, some through fixed joints.
+RandomTree make_tree(Rng& rng, int joints, bool mobile = false) {
   ModelBuilder b("world", "random");
   std::vector<std::string> frames{"world"};
   const char* revolute_ops[] = {"circ1", "circ2", "circn"};
-  for (int i = 0; i < joints; ++i) {
+  const int base_joints = mobile ? 3 : 0;
+  for (int i = 0; i < base_joints + joints; ++i) {
     ModelBuilder::JointSpec spec;
     spec.name = "j" + std::to_string(i);
     spec.child = "f" + std::to_string(i);
-    spec.parent = frames[rng() % frames.size()];
+    spec.parent = i < base_joints ? frames.back() : frames[(mobile ? base_joints : 0) + rng() % (frames.size() - (mobile ? base_joints : 0))];
     spec.X_parent_joint.linear() = random_rotation(rng, M_PI);
     spec.X_parent_joint.translation() = Vec3(uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5));
     spec.axis = random_unit(rng);
-    const int kind = static_cast<int>(rng() % 8);
+    int kind = static_cast<int>(rng() % 8);
+    if (i < base_joints) kind = 4 + i;  // location, orientation, vehicle
     OperationSpec op;
     InputKind input = InputKind::OneDof;
     switch (kind) {
@@ -61,7 +67,8 @@ RandomTree make_tree(Rng& rng, int joints) {
         break;
       case 6:
         spec.kind = JointKind::Vehicle;
-        op.type = (rng() % 2) ? "vehicle_x_omni" : "vehicle_circ_omni";
+        op.type = mobile ? ((rng() % 2) ? "vehicle_circ" : "vehicle_circ_omni")
+                         : ((rng() % 2) ? "vehicle_x_omni" : "vehicle_circ_omni");
         op.L = 1 + static_cast<int>(rng() % 3);
         input = InputKind::Planar;
         break;
@@ -79,7 +86,25 @@ RandomTree make_tree(Rng& rng, int joints) {
     const int n = 1 + static_cast<int>(rng() % 5);
     for (int k = 0; k < n; ++k) s.points.emplace_back(uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2));
     s.radius = (rng() % 3) ? uniform(rng, 0, 0.05) : 0.0;
-    b.add_body("b" + std::to_string(i), frames[rng() % frames.size()], s);
+    b.add_body("b" + std::to_string(i), frames[(mobile ? base_joints + 1 : 0) + rng() % (frames.size() - (mobile ? base_joints + 1 : 0))], s);
+  }
+  for (int i = 0; mobile && i < 1 + static_cast<int>(rng() % 3); ++i) {
+    std::string frame = "world";
+    if (rng() % 2) {
+      ModelBuilder::JointSpec spec;
+      spec.name = "obstacle_mount" + std::to_string(i);
+      spec.child = frame = "mount" + std::to_string(i);
+      spec.parent = "world";
+      spec.kind = JointKind::Fixed;
+      spec.X_parent_joint.linear() = random_rotation(rng, M_PI);
+      spec.X_parent_joint.translation() = Vec3(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+      b.add_joint(spec);
+    }
+    Ssch s;
+    const Vec3 c(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+    for (int k = 0; k < 1 + static_cast<int>(rng() % 8); ++k) s.points.push_back(c + Vec3(uniform(rng, -0.4, 0.4), uniform(rng, -0.4, 0.4), uniform(rng, -0.4, 0.4)));
+    s.radius = (rng() % 2) ? uniform(rng, 0, 0.05) : 0.0;
+    b.add_body("obstacle" + std::to_string(i), frame, s);
   }
   RandomTree t{b.build(), {}};
   t.state = State::null(t.model);
@@ -114,7 +139,7 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
   const int per_level = scaled(200, 20);  // samples per volume; KINSWEEP_TEST_SCALE
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 2 + trial % 6);
-    Workspace ws(t.model);
+    Workspace ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every});
     const CycleResult r = run_cycle(t.model, t.state, ws);
     ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
     const auto joints = t.model.joints();
@@ -147,6 +172,91 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
   EXPECT_GE(samples, 400L * per_level);
   // Not vacuous: one-joint volumes are tight, so samples must reach their boundary.
   EXPECT_GT(near_level1, checks_level1 / 200);
+}
+
+// The pose of frame `frame` in the root frame at one sampled configuration.
+Isometry X_root(const Model& model, int frame, std::span<const Isometry> config) {
+  Isometry X = Isometry::Identity();
+  for (int f = frame; model.frames()[f].parent_joint >= 0; f = model.frames()[f].parent) {
+    const int j = model.frames()[f].parent_joint;
+    X = model.joints()[j].X_parent_joint * (config[j] * X);
+  }
+  return X;
+}
+
+Ssch placed(const Model& model, int body, std::span<const Isometry> config) {
+  const Body& b = model.bodies()[body];
+  const Isometry X = X_root(model, b.frame, config);
+  Ssch s{{}, b.shape.radius};
+  for (const Vec3& p : b.shape.points) s.points.push_back(X * p);
+  return s;
+}
+
+// Obstacles lifted through the inverse motions of a mobile base
+// (WorkspaceOptions::lift_fixed_bodies): every sampled configuration of an obstacle
+// point, seen from the frame below the base, lies inside the lifted volume, and no
+// sampled configuration brings a lifted pair closer than its reported distance.
+TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
+  Rng rng(20261214);
+  long lifted = 0, samples = 0, near_boundary = 0, distance_checks = 0;
+  double worst = -1e9, tighter = 0, looser = 0, sum_lifted = 0, sum_forward = 0;
+  const int per_pair = scaled(100, 10);  // KINSWEEP_TEST_SCALE
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomTree t = make_tree(rng, 1 + trial % 4, true);
+    Workspace ws(t.model);
+    Workspace forward_ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
+    const CycleResult r = run_cycle(t.model, t.state, ws);
+    ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
+    run_cycle(t.model, t.state, forward_ws);
+    const auto joints = t.model.joints();
+    const auto pairs = t.model.pairs();
+    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+      if (!ws.pair_lifted(p)) {
+        EXPECT_EQ(ws.pairs()[p].distance.distance, forward_ws.pairs()[p].distance.distance) << "trial " << trial;
+        continue;
+      }
+      ++lifted;
+      const int frame = ws.pair_frame(p);
+      const auto on_path = [&](int body) {
+        const auto path = t.model.body_path(body);
+        return std::find(path.begin(), path.end(), frame) != path.end();
+      };
+      const bool a_fixed = !on_path(pairs[p].a);
+      ASSERT_NE(a_fixed, !on_path(pairs[p].b)) << "trial " << trial << " pair " << p;
+      const int fixed = a_fixed ? pairs[p].a : pairs[p].b;
+      const SschView v = a_fixed ? ws.pair_volume_a(p) : ws.pair_volume_b(p);
+      const double scale = 1.0 + v.radius + bounding_sphere(v).radius;
+      const double reported = ws.pairs()[p].distance.lower_bound;
+      sum_lifted += reported;
+      sum_forward += forward_ws.pairs()[p].distance.lower_bound;
+      if (reported > forward_ws.pairs()[p].distance.lower_bound + 1e-9) ++tighter;
+      if (reported < forward_ws.pairs()[p].distance.lower_bound - 1e-9) ++looser;
+      for (int k = 0; k < per_pair; ++k) {
+        std::vector<Isometry> config(joints.size(), Isometry::Identity());
+        for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
+        const Vec3 p_root = X_root(t.model, t.model.bodies()[fixed].frame, config) *
+                            sample_body_point(rng, t.model.bodies()[fixed].shape);
+        const Vec3 p_frame = X_root(t.model, frame, config).inverse() * p_root;
+        const double excess = reference_point_hull_distance(v.points, p_frame).distance - v.radius;
+        ASSERT_LE(excess, 1e-9 * scale) << "trial " << trial << " pair " << p;
+        worst = std::max(worst, excess);
+        ++samples;
+        if (excess > -0.02 * scale) ++near_boundary;
+        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
+        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        ASSERT_GE(exact, reported - 1e-9 * scale) << "trial " << trial << " pair " << p;
+        ++distance_checks;
+      }
+    }
+  }
+  std::printf("lifted pairs: %ld, %ld samples, worst excess %.3e m, %.1f%% within 2%% of the boundary; "
+              "lifted vs forward distance: %.0f tighter, %.0f looser, mean %.4f vs %.4f m\n",
+              lifted, samples, worst, 100.0 * near_boundary / std::max(samples, 1L), tighter, looser,
+              sum_lifted / std::max(lifted, 1L), sum_forward / std::max(lifted, 1L));
+  EXPECT_GE(lifted, 60);
+  EXPECT_EQ(distance_checks, samples);
+  // Not vacuous: the samples reach the lifted volumes' boundary.
+  EXPECT_GT(near_boundary, samples / 100);
 }
 
 }  // namespace

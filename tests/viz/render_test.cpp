@@ -272,7 +272,7 @@ TEST_F(SyntheticJustin, RendersAreBitIdentical) {
     const cv::Mat b = render_synthetic(model, state, camera(distorted), X_camera_root, o);
     EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
     // And the translucent overlay on top.
-    Workspace ws(model);
+    Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});
     run_cycle(model, state, ws);
     const std::vector<NamedMesh> volumes = swept_volume_meshes(model, ws, {.segments = 12});
     cv::Mat oa = a.clone(), ob = b.clone();

@@ -48,7 +48,7 @@ double point_distance(const Vec3& x, SschView volume) {
 
 TEST(Scene, SweptVolumesAndBodiesOfThePanda) {
   const Panda p = panda();
-  Workspace ws(p.model);
+  Workspace ws(p.model, WorkspaceOptions{.volumes = VolumeSet::Every});
   const CycleResult cycle = run_cycle(p.model, p.state, ws);
   ASSERT_EQ(cycle.error, StateError::None);
   const TessellationOptions tessellation{12};

@@ -29,12 +29,28 @@ struct BoundingSphere {
   double radius = 0.0;
 };
 
+/// Which volumes sweep() computes.
+enum class VolumeSet {
+  /// Those the pair table reads, and those they are built from: the cycle's default.
+  Checked,
+  /// Every body in every frame of its path down to the root (drawing, export).
+  Every,
+};
+
 struct WorkspaceOptions {
   /// Most points a swept volume keeps. Larger sets are reduced conservatively
   /// (reduce_points: extreme points kept, radius grown to cover the rest). 0: no cap.
   std::size_t max_points_per_volume = 64;
   /// Refuse models whose worst case needs more points than this in total.
   std::size_t max_total_points = 20'000'000;
+  VolumeSet volumes = VolumeSet::Checked;
+  /// A pair of a body fixed in the pair's common frame (the environment) and a body
+  /// behind location, orientation or vehicle joints is checked in the frame below
+  /// those joints: the fixed body is swept up through their inverse motions
+  /// (JointOperation::invert) instead of the moving body down. The exact sets are the
+  /// same; the points are far fewer where many bodies ride on one mobile base.
+  /// docs/realtime.md#lifted-pairs.
+  bool lift_fixed_bodies = true;
 };
 
 class Workspace {
@@ -44,21 +60,47 @@ class Workspace {
   explicit Workspace(const Model& model, const WorkspaceOptions& options = {});
 
   /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
-  /// valid after sweep().
+  /// valid after sweep(). Throws Error unless has_volume(body, level).
   SschView volume(int body, int level) const;
-  /// A sphere containing volume(body, level), valid after sweep().
+  /// A sphere containing volume(body, level), valid after sweep(). Throws as volume().
   const BoundingSphere& bounds(int body, int level) const;
   int levels(int body) const;
+  /// Whether sweep() computes volume(body, level): always under VolumeSet::Every.
+  bool has_volume(int body, int level) const;
+
+  /// The volumes pair `pair` is checked with, both in frame pair_frame(pair), as are
+  /// its witness points: the pair's common frame, or for a lifted pair
+  /// (WorkspaceOptions::lift_fixed_bodies) the frame below the lifted joints.
+  SschView pair_volume_a(int pair) const { return slot_view(pair_slot_a_[pair]); }
+  SschView pair_volume_b(int pair) const { return slot_view(pair_slot_b_[pair]); }
+  const BoundingSphere& pair_bounds_a(int pair) const { return slots_[pair_slot_a_[pair]].bounds; }
+  const BoundingSphere& pair_bounds_b(int pair) const { return slots_[pair_slot_b_[pair]].bounds; }
+  int pair_frame(int pair) const { return pair_frame_[pair]; }
+  /// The body lifted into pair_frame(pair) (fixed in the common frame), or -1 when
+  /// the pair is checked in its common frame.
+  int pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
+  bool pair_lifted(int pair) const { return pair_lifted_body_[pair] >= 0; }
 
   std::span<JointMotion> motions() { return motions_; }
   std::span<const JointMotion> motions() const { return motions_; }
   std::span<PairResult> pairs() { return pairs_; }
   std::span<const PairResult> pairs() const { return pairs_; }
-  /// Level of the pair's common frame in the path of body a / body b.
+  /// Level of the pair's common frame (BodyPair::frame) in the path of body a / b.
   int pair_level_a(int pair) const { return pair_level_a_[pair]; }
   int pair_level_b(int pair) const { return pair_level_b_[pair]; }
 
   std::size_t point_capacity() const { return pool_.size(); }
+
+  /// Lifted volumes: a fixed body's volume carried from a pair's common frame up
+  /// through joints (parent to child), step by step, after the downward sweep.
+  struct LiftStep {
+    int joint = 0;
+    int from = 0, to = 0;     ///< volume slots (lifted_volume())
+    Isometry X_joint_parent;  ///< inverse of the joint's fixed transform
+  };
+  std::span<const LiftStep> lift_steps() const { return lift_steps_; }
+  /// The volume in a LiftStep slot, valid after sweep().
+  SschView lifted_volume(int slot) const { return slot_view(slot); }
 
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
   std::span<int> pair_order() { return pair_order_; }
@@ -72,7 +114,9 @@ class Workspace {
     std::size_t count = 0;
     double radius = 0.0;
     BoundingSphere bounds;
+    bool swept = false;  // computed by sweep() (or constant, level 0)
   };
+  SschView slot_view(int slot) const;
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
@@ -80,6 +124,8 @@ class Workspace {
   std::vector<JointMotion> motions_;
   std::vector<PairResult> pairs_;
   std::vector<int> pair_level_a_, pair_level_b_;
+  std::vector<int> pair_slot_a_, pair_slot_b_;  // the volumes each pair is checked with
+  std::vector<int> pair_frame_, pair_lifted_body_;
   std::vector<int> pair_order_;
   std::vector<double> pair_lower_;
 
@@ -98,6 +144,9 @@ class Workspace {
   std::vector<JointGroup> groups_;
   std::vector<SweepTask> tasks_, variant_tasks_;  // capacity: the largest group
   std::vector<int> task_steps_, variant_steps_;
+
+  std::vector<LiftStep> lift_steps_;
+  std::vector<Vec3> lift_input_;  // a lifted volume's points in the joint frame
 };
 
 /// The sphere around an SSCH: centre of the points' bounding box, radius reaching
