@@ -91,6 +91,11 @@ struct Row {
   bool stop = false;
   double min_distance = 0.0;
   int stop_pairs = 0;  // pairs at or below the safety distance in the last cycle
+  // Lifted pairs (docs/realtime.md#lifted-pairs), all exact, against the same pairs checked
+  // in their common frame: count, mean distance each way, pairs the lifted check finds nearer.
+  int lifted = 0, lifted_nearer = 0;
+  double lifted_mean = 0, forward_mean = 0, lifted_worst = 0;
+  std::string lifted_worst_pair;
   // The verdict cycle: exact distances only for pairs the broadphase cannot clear of the
   // safety distance (CycleOptions::refine_below); the same verdict, certified bounds elsewhere.
   double verdict_dist_us = 0, verdict_total_us = 0, verdict_p99_us = 0;
@@ -163,6 +168,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
 
   WorkspaceOptions wo;
   wo.max_points_per_volume = options.max_points;
+  wo.lift_fixed_bodies = options.lift;
   Workspace ws(model, wo);
   CycleOptions co;
   co.refine_below = options.refine_below;
@@ -203,6 +209,27 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
   r.min_distance = last.min_distance;
   for (const PairResult& p : ws.pairs())
     if (!(p.distance.lower_bound > model.safety_distance())) ++r.stop_pairs;
+  if (options.lift) {
+    WorkspaceOptions fo = wo;
+    fo.lift_fixed_bodies = false;
+    Workspace lifted_ws(model, wo), forward_ws(model, fo);
+    run_cycle(model, state, lifted_ws);
+    run_cycle(model, state, forward_ws);
+    for (int p = 0; p < static_cast<int>(r.pairs); ++p) {
+      if (!lifted_ws.pair_lifted(p)) continue;
+      const double dl = lifted_ws.pairs()[p].distance.lower_bound, df = forward_ws.pairs()[p].distance.lower_bound;
+      ++r.lifted;
+      r.lifted_mean += dl;
+      r.forward_mean += df;
+      if (dl < df) ++r.lifted_nearer;
+      if (df - dl > r.lifted_worst) {
+        r.lifted_worst = df - dl;
+        const BodyPair& bp = model.pairs()[static_cast<std::size_t>(p)];
+        r.lifted_worst_pair = model.bodies()[static_cast<std::size_t>(bp.a)].name + "/" + model.bodies()[static_cast<std::size_t>(bp.b)].name;
+      }
+    }
+    if (r.lifted) r.lifted_mean /= r.lifted, r.forward_mean /= r.lifted;
+  }
 
   if (options.verdict) {
     CycleOptions verdict = co;
@@ -259,11 +286,11 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     keep_pairs->clear();
     const auto pairs = model.pairs();
     for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const SschView a = ws.volume(pairs[p].a, ws.pair_level_a(static_cast<int>(p)));
-      const SschView b = ws.volume(pairs[p].b, ws.pair_level_b(static_cast<int>(p)));
+      const SschView a = ws.pair_volume_a(static_cast<int>(p));
+      const SschView b = ws.pair_volume_b(static_cast<int>(p));
       keep_pairs->push_back({model.bodies()[static_cast<std::size_t>(pairs[p].a)].name,
                              model.bodies()[static_cast<std::size_t>(pairs[p].b)].name,
-                             model.frames()[static_cast<std::size_t>(pairs[p].frame)].name,
+                             model.frames()[static_cast<std::size_t>(ws.pair_frame(static_cast<int>(p)))].name,
                              Ssch{{a.points.begin(), a.points.end()}, a.radius},
                              Ssch{{b.points.begin(), b.points.end()}, b.radius}});
     }
@@ -521,6 +548,9 @@ int run_bench(const std::string& path, const BenchOptions& options) {
       j["verdict"] = r.stop ? "STOP" : "SAFE";
       j["min_distance"] = r.min_distance;
       j["stop_pairs"] = r.stop_pairs;
+      if (r.lifted)
+        j["lifted_pairs"] = {{"pairs", r.lifted}, {"mean_distance", r.lifted_mean}, {"mean_distance_no_lift", r.forward_mean},
+                             {"nearer", r.lifted_nearer}, {"worst_loss", r.lifted_worst}};
       j["paper"] = r.paper;
       const double pt = paper(r, "total_ms");
       if (!std::isnan(pt)) j["speedup"] = round_to(1000.0 * pt / r.total_us, 1);
@@ -594,7 +624,13 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                   r.budget_dist_max_us, r.budget_dist_p999_us - r.budget_us, r.budget_total_p999_us,
                   r.budget_exact_median);
   }
-  std::printf("\nflops sv without the point cap (every point kept, as in the paper):");
+  for (const Row& r : rows)
+    if (r.lifted)
+      std::printf("\nrow %s: %d environment pairs checked below the mobile base (lifted); all exact, their mean distance "
+                  "%.4f m lifted against %.4f m in the root frame (--no-lift), lifted nearer in %d, by at most %.4f m (%s)",
+                  r.name.c_str(), r.lifted, r.lifted_mean, r.forward_mean, r.lifted_nearer, r.lifted_worst,
+                  r.lifted_worst_pair.c_str());
+  std::printf("\n\nflops sv without the point cap (every point kept, as in the paper):");
   for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total).c_str() : "?");
   std::printf("\n");
   for (const Row& r : rows)

@@ -52,6 +52,7 @@ struct BenchOptions {
   double refine_below = CycleOptions{}.refine_below;  ///< [m] pairs bounded above this are not refined
   double budget_us = 0.0;  ///< > 0: also time budgeted cycles and report their p99.9
   bool verdict = true;     ///< also time the verdict cycle
+  bool lift = true;        ///< WorkspaceOptions::lift_fixed_bodies
 };
 int run_bench(const std::string& bench_path, const BenchOptions& options);
 

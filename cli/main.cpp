@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
   bench->add_option("--max-points", bench_options.max_points, "Point cap per swept volume (0: none)");
   bench->add_option("--refine-below", bench_options.refine_below, "Refine only pairs whose lower bound is below this [m]");
   bench->add_flag("!--no-verdict", bench_options.verdict, "Skip the verdict-cycle timings");
+  bench->add_flag("!--no-lift", bench_options.lift,
+                  "Check every pair in its common frame (no environment lifted through the mobile base)");
   bench->add_option("--budget-us", bench_options.budget_us, "Also time cycles with this distance budget [us] and report p99.9")
       ->check(CLI::PositiveNumber);
 
