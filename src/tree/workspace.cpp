@@ -102,7 +102,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   std::size_t largest = 0, total = 0;
   const auto add_slot = [&](std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
     largest = std::max(largest, capacity);
-    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, swept});
+    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, swept, every});
     total += capacity;
     if (total > max_total_points)
       throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
@@ -163,6 +163,8 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     }
     pair_slot_a_.push_back(sa);
     pair_slot_b_.push_back(sb);
+    // Bounding spheres cost a pass over the points: only the broadphase's are kept.
+    slots_[static_cast<std::size_t>(sa)].bounded = slots_[static_cast<std::size_t>(sb)].bounded = true;
     pair_frame_.push_back(frame);
     pair_lifted_body_.push_back(lifted);
   }
@@ -177,6 +179,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
                        : reducer_.reduce(pool_.data() + s.offset, shape.points.size(), &growth);
     s.radius = shape.radius + growth;
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
+    s.bounded = true;  // constant: computed once here anyway
   }
   // Schedule: a frame at depth k (joints between it and the root) is crossed by its
   // parent joint only after every joint below it, so sort groups by depth, deepest first.
@@ -229,10 +232,11 @@ SschView Workspace::volume(int body, int level) const {
 }
 
 const BoundingSphere& Workspace::bounds(int body, int level) const {
-  if (!has_volume(body, level))
+  const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
+  if (!s.swept || !s.bounded)
     throw Error("bounds of body " + std::to_string(body) + " at level " + std::to_string(level) +
-                " are not swept: the workspace computes the checked volumes only (WorkspaceOptions::volumes)");
-  return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].bounds;
+                " are not kept: only those of the checked volumes are (WorkspaceOptions::volumes)");
+  return s.bounds;
 }
 
 BoundingSphere bounding_sphere(SschView v) {

@@ -62,7 +62,8 @@ class Workspace {
   /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
   /// valid after sweep(). Throws Error unless has_volume(body, level).
   SschView volume(int body, int level) const;
-  /// A sphere containing volume(body, level), valid after sweep(). Throws as volume().
+  /// A sphere containing volume(body, level), valid after sweep(). Throws as volume(),
+  /// and under VolumeSet::Checked for volumes no pair is checked with.
   const BoundingSphere& bounds(int body, int level) const;
   int levels(int body) const;
   /// Whether sweep() computes volume(body, level): always under VolumeSet::Every.
@@ -115,6 +116,7 @@ class Workspace {
     double radius = 0.0;
     BoundingSphere bounds;
     bool swept = false;  // computed by sweep() (or constant, level 0)
+    bool bounded = false;  // its bounding sphere is kept (the pair table reads it)
   };
   SschView slot_view(int slot) const;
   std::vector<Vec3> pool_;
