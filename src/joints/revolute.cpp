@@ -23,38 +23,24 @@ int checked_subarcs(int max_subarcs, const char* op) {
   return max_subarcs;
 }
 
-// The circle p sweeps: centre c on the axis, e1 = p − c, e2 = a × e1 (|e1| = |e2| = ρ).
-// The point at angle θ is c + cos θ·e1 + sin θ·e2.
-struct Circle {
-  Vec3 c, e1, e2;
-  double rho;
-
-  Circle(const Vec3& axis, const Vec3& p) {
-    c = axis.dot(p) * axis;
-    e1 = p - c;
-    e2 = axis.cross(e1);
-    rho = e1.norm();
-  }
-  // Offset from c of the point at angle θ, scaled by `radial`, plus `tangential` times
-  // the tangent there (both in units of ρ).
-  Vec3 at(double theta, double radial, double tangential) const {
-    const double co = std::cos(theta), si = std::sin(theta);
-    return c + (radial * co - tangential * si) * e1 + (radial * si + tangential * co) * e2;
-  }
-};
-
 }  // namespace
 
 namespace detail {
 
 // Every output point is c + A_i·e1 + B_i·e2 with coefficients that depend only on the
-// interval, and the radius is factor·ρ. An ArcPlan holds them, computed once per motion
-// (apply_all) or per point (apply): one code path, so both give identical results.
+// interval, and the radius is factor·ρ. With c = (a·p)a, e1 = p − c and e2 = a × p, that
+// point is the linear map M_i·p, M_i = A_i·I + (1 − A_i)·aaᵀ + B_i·[a]×, so an ArcPlan
+// holds the M_i, computed once per motion (apply_all) or per point (apply): one code
+// path, so both give identical results.
 struct ArcPlan {
   static constexpr int kMax = 256;
   enum class Kind { Point, Arc, Ball } kind = Kind::Point;
   int count = 0;
   double a[kMax], b[kMax];
+  Mat3 m[kMax];             // M_i, or X.linear()·M_i when bound with a transform X
+  Vec3 t = Vec3::Zero();    // X.translation()
+  Mat3 R = Mat3::Identity();  // X.linear()
+  bool X = false;             // bound with a transform
   double factor = 0.0;  // radius in units of ρ
 
   // Coefficients of the point at angle θ scaled by `radial`, plus `tangential` times the
@@ -66,20 +52,60 @@ struct ArcPlan {
     ++count;
   }
 
-  PointSweep apply(const Vec3& axis, const Vec3& p, Vec3* out) const {
-    const Circle circle(axis, p);
-    // On the axis up to rounding, or beyond the capacity: the ball about c of radius ρ
-    // holds the whole circle.
-    if (kind == Kind::Ball || (kind == Kind::Arc && circle.rho <= 1e-12 * circle.c.norm())) {
-      out[0] = circle.c;
-      return {1, circle.rho};
+  // The maps for `axis`, followed by X_parent_joint when given.
+  void bind(const Vec3& axis, const Isometry* X_parent_joint) {
+    Mat3 cross;
+    cross << 0.0, -axis.z(), axis.y(), axis.z(), 0.0, -axis.x(), -axis.y(), axis.x(), 0.0;
+    const Mat3 outer = axis * axis.transpose();
+    for (int i = 0; i < count; ++i) m[i] = a[i] * Mat3::Identity() + (1.0 - a[i]) * outer + b[i] * cross;
+    if (X_parent_joint) {
+      X = true;
+      R = X_parent_joint->linear();
+      t = X_parent_joint->translation();
+      for (int i = 0; i < count; ++i) m[i] = R * m[i];
     }
-    for (int i = 0; i < count; ++i) out[i] = circle.c + a[i] * circle.e1 + b[i] * circle.e2;
-    return {count, factor * circle.rho};
   }
 
+  // The points of p (no radius); returns ρ² and whether p is treated as on the axis.
+  int points(const Vec3& axis, const Vec3& p, Vec3* out, double& rho2) const {
+    const Vec3 c = axis.dot(p) * axis;
+    rho2 = (p - c).squaredNorm();
+    // On the axis up to rounding, or beyond the capacity: the ball about c of radius ρ
+    // holds the whole circle.
+    if (kind == Kind::Ball || (kind == Kind::Arc && rho2 <= 1e-24 * c.squaredNorm())) {
+      out[0] = X ? R * c + t : c;
+      return -1;
+    }
+    for (int i = 0; i < count; ++i) out[i] = m[i] * p + t;
+    return count;
+  }
+
+  PointSweep apply(const Vec3& axis, const Vec3& p, Vec3* out) const {
+    double rho2 = 0.0;
+    const int n = points(axis, p, out, rho2);
+    return n < 0 ? PointSweep{1, std::sqrt(rho2)} : PointSweep{n, factor * std::sqrt(rho2)};
+  }
+
+  // As apply_each over apply(), with one square root per batch: sqrt and the product
+  // with factor >= 0 are monotone, so the largest radius is the same.
   PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
-    return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return apply(axis, p, o); });
+    int total = 0;
+    double arc_rho2 = -1.0, ball_rho2 = -1.0;
+    for (const Vec3& p : in) {
+      double rho2 = 0.0;
+      const int n = points(axis, p, out + total, rho2);
+      if (n < 0) {
+        ball_rho2 = std::max(ball_rho2, rho2);
+        total += 1;
+      } else {
+        arc_rho2 = std::max(arc_rho2, rho2);
+        total += n;
+      }
+    }
+    double radius = 0.0;
+    if (arc_rho2 >= 0.0) radius = std::max(radius, factor * std::sqrt(arc_rho2));
+    if (ball_rho2 >= 0.0) radius = std::max(radius, std::sqrt(ball_rho2));
+    return {total, radius};
   }
 };
 
@@ -118,6 +144,14 @@ void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, Ar
   plan.factor = radius(psi);
 }
 
+// plan_arc, then the maps of the points for `axis` (and X_parent_joint when given).
+template <class ArcFn, class RadiusFn>
+void plan_arc(const Vec3& axis, const Isometry* X_parent_joint, int max_subarcs, const Interval& q, ArcFn arc,
+              RadiusFn radius, ArcPlan& plan) {
+  plan_arc(max_subarcs, q, arc, radius, plan);
+  plan.bind(axis, X_parent_joint);
+}
+
 }  // namespace
 
 int revolute_subarcs(double width) {
@@ -131,9 +165,9 @@ int revolute_subarcs(double width) {
 Circ1::Circ1(const Vec3& axis_joint, int max_subarcs)
     : axis_(checked_unit_axis(axis_joint, "circ1")), max_subarcs_(checked_subarcs(max_subarcs, "circ1")) {}
 
-void Circ1::plan(const Interval& q, ArcPlan& plan) const {
+void Circ1::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
   plan_arc(
-      max_subarcs_, q,
+      axis_, X_parent_joint, max_subarcs_, q,
       [](ArcPlan& pl, double theta0, double psi) { pl.add(theta0 + psi, std::cos(psi), 0.0); },  // chord midpoint
       [](double psi) { return std::sin(psi); }, plan);
 }
@@ -145,9 +179,9 @@ Circ2::Circ2(const Vec3& axis_joint, int max_subarcs)
       max_subarcs_(checked_subarcs(max_subarcs, "circ2")),
       one_point_(std::make_shared<Circ1>(axis_, 1)) {}
 
-void Circ2::plan(const Interval& q, ArcPlan& plan) const {
+void Circ2::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
   plan_arc(
-      max_subarcs_, q,
+      axis_, X_parent_joint, max_subarcs_, q,
       [](ArcPlan& pl, double theta0, double psi) {
         const double h = std::cos(0.5 * psi);
         const double t = std::sin(psi);
@@ -173,11 +207,11 @@ CircN::CircN(const Vec3& axis_joint, int n, int max_subarcs)
 
 std::string CircN::name() const { return "circn:" + std::to_string(n_); }
 
-void CircN::plan(const Interval& q, ArcPlan& plan) const {
+void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
   const int n = n_;
   const double pieces = n - 1;
   plan_arc(
-      max_subarcs_, q,
+      axis_, X_parent_joint, max_subarcs_, q,
       [n, pieces](ArcPlan& pl, double theta0, double psi) {
         const double chi = psi / pieces;  // half-angle of one piece
         const double h = std::cos(0.5 * chi);
@@ -213,6 +247,12 @@ void CircN::plan(const Interval& q, ArcPlan& plan) const {
   void Op::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {              \
     ArcPlan plan;                                                                                  \
     this->plan(motion.q, plan);                                                                    \
+    for (SweepTask& t : tasks) t.result = plan.apply_all(axis_, t.in, t.out);                      \
+  }                                                                                                \
+  void Op::apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,         \
+                                 std::span<SweepTask> tasks) const {                               \
+    ArcPlan plan;                                                                                  \
+    this->plan(motion.q, plan, &X_parent_joint);                                                   \
     for (SweepTask& t : tasks) t.result = plan.apply_all(axis_, t.in, t.out);                      \
   }
 

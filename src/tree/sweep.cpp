@@ -29,7 +29,7 @@ void sweep(const Model& model, Workspace& ws) {
       count = ws.reducer_.reduce(dst, count, &growth);
       to.count = count;
       to.radius = from.radius + extra + growth;
-      to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});
+      if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});
     };
     if (!joint.op) {
       for (int i = g.begin; i < g.end; ++i) {
@@ -63,10 +63,9 @@ void sweep(const Model& model, Workspace& ws) {
     const JointMotion& motion = ws.motions_[static_cast<std::size_t>(g.joint)];
     const auto run = [&](const JointOperation& o, std::vector<SweepTask>& tasks, const std::vector<int>& steps, std::size_t n) {
       if (n == 0) return;
-      o.apply_batch(motion, std::span<SweepTask>(tasks.data(), n));
+      o.apply_batch_in_parent(motion, X, std::span<SweepTask>(tasks.data(), n));
       for (std::size_t k = 0; k < n; ++k) {
         const SweepTask& t = tasks[k];
-        for (int l = 0; l < t.result.count; ++l) t.out[l] = X * t.out[l];
         finish(ws.steps_[static_cast<std::size_t>(steps[k])], static_cast<std::size_t>(t.result.count), t.result.radius);
       }
     };
@@ -96,7 +95,7 @@ void sweep(const Model& model, Workspace& ws) {
     double growth = 0.0;
     to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
     to.radius = from.radius + r.radius + growth;
-    to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius});
+    if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius});
   }
 }
 

@@ -89,6 +89,17 @@ class JointOperation {
   /// task. Built-in operations override it to plan the motion (its trigonometry) once
   /// per cycle rather than once per body.
   virtual void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const;
+
+  /// apply_batch(), then every point written mapped by X_parent_joint into the parent
+  /// frame: the form the sweep calls. The default does exactly that; operations whose
+  /// points are linear maps of the input fold the transform into those maps (one pass
+  /// over the points instead of two; equal up to rounding).
+  virtual void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
+                                     std::span<SweepTask> tasks) const {
+    apply_batch(motion, tasks);
+    for (SweepTask& t : tasks)
+      for (int l = 0; l < t.result.count; ++l) t.out[l] = X_parent_joint * t.out[l];
+  }
 };
 
 inline void JointOperation::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {

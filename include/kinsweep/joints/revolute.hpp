@@ -50,9 +50,11 @@ class Circ1 final : public JointOperation {
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
+  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
+                             std::span<SweepTask> tasks) const override;
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
 
  public:
 
@@ -81,10 +83,12 @@ class Circ2 final : public JointOperation {
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
+  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
+                             std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
 
  public:
 
@@ -119,10 +123,12 @@ class CircN final : public JointOperation {
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
+  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
+                             std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
 
  public:
 
