@@ -23,9 +23,10 @@ double sinc(double x) {
   return std::sin(x) / x;
 }
 
-// A planar rigid motion: rotation (c, s) about z, then translation (tx, ty).
+// A planar rigid motion: rotation (c, s) about z, then translation (tx, ty). No default
+// values: a CircPlan holds hundreds, written by the planner before any is read.
 struct Planar {
-  double c = 1.0, s = 0.0, tx = 0.0, ty = 0.0;
+  double c, s, tx, ty;
 
   Vec3 operator*(const Vec3& p) const {
     return {c * p.x() - s * p.y() + tx, s * p.x() + c * p.y() + ty, p.z()};
