@@ -176,6 +176,18 @@ double sphere_lower_bound(const BoundingSphere& sa, const BoundingSphere& sb) {
   return lb > 0.0 ? lb : 0.0;  // NaN (non-finite volumes) becomes 0: refine, or stop
 }
 
+// Gap of the two bounding boxes, the same for axis-aligned boxes, O(1). The boxes are
+// padded for rounding; the sum of squares rounds by a few ulps, taken off.
+double box_lower_bound(const BoundingBox& a, const BoundingBox& b) {
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double gap = std::max({0.0, b.lo[i] - a.hi[i], a.lo[i] - b.hi[i]});
+    sum += gap * gap;
+  }
+  const double lb = std::sqrt(sum) * (1.0 - 1e-12);
+  return lb > 0.0 ? lb : 0.0;  // NaN becomes 0
+}
+
 // Support gap along the last separating direction: a certified lower bound for any
 // direction (docs/realtime.md), O(points). Used where no exact distance is computed.
 double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
@@ -212,7 +224,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   int candidates = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const int pi = static_cast<int>(p);
-    lower[p] = sphere_lower_bound(ws.pair_bounds_a(pi), ws.pair_bounds_b(pi));
+    lower[p] = std::max(sphere_lower_bound(ws.pair_bounds_a(pi), ws.pair_bounds_b(pi)),
+                        box_lower_bound(ws.pair_box_a(pi), ws.pair_box_b(pi)));
     // A finite refine_below: the last separating direction often clears the pair for the
     // cost of one support scan, well below a GJK run.
     if (lower[p] <= options.refine_below && options.refine_below < std::numeric_limits<double>::infinity())

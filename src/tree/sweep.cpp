@@ -29,7 +29,7 @@ void sweep(const Model& model, Workspace& ws) {
       count = ws.reducer_.reduce(dst, count, &growth);
       to.count = count;
       to.radius = from.radius + extra + growth;
-      if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius});
+      if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius}, &to.box);
     };
     if (!joint.op) {
       for (int i = g.begin; i < g.end; ++i) {
@@ -95,7 +95,7 @@ void sweep(const Model& model, Workspace& ws) {
     double growth = 0.0;
     to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
     to.radius = from.radius + r.radius + growth;
-    if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius});
+    if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
   }
 }
 

@@ -102,7 +102,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   std::size_t largest = 0, total = 0;
   const auto add_slot = [&](std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
     largest = std::max(largest, capacity);
-    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, swept, every});
+    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, {}, swept, every});
     total += capacity;
     if (total > max_total_points)
       throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
@@ -178,7 +178,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     s.count = cap == 0 ? shape.points.size()
                        : reducer_.reduce(pool_.data() + s.offset, shape.points.size(), &growth);
     s.radius = shape.radius + growth;
-    s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius});
+    s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius}, &s.box);
     s.bounded = true;  // constant: computed once here anyway
   }
   // Schedule: a frame at depth k (joints between it and the root) is crossed by its
@@ -239,9 +239,15 @@ const BoundingSphere& Workspace::bounds(int body, int level) const {
   return s.bounds;
 }
 
-BoundingSphere bounding_sphere(SschView v) {
+BoundingSphere bounding_sphere(SschView v, BoundingBox* box) {
   Vec3 lo = v.points[0], hi = v.points[0];
   for (const Vec3& p : v.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (box) {
+    // The radius added in floating point could round inwards: pad by a relative margin.
+    const double pad = v.radius + 1e-12 * (std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) + v.radius);
+    box->lo = lo.array() - pad;
+    box->hi = hi.array() + pad;
+  }
   BoundingSphere s;
   s.center = 0.5 * (lo + hi);
   double r2 = 0.0;

@@ -2,10 +2,12 @@
 // bound, refined pairs are exact, and the verdict stays conservative at any budget.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <random>
 
 #include "kinsweep/io/load_model.hpp"
+#include "kinsweep/io/state_file.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "support/models.hpp"
 #include "support/sampling.hpp"
@@ -57,6 +59,39 @@ TEST(Budget, LowerBoundsNeverExceedExactDistances) {
     }
   }
   EXPECT_GT(bound_only, pairs / 2);
+}
+
+// justin_like with its mobile base: the environment is lifted into base_link, where the
+// wall and the table are long, thin volumes. Unrefined bounds (sphere and box) stay below
+// the exact distances, and the box clears pairs the sphere cannot.
+TEST(Budget, BoxBoundsAreCertifiedAndClearThinVolumes) {
+  const Model m = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
+  const State posture = load_state(std::string(KINSWEEP_TEST_DATA) + "/justin_like_fig8_state.json", m);
+  Workspace exact(m), bounded(m);
+  testing::Rng rng(17);
+  long pairs = 0, box_better = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    State s = posture;
+    for (InputState& x : s.inputs)
+      if (x.mode == InputState::Mode::Interval) {
+        const double shift = testing::uniform(rng, -0.3, 0.3);
+        x.interval = {x.interval.lo + shift, x.interval.hi + shift};
+      }
+    ASSERT_EQ(run_cycle(m, s, exact).error, StateError::None);
+    CycleOptions o;
+    o.max_refinements = 0;
+    run_cycle(m, s, bounded, o);
+    for (int p = 0; p < static_cast<int>(m.pairs().size()); ++p) {
+      const double lower = bounded.pairs()[p].distance.lower_bound;
+      EXPECT_LE(lower, exact.pairs()[p].distance.distance + 1e-12) << "trial " << trial << " pair " << p;
+      const BoundingSphere &a = bounded.pair_bounds_a(p), &b = bounded.pair_bounds_b(p);
+      const double sphere = (b.center - a.center).norm() - a.radius - b.radius;
+      if (lower > std::max(sphere, 0.0) + 1e-9) ++box_better;
+      ++pairs;
+    }
+  }
+  std::printf("box bounds: tighter than the sphere in %ld of %ld pairs\n", box_better, pairs);
+  EXPECT_GT(box_better, pairs / 20);
 }
 
 TEST(Budget, RefinesSmallestLowerBoundFirst) {

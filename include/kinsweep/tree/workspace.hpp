@@ -29,6 +29,12 @@ struct BoundingSphere {
   double radius = 0.0;
 };
 
+/// An axis-aligned box containing a whole swept volume (broadphase): tighter than the
+/// sphere for long, thin volumes such as walls and tables.
+struct BoundingBox {
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+};
+
 /// Which volumes sweep() computes.
 enum class VolumeSet {
   /// Those the pair table reads, and those they are built from: the cycle's default.
@@ -76,6 +82,8 @@ class Workspace {
   SschView pair_volume_b(int pair) const { return slot_view(pair_slot_b_[pair]); }
   const BoundingSphere& pair_bounds_a(int pair) const { return slots_[pair_slot_a_[pair]].bounds; }
   const BoundingSphere& pair_bounds_b(int pair) const { return slots_[pair_slot_b_[pair]].bounds; }
+  const BoundingBox& pair_box_a(int pair) const { return slots_[pair_slot_a_[pair]].box; }
+  const BoundingBox& pair_box_b(int pair) const { return slots_[pair_slot_b_[pair]].box; }
   int pair_frame(int pair) const { return pair_frame_[pair]; }
   /// The body lifted into pair_frame(pair) (fixed in the common frame), or -1 when
   /// the pair is checked in its common frame.
@@ -115,6 +123,7 @@ class Workspace {
     std::size_t count = 0;
     double radius = 0.0;
     BoundingSphere bounds;
+    BoundingBox box;
     bool swept = false;  // computed by sweep() (or constant, level 0)
     bool bounded = false;  // its bounding sphere is kept (the pair table reads it)
   };
@@ -152,8 +161,9 @@ class Workspace {
 };
 
 /// The sphere around an SSCH: centre of the points' bounding box, radius reaching
-/// the farthest point plus the SSCH radius.
-BoundingSphere bounding_sphere(SschView v);
+/// the farthest point plus the SSCH radius. With `box`, also the SSCH's axis-aligned
+/// box (the same pass), padded for rounding.
+BoundingSphere bounding_sphere(SschView v, BoundingBox* box = nullptr);
 
 /// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
 /// composing joint operations by eq. (7), from ws.motions(). Never allocates.
