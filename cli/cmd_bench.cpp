@@ -602,7 +602,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   std::printf("\nsv = compute_motions + sweep, dist = update_distances (warm start from the previous cycle),\n"
               "dist cold = update_distances from scratch, total = run_cycle, p99 of total. speedup = paper total / "
               "total.\n");
-  std::printf("\nVerdict cycle (refine only pairs whose sphere bound is at most the safety distance; the\n"
+  std::printf("\nVerdict cycle (refine only pairs whose broadphase bound is at most the safety distance; the\n"
               "same verdict, exact distances there, certified lower bounds for the rest):\n");
   std::printf("%-18s %-15s %-15s %8s %8s %8s %8s\n", "row", "dist", "total", "p99", "exact", "bounded", "speedup");
   for (const Row& r : rows) {
@@ -641,7 +641,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   if (pairs.empty()) {
     std::printf("\ndistance baselines: %s\n", rep.bullet.reason.c_str());
   } else {
-    std::printf("\nExact SSCH distance on the %zu pairs of row '%s' (their volumes in the common frame), every "
+    std::printf("\nExact SSCH distance on the %zu pairs of row '%s' (the volumes each is checked with), every "
                 "library\nfrom scratch at identity transforms; ns per query, median over pairs (mean in parentheses):\n",
                 pairs.size(), rep.row.c_str());
     std::printf("  %-10s %8.0f (%.0f)\n", "kinsweep", median(rep.kinsweep_ns), mean(rep.kinsweep_ns));
