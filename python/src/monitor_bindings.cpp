@@ -110,7 +110,7 @@ class Monitor {
       if (out.error.empty())
         for (std::size_t p = 0; p < out.distances.size(); ++p) {
           out.distances[p] = ws_.pairs()[p].distance;
-          out.frames[p] = ws_.pair_frame(static_cast<int>(p));
+          out.frames[p] = ws_.distance_frame(static_cast<int>(p));
         }
     }
     if (!out.error.empty()) out.distances.clear();

@@ -26,10 +26,10 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
     const DistanceResult& d = ws.pairs()[p].distance;
     json entry = {{"a", model.bodies()[model_pairs[p].a].name},
                   {"b", model.bodies()[model_pairs[p].b].name},
-                  {"frame", frames[ws.pair_frame(static_cast<int>(p))].name},
+                  {"frame", frames[ws.distance_frame(static_cast<int>(p))].name},
                   {"distance", d.distance}};
     if (!is_exact(d.status)) entry["lower_bound_only"] = true;
-    if (const int lifted = ws.pair_lifted_body(static_cast<int>(p)); lifted >= 0) {
+    if (const int lifted = ws.pair_lifted_body(static_cast<int>(p)); lifted >= 0 && !ws.pairs()[p].in_common_frame) {
       // The fixed body swept up into `frame` (docs/realtime.md#lifted-pairs): the volume
       // this pair was checked with in place of that body's own.
       const SschView v = lifted == model_pairs[p].a ? ws.pair_volume_a(static_cast<int>(p)) : ws.pair_volume_b(static_cast<int>(p));

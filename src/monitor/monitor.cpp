@@ -235,6 +235,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     } else {
       // Witnesses and direction stay from the last refinement; the status says they are stale.
       PairResult& pr = results[p];
+      pr.in_common_frame = false;
       pr.distance.status = DistanceStatus::LowerBoundOnly;
       pr.distance.distance = pr.distance.lower_bound = lower[p];
     }
@@ -257,6 +258,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
       out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
                       (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
     const bool budget_left = !out_of_budget;
+    pr.in_common_frame = false;
     if (budget_left) {
       pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
       ++refined;
@@ -269,6 +271,31 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
       pr.distance.status = DistanceStatus::LowerBoundOnly;
       pr.distance.distance = pr.distance.lower_bound = lower[p];
     }
+  }
+
+  // Where only lifted pairs would stop the robot: a lifted volume can be looser than the
+  // forward one (docs/realtime.md#lifted-pairs), so check those pairs in their common frame
+  // too and keep the larger bound (both are certified), until one still stops. Each check
+  // reads the budget first, as a refinement does.
+  bool other_stop = false;
+  for (std::size_t p = 0; p < pairs.size() && !other_stop; ++p)
+    other_stop = !ws.pair_lifted(static_cast<int>(p)) && !(results[p].distance.lower_bound > safety);
+  for (std::size_t p = 0; p < pairs.size() && !other_stop; ++p) {
+    PairResult& pr = results[p];
+    const int pi = static_cast<int>(p);
+    if (!ws.pair_lifted(pi) || pr.distance.lower_bound > safety) continue;
+    if (limited && !out_of_budget)
+      out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
+                      (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
+    if (out_of_budget) break;
+    const auto [a, b] = common_frame_volumes(model, ws, pi);
+    const DistanceResult common = ssch_distance(a, b, DistanceOptions{}, &pr.common_cache);
+    ++refined;
+    if (common.lower_bound > pr.distance.lower_bound) {
+      pr.distance = common;
+      pr.in_common_frame = true;
+    }
+    other_stop = !(pr.distance.lower_bound > safety);  // confirmed: the verdict is STOP
   }
 
   bool stop = false;

@@ -16,6 +16,7 @@ void sweep(const Model& model, Workspace& ws) {
   const auto from_slot = [&](const Workspace::Step& s) -> Workspace::Slot& {
     return slots[static_cast<std::size_t>(ws.slot_begin_[static_cast<std::size_t>(s.body)] + s.level - 1)];
   };
+  ++ws.epoch_;  // on-demand volumes of the last cycle are stale now
   // Level 0 (the static shape) was stored by the Workspace constructor; groups run
   // deepest joint first (see Workspace), so each step's input level is ready.
   for (const Workspace::JointGroup& g : ws.groups_) {
@@ -97,6 +98,49 @@ void sweep(const Model& model, Workspace& ws) {
     to.radius = from.radius + r.radius + growth;
     if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
   }
+}
+
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair) {
+  const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
+  const int moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;
+  const int target = moving == bp.a ? ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]
+                                    : ws.pair_common_slot_b_[static_cast<std::size_t>(pair)];
+  const int first = ws.slot_begin_[static_cast<std::size_t>(moving)];
+  const auto ready = [&](int slot) {
+    const Workspace::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
+    return s.swept || s.epoch == ws.epoch_;
+  };
+  // From the last volume this cycle has, up to the common frame, as sweep() would.
+  int slot = target;
+  while (!ready(slot)) --slot;
+  const auto path = model.body_path(moving);
+  const auto joints = model.joints();
+  const std::size_t cap = ws.reducer_.cap();
+  for (; slot < target; ++slot) {
+    Workspace::Slot& from = ws.slots_[static_cast<std::size_t>(slot)];
+    Workspace::Slot& to = ws.slots_[static_cast<std::size_t>(slot + 1)];
+    const int j = model.frames()[static_cast<std::size_t>(path[static_cast<std::size_t>(slot - first)])].parent_joint;
+    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    const Vec3* in = ws.pool_.data() + from.offset;
+    Vec3* dst = ws.pool_.data() + to.offset;
+    PointSweep r{static_cast<int>(from.count), 0.0};
+    if (joint.op) {
+      const JointOperation* op = joint.op.get();
+      const JointOperation* one = op->one_point_variant();
+      if (one && cap != 0 && from.count * static_cast<std::size_t>(op->max_points()) > cap) op = one;
+      SweepTask task{std::span<const Vec3>(in, from.count), dst, {}};
+      op->apply_batch_in_parent(ws.motions_[static_cast<std::size_t>(j)], joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      r = task.result;
+    } else {
+      for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];
+    }
+    double growth = 0.0;
+    to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
+    to.radius = from.radius + r.radius + growth;
+    to.epoch = ws.epoch_;
+  }
+  return {ws.slot_view(ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]),
+          ws.slot_view(ws.pair_common_slot_b_[static_cast<std::size_t>(pair)])};
 }
 
 }  // namespace kinsweep

@@ -45,6 +45,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   std::vector<int> pair_lift(pairs.size(), -1);
   std::vector<int> check_level_a(pairs.size()), check_level_b(pairs.size());
   std::vector<int> needed(bodies.size(), every ? -1 : 0);
+  std::vector<int> on_demand(bodies.size(), -1);  // lifted pairs' moving bodies: up to the common frame
   for (std::size_t b = 0; b < bodies.size(); ++b)
     if (every) needed[b] = static_cast<int>(model.body_path(static_cast<int>(b)).size()) - 1;
   const auto level_of = [&](int body, int frame) {
@@ -88,6 +89,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
           }
           pair_lift[p] = static_cast<int>(it - lifts.begin());
           (fa ? check_level_b : check_level_a)[p] = deepest;
+          on_demand[static_cast<std::size_t>(moving)] = std::max(on_demand[static_cast<std::size_t>(moving)], lm);
         }
       }
     }
@@ -122,10 +124,11 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     std::size_t capacity = bodies[b].shape.points.size();  // level 0 may exceed the cap before reduction
     for (std::size_t level = 0; level < path.size(); ++level) {
       const bool swept = static_cast<int>(level) <= needed[b];
-      if (level > 0 && swept)
+      const bool allocated = swept || static_cast<int>(level) <= on_demand[b];
+      if (level > 0 && allocated)
         capacity = grown(capacity, joints[static_cast<std::size_t>(joint_below(static_cast<int>(b), level - 1))],
                          bodies[b].name, frames[path[level]].name);
-      add_slot(swept ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
+      add_slot(allocated ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
     }
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
@@ -161,11 +164,14 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
       frame = l.frame;
       lifted = l.body;
     }
+    pair_common_slot_a_.push_back(lifted >= 0 ? slot_begin_[static_cast<std::size_t>(bp.a)] + pair_level_a_[p] : -1);
+    pair_common_slot_b_.push_back(lifted >= 0 ? slot_begin_[static_cast<std::size_t>(bp.b)] + pair_level_b_[p] : -1);
     pair_slot_a_.push_back(sa);
     pair_slot_b_.push_back(sb);
     // Bounding spheres cost a pass over the points: only the broadphase's are kept.
     slots_[static_cast<std::size_t>(sa)].bounded = slots_[static_cast<std::size_t>(sb)].bounded = true;
     pair_frame_.push_back(frame);
+    pair_common_frame_.push_back(bp.frame);
     pair_lifted_body_.push_back(lifted);
   }
 

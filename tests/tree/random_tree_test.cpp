@@ -198,7 +198,7 @@ Ssch placed(const Model& model, int body, std::span<const Isometry> config) {
 // sampled configuration brings a lifted pair closer than its reported distance.
 TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
   Rng rng(20261214);
-  long lifted = 0, samples = 0, near_boundary = 0, distance_checks = 0;
+  long lifted = 0, samples = 0, near_boundary = 0, distance_checks = 0, rechecked = 0, safe_trials = 0;
   double worst = -1e9, tighter = 0, looser = 0, sum_lifted = 0, sum_forward = 0;
   const int per_pair = scaled(100, 10);  // KINSWEEP_TEST_SCALE
   for (int trial = 0; trial < 60; ++trial) {
@@ -207,7 +207,11 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
     Workspace forward_ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
     const CycleResult r = run_cycle(t.model, t.state, ws);
     ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
-    run_cycle(t.model, t.state, forward_ws);
+    const CycleResult forward = run_cycle(t.model, t.state, forward_ws);
+    // Never a stop the common-frame check would not give: where only lifted pairs stop,
+    // they are checked there too.
+    if (forward.verdict == Verdict::Safe) EXPECT_EQ(r.verdict, Verdict::Safe) << "trial " << trial;
+    safe_trials += forward.verdict == Verdict::Safe;
     const auto joints = t.model.joints();
     const auto pairs = t.model.pairs();
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
@@ -231,6 +235,11 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
       sum_forward += forward_ws.pairs()[p].distance.lower_bound;
       if (reported > forward_ws.pairs()[p].distance.lower_bound + 1e-9) ++tighter;
       if (reported < forward_ws.pairs()[p].distance.lower_bound - 1e-9) ++looser;
+      if (ws.pairs()[p].in_common_frame) {
+        ++rechecked;
+        EXPECT_EQ(ws.distance_frame(p), pairs[p].frame);
+        EXPECT_EQ(reported, forward_ws.pairs()[p].distance.lower_bound) << "trial " << trial << " pair " << p;
+      }
       for (int k = 0; k < per_pair; ++k) {
         std::vector<Isometry> config(joints.size(), Isometry::Identity());
         for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
@@ -250,10 +259,13 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
     }
   }
   std::printf("lifted pairs: %ld, %ld samples, worst excess %.3e m, %.1f%% within 2%% of the boundary; "
-              "lifted vs forward distance: %.0f tighter, %.0f looser, mean %.4f vs %.4f m\n",
+              "lifted vs forward distance: %.0f tighter, %.0f looser, mean %.4f vs %.4f m; %ld stopping pairs rechecked "
+              "in the common frame; %ld trials safe\n",
               lifted, samples, worst, 100.0 * near_boundary / std::max(samples, 1L), tighter, looser,
-              sum_lifted / std::max(lifted, 1L), sum_forward / std::max(lifted, 1L));
+              sum_lifted / std::max(lifted, 1L), sum_forward / std::max(lifted, 1L), rechecked, safe_trials);
   EXPECT_GE(lifted, 60);
+  EXPECT_GT(rechecked, 0);
+  EXPECT_GT(safe_trials, 5);
   EXPECT_EQ(distance_checks, samples);
   // Not vacuous: the samples reach the lifted volumes' boundary.
   EXPECT_GT(near_boundary, samples / 100);

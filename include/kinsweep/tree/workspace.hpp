@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "kinsweep/core/types.hpp"
@@ -21,6 +22,11 @@ class Model;
 struct PairResult {
   DistanceResult distance;
   DistanceCache cache;  ///< warm start kept across cycles (last separating direction)
+  /// A lifted pair (WorkspaceOptions::lift_fixed_bodies) whose lifted distance would stop
+  /// the robot is checked again in its common frame, and keeps the larger bound: then
+  /// true, and `distance` and its witnesses are in the common frame.
+  bool in_common_frame = false;
+  DistanceCache common_cache;  ///< warm start of that check
 };
 
 /// A sphere containing a whole swept volume (broadphase).
@@ -75,9 +81,9 @@ class Workspace {
   /// Whether sweep() computes volume(body, level): always under VolumeSet::Every.
   bool has_volume(int body, int level) const;
 
-  /// The volumes pair `pair` is checked with, both in frame pair_frame(pair), as are
-  /// its witness points: the pair's common frame, or for a lifted pair
-  /// (WorkspaceOptions::lift_fixed_bodies) the frame below the lifted joints.
+  /// The volumes pair `pair` is checked with, both in frame pair_frame(pair): the pair's
+  /// common frame, or for a lifted pair (WorkspaceOptions::lift_fixed_bodies) the frame
+  /// below the lifted joints.
   SschView pair_volume_a(int pair) const { return slot_view(pair_slot_a_[pair]); }
   SschView pair_volume_b(int pair) const { return slot_view(pair_slot_b_[pair]); }
   const BoundingSphere& pair_bounds_a(int pair) const { return slots_[pair_slot_a_[pair]].bounds; }
@@ -85,6 +91,9 @@ class Workspace {
   const BoundingBox& pair_box_a(int pair) const { return slots_[pair_slot_a_[pair]].box; }
   const BoundingBox& pair_box_b(int pair) const { return slots_[pair_slot_b_[pair]].box; }
   int pair_frame(int pair) const { return pair_frame_[pair]; }
+  /// The frame of the pair's last distance and witness points: pair_frame(pair), or the
+  /// common frame where PairResult::in_common_frame.
+  int distance_frame(int pair) const { return pairs_[pair].in_common_frame ? pair_common_frame_[pair] : pair_frame_[pair]; }
   /// The body lifted into pair_frame(pair) (fixed in the common frame), or -1 when
   /// the pair is checked in its common frame.
   int pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
@@ -117,6 +126,7 @@ class Workspace {
 
  private:
   friend void sweep(const Model&, Workspace&);
+  friend std::pair<SschView, SschView> common_frame_volumes(const Model&, Workspace&, int);
   struct Slot {
     std::size_t offset = 0;
     std::size_t capacity = 0;
@@ -126,6 +136,7 @@ class Workspace {
     BoundingBox box;
     bool swept = false;  // computed by sweep() (or constant, level 0)
     bool bounded = false;  // its bounding sphere is kept (the pair table reads it)
+    int epoch = -1;        // on-demand volumes (swept == false): the cycle that computed it
   };
   SschView slot_view(int slot) const;
   std::vector<Vec3> pool_;
@@ -136,7 +147,9 @@ class Workspace {
   std::vector<PairResult> pairs_;
   std::vector<int> pair_level_a_, pair_level_b_;
   std::vector<int> pair_slot_a_, pair_slot_b_;  // the volumes each pair is checked with
-  std::vector<int> pair_frame_, pair_lifted_body_;
+  std::vector<int> pair_frame_, pair_common_frame_, pair_lifted_body_;
+  std::vector<int> pair_common_slot_a_, pair_common_slot_b_;  // lifted pairs: the common-frame volumes
+  int epoch_ = 0;  // sweep() count: the on-demand volumes of this cycle carry it
   std::vector<int> pair_order_;
   std::vector<double> pair_lower_;
 
@@ -168,5 +181,10 @@ BoundingSphere bounding_sphere(SschView v, BoundingBox* box = nullptr);
 /// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
 /// composing joint operations by eq. (7), from ws.motions(). Never allocates.
 void sweep(const Model& model, Workspace& ws);
+
+/// A lifted pair's two volumes in its common frame, valid after sweep(): the moving
+/// body's are swept on demand up to that frame (preallocated; at most once per cycle).
+/// Never allocates.
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair);
 
 }  // namespace kinsweep
