@@ -404,6 +404,32 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
     flags.resize(pts.size());
     pts.resize(reduce_points(pts.data(), pts.size(), directions, flags.data(), &growth));
   };
+  // One operation on `in` into `out`, counted.
+  const auto operate = [&](const JointOperation& op, const JointMotion& m) {
+    const OperationFlops of = operation_flops(op, m, in);
+    if (!of.known && f.known) {
+      f.known = false;
+      f.unknown_operation = op.name();
+    }
+    f.operations += of.flops;
+    f.operation_inputs += in.size();
+    out.resize(in.size() * static_cast<std::size_t>(op.max_points()));
+    const PointSweep ps = op.apply_all(m, in, out.data());
+    out.resize(static_cast<std::size_t>(ps.count));
+    if (of.known && of.points != ps.count) ++f.mismatched_operations;
+  };
+  // The volume `out` done: counted, reduced, bounded.
+  const auto finish = [&]() {
+    f.points_out += out.size();
+    f.radii += 2;
+    if (cap != 0 && out.size() > cap) {
+      f.reductions += reduction_flops(out.data(), out.size(), cap);
+      ++f.reduced_volumes;
+      reduce(out);
+    }
+    // bounding_sphere (workspace.cpp): box centre, farthest squared distance, radius.
+    f.bounds += 6 + (3 + kDot) * static_cast<double>(out.size()) + 3;
+  };
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto path = model.body_path(static_cast<int>(b));
     in = bodies[b].shape.points;
@@ -416,32 +442,13 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
         out.resize(in.size());
         for (std::size_t k = 0; k < in.size(); ++k) out[k] = joint.X_parent_joint * in[k];
       } else {
-        const JointMotion& m = motions[static_cast<std::size_t>(j)];
         const JointOperation* op = swept_operation(*joint.op, in.size(), cap);
         if (op != joint.op.get()) ++f.one_point_substitutions;
-        const OperationFlops of = operation_flops(*op, m, in);
-        if (!of.known && f.known) {
-          f.known = false;
-          f.unknown_operation = op->name();
-        }
-        f.operations += of.flops;
-        f.operation_inputs += in.size();
-        out.resize(in.size() * static_cast<std::size_t>(op->max_points()));
-        const PointSweep ps = op->apply_all(m, in, out.data());
-        out.resize(static_cast<std::size_t>(ps.count));
-        if (of.known && of.points != ps.count) ++f.mismatched_operations;
+        operate(*op, motions[static_cast<std::size_t>(j)]);
         for (Vec3& p : out) p = joint.X_parent_joint * p;
       }
       f.transforms += kTransform * static_cast<double>(out.size());
-      f.points_out += out.size();
-      f.radii += 2;
-      if (cap != 0 && out.size() > cap) {
-        f.reductions += reduction_flops(out.data(), out.size(), cap);
-        ++f.reduced_volumes;
-        reduce(out);
-      }
-      // bounding_sphere (workspace.cpp): box centre, farthest squared distance, radius.
-      f.bounds += 6 + (3 + kDot) * static_cast<double>(out.size()) + 3;
+      finish();
       if (ws_check && static_cast<int>(level) < ws_check->levels(static_cast<int>(b)) &&
           ws_check->has_volume(static_cast<int>(b), static_cast<int>(level)) &&
           ws_check->volume(static_cast<int>(b), static_cast<int>(level)).points.size() != out.size())
@@ -460,26 +467,11 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
     if (joint.op) {
       JointMotion m = motions[static_cast<std::size_t>(s.joint)];
       joint.op->invert(m);
-      const OperationFlops of = operation_flops(*joint.op, m, in);
-      if (!of.known && f.known) {
-        f.known = false;
-        f.unknown_operation = joint.op->name();
-      }
-      f.operations += of.flops;
-      f.operation_inputs += in.size();
-      out.resize(in.size() * static_cast<std::size_t>(joint.op->max_points()));
-      out.resize(static_cast<std::size_t>(joint.op->apply_all(m, in, out.data()).count));
+      operate(*joint.op, m);
     } else {
       out = in;
     }
-    f.points_out += out.size();
-    f.radii += 2;
-    if (cap != 0 && out.size() > cap) {
-      f.reductions += reduction_flops(out.data(), out.size(), cap);
-      ++f.reduced_volumes;
-      reduce(out);
-    }
-    f.bounds += 6 + (3 + kDot) * static_cast<double>(out.size()) + 3;
+    finish();
   }
   f.total = f.operations + f.transforms + f.reductions + f.bounds + f.radii;
   return f;
