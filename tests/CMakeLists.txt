@@ -19,6 +19,15 @@ foreach(module core geometry joints tree distance monitor io viz cli)
     target_link_libraries(test_${module} PRIVATE kinsweep_test_support GTest::gtest_main
                           nlohmann_json::nlohmann_json)
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    # Sanitizer trees (scripts/hardening) share one precompiled header across the test
+    # executables: parsing gtest and Eigen is a third of their compile time there.
+    if(KINSWEEP_SANITIZE AND NOT KINSWEEP_TEST_PCH)
+      set(KINSWEEP_TEST_PCH test_${module})
+      target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+                                <algorithm> <cmath> <map> <memory> <random> <string> <vector>)
+    elseif(KINSWEEP_SANITIZE)
+      target_precompile_headers(test_${module} REUSE_FROM ${KINSWEEP_TEST_PCH})
+    endif()
   endif()
 endforeach()
 if(TARGET test_viz)

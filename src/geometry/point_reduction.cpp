@@ -43,7 +43,21 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 // The extreme point of every direction: points outer, directions inner, so the inner loop
 // vectorises. Built for AVX2 too where the CPU has it (chosen at load time): the same
 // multiplies and adds in wider lanes (no FMA contraction in ISO C++), so bit-identical.
-__attribute__((target_clones("avx2", "default")))
+// Not under ThreadSanitizer: it instruments the clones' load-time resolver, which then
+// runs before the sanitizer's runtime is up and crashes.
+#if defined(__SANITIZE_THREAD__)
+#define KINSWEEP_NO_CLONES 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define KINSWEEP_NO_CLONES 1
+#endif
+#endif
+#ifdef KINSWEEP_NO_CLONES
+#define KINSWEEP_AVX2_CLONES
+#else
+#define KINSWEEP_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+KINSWEEP_AVX2_CLONES
 void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, const double* dx, const double* dy,
                     const double* dz, std::size_t cap, double* best, double* index) {
   for (std::size_t i = 1; i < count; ++i) {

@@ -13,6 +13,7 @@
 
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
+#include "support/scale.hpp"
 
 namespace kinsweep {
 namespace {
@@ -217,7 +218,7 @@ TEST(ReferenceDistance, MatchesBruteForceOnSmallSets) {
   std::mt19937_64 rng(0x5eed0001);
   double worst = 0.0, worst_thin = 0.0;
   int overlaps = 0, separated = 0, flat = 0, loose = 0;
-  constexpr int kPairs = 2000;
+  const int kPairs = testing::scaled(2000, 600);  // KINSWEEP_TEST_SCALE; guards below are relative
   for (int t = 0; t < kPairs; ++t) {
     const SmallPair p = small_pair(rng, t);
     const double s = set_scale(p.a, p.b);

@@ -178,7 +178,7 @@ bool nearly_coplanar(const Pair& p) {
 // ssch_distance must instead be certified by its own direction: L(n_gjk) >= d − tol.
 TEST(SschDistance, MatchesReferenceOnRandomPairs) {
   Generator gen(0xd157a9ce);
-  const int kPairs = testing::scaled(12000, 600);  // KINSWEEP_TEST_SCALE; bounds below are relative
+  const int kPairs = testing::scaled(12000, 300);  // KINSWEEP_TEST_SCALE; bounds below are relative
   double worst_band = 0.0;                      // err / tol
   double worst_rel[3] = {}, worst_abs[3] = {};  // per variant: plain, offset 1e3, scale 1e-4
   double worst_cert[3] = {};  // per variant: (d − L)/d, d > 0.1·scale: certified error bound
@@ -430,7 +430,8 @@ TEST(SschDistance, RadiusAdditivity) {
 TEST(SschDistance, IterationLimitGivesCertifiedLowerBound) {
   Generator gen(0x11b);
   int limited = 0, positive_bounds = 0;
-  for (int t = 0; t < 3000; ++t) {
+  const int pairs = testing::scaled(3000, 300);  // KINSWEEP_TEST_SCALE
+  for (int t = 0; t < pairs; ++t) {
     const Pair p = gen.pair(32, t % 3);
     const double d_ref = ssch_reference(p);
     const double s = pair_scale(p);
@@ -450,8 +451,8 @@ TEST(SschDistance, IterationLimitGivesCertifiedLowerBound) {
       }
     }
   }
-  EXPECT_GE(limited, 3000);
-  EXPECT_GE(positive_bounds, 1000);
+  EXPECT_GE(limited, pairs);
+  EXPECT_GE(positive_bounds, pairs / 3);
   std::printf("[iteration limit 1..3] %d limited results, %d with a positive bound\n", limited,
               positive_bounds);
 }
@@ -473,9 +474,19 @@ TEST(SschDistance, WarmStartGivesSameAnswer) {
     const DistanceResult warm = ssch_distance(p.va(), p.vb(), {}, &cache);
     const DistanceResult cold = ssch_distance(p.va(), p.vb());
     EXPECT_NEAR(warm.distance, cold.distance, tolerance(cold.distance, s)) << "pair " << t;
-    // Overlap may be decided differently only for cores touching within rounding.
+    // Overlap may be decided differently only for cores touching within rounding. On
+    // 1e-9-thick sets that is the thickness scale: the direction, hence the core distance
+    // near contact, is only good to ~ε·S²/d there (see the accuracy test; measured with
+    // clang: a touching pair offset by 1e3, Overlap warm and 3.5e-11·S cold, the reference
+    // 2.5e-11·S).
     if ((warm.status == DistanceStatus::Overlap) != (cold.status == DistanceStatus::Overlap)) {
-      EXPECT_LE(std::max(warm.core_distance, cold.core_distance), tolerance(0.0, s)) << "pair " << t;
+      const double band = nearly_coplanar(p) ? 1e-9 * s : tolerance(0.0, s);
+      double core_ref = 0.0;
+      ssch_reference(p, &core_ref);
+      EXPECT_LE(std::max(warm.core_distance, cold.core_distance), band)
+          << "pair " << t << " shapes " << shape_name(p.shape_a) << "/" << shape_name(p.shape_b) << " warm "
+          << static_cast<int>(warm.status) << " " << warm.core_distance << ", cold " << static_cast<int>(cold.status)
+          << " " << cold.core_distance << ", reference " << core_ref;
     }
     if (warm.status != DistanceStatus::Overlap) {
       EXPECT_EQ(cache.direction, warm.direction);

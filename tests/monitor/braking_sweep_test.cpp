@@ -10,6 +10,7 @@
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "support/sampling.hpp"
+#include "support/scale.hpp"
 
 namespace kinsweep {
 namespace {
@@ -33,9 +34,10 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
   options.urdf.prismatic_braking = {.latency = 0.02, .deceleration = 0.5, .safety_factor = 2.0,
                                     .position_uncertainty = 0.0005, .velocity_uncertainty = 0.01};
   const Model model = load_model(data + "/panda/panda_primitives.urdf", options);
-  Workspace ws(model);
+  Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});  // every root volume is checked
   Rng rng(2026);
   long configurations = 0, point_checks = 0;
+  const int per_trial = scaled(40, 4);  // configurations per braking state; KINSWEEP_TEST_SCALE
   for (int trial = 0; trial < 25; ++trial) {
     State state = State::null(model);
     for (std::size_t i = 0; i < model.inputs().size(); ++i) {
@@ -48,7 +50,7 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
     }
     ASSERT_EQ(run_cycle(model, state, ws).error, StateError::None);
     const auto joints = model.joints();
-    for (int k = 0; k < 40; ++k) {
+    for (int k = 0; k < per_trial; ++k) {
       // One simulated braking configuration: every input brakes from a true state within
       // its uncertainty, with a deceleration at least the assumed one, seen at time t.
       std::vector<double> x(model.inputs().size());

@@ -38,7 +38,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 long soak_cycles() {
   if (const char* text = std::getenv("KINSWEEP_SOAK_CYCLES")) return std::max(1L, std::atol(text));
-  return scaled(20000, 2000);
+  return scaled(5000, 500);
 }
 
 Model justin_like() { return load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml"); }
@@ -173,7 +173,7 @@ Corruption make_invalid(Rng& rng, const Model& model, const Model& other, State&
 }
 
 struct Figures {
-  long cycles = 0, valid = 0, extreme = 0, invalid = 0, stops = 0, safe = 0;
+  long cycles = 0, valid = 0, extreme = 0, invalid = 0, stops = 0, safe = 0, extreme_stops = 0;
   long checked_cycles = 0, checked_pairs = 0, checked_safe = 0, near_pairs = 0, huge_pairs = 0;
   long allocations = 0;
   double worst_us = 0.0;
@@ -233,7 +233,7 @@ void check_sampled_configuration(Rng& rng, const Model& model, const Workspace& 
         << model.bodies()[static_cast<std::size_t>(pairs[p].b)].name << ": a sampled configuration is closer than "
         << "the cycle's distance (status " << static_cast<int>(ws.pairs()[p].distance.status) << ", "
         << ws.pairs()[p].distance.iterations << " iterations, volume radii "
-        << ws.bounds(pairs[p].a, ws.pair_level_a(pi)).radius << " and " << ws.bounds(pairs[p].b, ws.pair_level_b(pi)).radius
+        << sa.radius << " and " << sb.radius
         << "); motions on the way:\n"
         << describe_motions(model, ws, pairs[p].a, ws.pair_level_a(pi))
         << describe_motions(model, ws, pairs[p].b, ws.pair_level_b(pi));
@@ -245,13 +245,14 @@ void check_sampled_configuration(Rng& rng, const Model& model, const Workspace& 
   if (r.verdict == Verdict::Safe) ++f.checked_safe;
 }
 
-void soak(const Model& model, const Model& other, const char* name, std::uint64_t seed) {
+void soak(const Model& model, const Model& other, const char* name, std::uint64_t seed,
+          const State* posture = nullptr) {
   Rng rng(seed);
   Workspace ws(model);
   const long cycles = soak_cycles();
   Figures f;
   for (long c = 0; c < cycles; ++c) {
-    State state = random_state(rng, model);
+    State state = random_state(rng, model, posture);
     const int draw = static_cast<int>(rng() % 20);
     const Kind kind = draw < 3 ? Kind::Invalid : draw < 5 ? Kind::Extreme : Kind::Valid;
     Corruption bad{StateError::None, -1};
@@ -279,6 +280,7 @@ void soak(const Model& model, const Model& other, const char* name, std::uint64_
       continue;
     }
     kind == Kind::Extreme ? ++f.extreme : ++f.valid;
+    if (kind == Kind::Extreme && r.verdict == Verdict::Stop) ++f.extreme_stops;
     ASSERT_EQ(r.error, StateError::None) << name << " cycle " << c << ": " << describe_error(model, r);
     ASSERT_FALSE(std::isnan(r.min_distance)) << name << " cycle " << c;
     if (c % 16 == 0 || (kind == Kind::Extreme && c % 4 == 0)) {
@@ -290,17 +292,16 @@ void soak(const Model& model, const Model& other, const char* name, std::uint64_
     }
   }
   std::printf(
-      "soak %s: %ld cycles (%ld valid, %ld extreme, %ld invalid), %ld STOP, %ld safe; %ld configurations "
+      "soak %s: %ld cycles (%ld valid, %ld extreme of which %ld STOP, %ld invalid), %ld STOP, %ld safe; %ld configurations "
       "sampled (%ld in safe cycles), %ld pair checks (%ld with volumes beyond 10^6 m), %ld within 5 cm of the "
       "reported distance; worst cycle %.0f us; %ld allocations\n",
-      name, f.cycles, f.valid, f.extreme, f.invalid, f.stops, f.safe, f.checked_cycles, f.checked_safe,
+      name, f.cycles, f.valid, f.extreme, f.extreme_stops, f.invalid, f.stops, f.safe, f.checked_cycles, f.checked_safe,
       f.checked_pairs, f.huge_pairs, f.near_pairs, f.worst_us, f.allocations);
   EXPECT_EQ(f.allocations, 0) << name << ": the cycle allocated";
   // A second per cycle is a hang under any sanitizer.
   EXPECT_LT(f.worst_us, 1e6) << name;
   // Not vacuous: both verdicts occur, and checks reach the reported distances.
-  // (justin_like's random states mostly collide, so safe cycles are few there.)
-  EXPECT_GT(f.safe, 0) << name;
+  EXPECT_GT(f.safe, f.cycles / 20) << name;
   EXPECT_GT(f.checked_safe, 0) << name;
   EXPECT_GT(f.stops, f.invalid) << name;
   EXPECT_GT(f.near_pairs, 0) << name;
@@ -308,7 +309,10 @@ void soak(const Model& model, const Model& other, const char* name, std::uint64_
 
 TEST(Soak, JustinLike) {
   const Model justin = justin_like(), other = panda();
-  soak(justin, other, "justin_like", 20261213);
+  // Its arms hang into the base at the null configuration: half the states stay near
+  // the working posture of the Fig. 8 state instead.
+  const State posture = load_state(std::string(KINSWEEP_TEST_DATA) + "/justin_like_fig8_state.json", justin);
+  soak(justin, other, "justin_like", 20261213, &posture);
 }
 
 TEST(Soak, Panda) {

@@ -8,6 +8,17 @@
 
 #include "support/allocation_count.hpp"
 
+// ThreadSanitizer's runtime defines the global operator new and delete itself: under
+// TSan nothing is counted (scripts/hardening runs no allocation test there).
+#if defined(__SANITIZE_THREAD__)
+#define KINSWEEP_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define KINSWEEP_TSAN 1
+#endif
+#endif
+#ifndef KINSWEEP_TSAN
+
 void* operator new(std::size_t n) {
   kinsweep::testing::allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -27,3 +38,4 @@ void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
 void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#endif  // KINSWEEP_TSAN

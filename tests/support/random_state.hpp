@@ -7,12 +7,13 @@
 
 namespace kinsweep::testing {
 
-/// A valid state: each 1-DOF input at Null, an interval of width <= 0.3 within its
-/// limits ([-π, π] without), or a position within its limits with a velocity of
-/// <= 2 units/s; each pose within a few metres, small errors, and a braking motion from
-/// s/alpha intervals or from a velocity of <= 1 m/s, 1 rad/s. In half the states the
-/// coordinates stay near the null configuration (1-DOF within ±0.3, poses within 0.2 m
-/// and 0.3 rad).
-State random_state(Rng& rng, const Model& model);
+/// A valid state. Half the states range widely: each 1-DOF input at Null, an interval
+/// of width <= 0.3 within its limits ([-π, π] without), or a position within its
+/// limits with a velocity of <= 2 units/s; poses within 2 m, errors <= 0.05, braking
+/// from s/alpha intervals or from <= 1 m/s, 1 rad/s. The other half stay close to
+/// `posture` (the null state when null): 1-DOF coordinates within ±0.03 of it
+/// (intervals of width <= 0.03, velocities <= 0.2), poses within 5 cm and 0.05 rad
+/// with small errors and braking motions, so that safe verdicts are common too.
+State random_state(Rng& rng, const Model& model, const State* posture = nullptr);
 
 }  // namespace kinsweep::testing
