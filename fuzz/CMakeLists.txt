@@ -1,6 +1,7 @@
-# libFuzzer targets (docs/hardening.md). The whole tree is built with ASan, UBSan and
-# coverage instrumentation when KINSWEEP_BUILD_FUZZ is on (top-level CMakeLists.txt);
-# only these executables link the fuzzer's main.
+# libFuzzer targets (docs/hardening.md). The whole tree is built with coverage
+# instrumentation and ASan + UBSan (or the KINSWEEP_SANITIZE list: scripts/fuzz-long uses
+# UBSan alone) when KINSWEEP_BUILD_FUZZ is on (top-level CMakeLists.txt); only these
+# executables link the fuzzer's main.
 find_package(console_bridge REQUIRED)
 
 foreach(target urdf srdf model_file state labels)
