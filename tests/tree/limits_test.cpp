@@ -144,6 +144,31 @@ TEST(Limits, UncappedChainIsRefusedUpFront) {
   std::printf("uncapped chain: %s\n", message.c_str());
 }
 
+// One volume alone would pass the budget: refused naming the body and the frame.
+TEST(Limits, OneVolumeBeyondTheBudgetIsRefusedNamingItsFrame) {
+  ModelBuilder b("world", "one");
+  const Interval limits{-2, 2};
+  b.add_joint({"j", JointKind::Revolute, "world", "link", Isometry::Identity(), Vec3::UnitZ(), limits,
+               make_operation(OperationSpec{"circ2"}, Vec3::UnitZ(), limits)});
+  b.add_input("j", InputKind::OneDof, {{"j"}}, limits);
+  Ssch big;
+  for (int i = 0; i < 600; ++i) big.points.emplace_back(0.1 + 0.001 * i, 0.0, 0.0);
+  b.add_body("big", "link", big);
+  const Model model = b.build();
+  WorkspaceOptions o;
+  o.volumes = VolumeSet::Every;  // no pairs: the root volume is asked for directly
+  o.max_points_per_volume = 0;
+  o.max_total_points = 1000;  // 600 points fit; their Circ2 sweep (1,200) does not
+  std::string message;
+  try {
+    Workspace ws(model, o);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("body 'big': its swept volume in frame 'world' could need more than 1000"), std::string::npos)
+      << message;
+}
+
 TEST(Limits, TotalPointBudgetRefusesLargeModels) {
   const Model model = forest(100, 10);
   WorkspaceOptions o;
