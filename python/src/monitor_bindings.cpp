@@ -308,7 +308,8 @@ holds the message naming the joint, and `pairs` is empty.
             return out;
           },
           R"doc(Every checked pair, in Model.pairs order, as a dict:
-a, b (body names), frame (the common frame the pair is checked in), distance [m]
+a, b (body names), frame (the frame the distance was measured in: the common frame,
+or the frame below a mobile base for a lifted pair, docs/realtime.md), distance [m]
 (the certified lower bound when lower_bound_only), witness_a, witness_b (closest
 points, numpy (3,), in `frame`), direction (unit, from a towards b; zero on overlap),
 status ('converged', 'overlap'; or, when distance is only a certified lower bound:
