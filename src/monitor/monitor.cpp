@@ -250,14 +250,17 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
 
   int refined = 0;
   bool out_of_budget = false;  // latched: no clock reads once the budget is spent
+  const auto budget_spent = [&]() {
+    if (limited && !out_of_budget)
+      out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
+                      (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
+    return out_of_budget;
+  };
   for (int c = 0; c < candidates; ++c) {
     const int p = order[static_cast<std::size_t>(c)];
     PairResult& pr = results[static_cast<std::size_t>(p)];
     // The budget is read before each refinement: a cycle overruns it by at most one GJK run.
-    if (limited && !out_of_budget)
-      out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
-                      (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
-    const bool budget_left = !out_of_budget;
+    const bool budget_left = !budget_spent();
     pr.in_common_frame = false;
     if (budget_left) {
       pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
@@ -284,10 +287,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     PairResult& pr = results[p];
     const int pi = static_cast<int>(p);
     if (!ws.pair_lifted(pi) || pr.distance.lower_bound > safety) continue;
-    if (limited && !out_of_budget)
-      out_of_budget = (options.max_refinements >= 0 && refined >= options.max_refinements) ||
-                      (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
-    if (out_of_budget) break;
+    if (budget_spent()) break;
     const auto [a, b] = common_frame_volumes(model, ws, pi);
     const DistanceResult common = ssch_distance(a, b, DistanceOptions{}, &pr.common_cache);
     ++refined;

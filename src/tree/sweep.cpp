@@ -6,11 +6,24 @@
 
 namespace kinsweep {
 
+void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra) {
+  Vec3* dst = pool_.data() + to.offset;
+  double growth = 0.0;
+  to.count = reducer_.reduce(dst, count, &growth);
+  to.radius = from.radius + extra + growth;
+  if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
+}
+
+const JointOperation& Workspace::swept_operation(const JointOperation& op, std::size_t count) const {
+  const JointOperation* one = op.one_point_variant();
+  const std::size_t cap = reducer_.cap();
+  return one && cap != 0 && count * static_cast<std::size_t>(op.max_points()) > cap ? *one : op;
+}
+
 // Eq. (7): V(r + max_k r_k; [T_{j<-i*} p_k^l]) contains T_{j<-i} V(r; [p_k]), applied
 // joint by joint from the body's frame to the root (eq. (8)).
 void sweep(const Model& model, Workspace& ws) {
   const auto joints = model.joints();
-  const std::size_t cap = ws.reducer_.cap();
   Workspace::Slot* slots = ws.slots_.data();
   Vec3* pool = ws.pool_.data();
   const auto from_slot = [&](const Workspace::Step& s) -> Workspace::Slot& {
@@ -24,13 +37,7 @@ void sweep(const Model& model, Workspace& ws) {
     const Isometry& X = joint.X_parent_joint;
     const auto finish = [&](const Workspace::Step& s, std::size_t count, double extra) {
       Workspace::Slot& from = from_slot(s);
-      Workspace::Slot& to = (&from)[1];
-      Vec3* dst = pool + to.offset;
-      double growth = 0.0;
-      count = ws.reducer_.reduce(dst, count, &growth);
-      to.count = count;
-      to.radius = from.radius + extra + growth;
-      if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, count), to.radius}, &to.box);
+      ws.finish_slot(from, (&from)[1], count, extra);
     };
     if (!joint.op) {
       for (int i = g.begin; i < g.end; ++i) {
@@ -43,17 +50,14 @@ void sweep(const Model& model, Workspace& ws) {
       }
       continue;
     }
-    // Over the cap, a non-multiplying variant (Circ1 for Circ2) costs less tightness
-    // than dropping points afterwards.
     const JointOperation* op = joint.op.get();
     const JointOperation* one = op->one_point_variant();
-    const auto max_points = static_cast<std::size_t>(op->max_points());
     std::size_t n_op = 0, n_one = 0;
     for (int i = g.begin; i < g.end; ++i) {
       const Workspace::Step& s = ws.steps_[static_cast<std::size_t>(i)];
       const Workspace::Slot& from = from_slot(s);
       const SweepTask t{std::span<const Vec3>(pool + from.offset, from.count), pool + (&from)[1].offset, {}};
-      if (one && cap != 0 && from.count * max_points > cap) {
+      if (&ws.swept_operation(*op, from.count) != op) {
         ws.variant_tasks_[n_one] = t;
         ws.variant_steps_[n_one++] = i;
       } else {
@@ -93,10 +97,7 @@ void sweep(const Model& model, Workspace& ws) {
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
     }
-    double growth = 0.0;
-    to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
-    to.radius = from.radius + r.radius + growth;
-    if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
+    ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius);
   }
 }
 
@@ -115,7 +116,6 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
   while (!ready(slot)) --slot;
   const auto path = model.body_path(moving);
   const auto joints = model.joints();
-  const std::size_t cap = ws.reducer_.cap();
   for (; slot < target; ++slot) {
     Workspace::Slot& from = ws.slots_[static_cast<std::size_t>(slot)];
     Workspace::Slot& to = ws.slots_[static_cast<std::size_t>(slot + 1)];
@@ -125,18 +125,13 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
     Vec3* dst = ws.pool_.data() + to.offset;
     PointSweep r{static_cast<int>(from.count), 0.0};
     if (joint.op) {
-      const JointOperation* op = joint.op.get();
-      const JointOperation* one = op->one_point_variant();
-      if (one && cap != 0 && from.count * static_cast<std::size_t>(op->max_points()) > cap) op = one;
       SweepTask task{std::span<const Vec3>(in, from.count), dst, {}};
-      op->apply_batch_in_parent(ws.motions_[static_cast<std::size_t>(j)], joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      ws.swept_operation(*joint.op, from.count).apply_batch_in_parent(ws.motions_[static_cast<std::size_t>(j)], joint.X_parent_joint, std::span<SweepTask>(&task, 1));
       r = task.result;
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];
     }
-    double growth = 0.0;
-    to.count = ws.reducer_.reduce(dst, static_cast<std::size_t>(r.count), &growth);
-    to.radius = from.radius + r.radius + growth;
+    ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius);
     to.epoch = ws.epoch_;
   }
   return {ws.slot_view(ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]),

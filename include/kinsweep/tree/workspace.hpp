@@ -139,6 +139,12 @@ class Workspace {
     int epoch = -1;        // on-demand volumes (swept == false): the cycle that computed it
   };
   SschView slot_view(int slot) const;
+  // The `count` points just written into `to` from `from`: reduced to the cap, the
+  // radius grown by the operation's `extra` and the reduction, bounds kept if needed.
+  void finish_slot(const Slot& from, Slot& to, std::size_t count, double extra);
+  // What the sweep applies to `count` points: over the cap, the operation's one-point
+  // variant (Circ1 for Circ2), which costs less tightness than dropping points after.
+  const JointOperation& swept_operation(const JointOperation& op, std::size_t count) const;
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
