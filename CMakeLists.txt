@@ -47,7 +47,7 @@ find_package(assimp REQUIRED)
 # The core library: what a control loop links. Visualisation (src/viz) is apart, so the
 # real-time core never depends on OpenCV.
 file(GLOB_RECURSE KINSWEEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/viz/")
+list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/(viz|sensor_io)/")
 add_library(kinsweep ${KINSWEEP_SOURCES})
 add_library(kinsweep::kinsweep ALIAS kinsweep)
 target_include_directories(kinsweep PUBLIC
@@ -69,6 +69,19 @@ target_compile_options(kinsweep_viz PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(kinsweep_viz PUBLIC kinsweep ${OpenCV_LIBS}
   PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r)
 target_include_directories(kinsweep_viz SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Sensor readers: point-cloud files (PCD through liblzf, PLY), OctoMaps and depth images.
+# Apart from the core, which takes points as arrays and links none of the readers.
+find_package(liblzf REQUIRED)
+find_package(octomap REQUIRED)
+file(GLOB_RECURSE KINSWEEP_SENSOR_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sensor_io/*.cpp)
+add_library(kinsweep_sensor_io ${KINSWEEP_SENSOR_IO_SOURCES} ${PROJECT_SOURCE_DIR}/include/kinsweep/sensor_io/point_cloud.hpp)
+set_target_properties(kinsweep_sensor_io PROPERTIES LINKER_LANGUAGE CXX)
+add_library(kinsweep::sensor_io ALIAS kinsweep_sensor_io)
+target_compile_options(kinsweep_sensor_io PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(kinsweep_sensor_io PUBLIC kinsweep
+  PRIVATE liblzf::liblzf ${OCTOMAP_LIBRARIES} opencv_core opencv_imgcodecs opencv_calib3d)
+target_include_directories(kinsweep_sensor_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 if(KINSWEEP_BUILD_CLI)
   add_subdirectory(bench)
