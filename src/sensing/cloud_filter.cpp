@@ -1,0 +1,164 @@
+#include "kinsweep/sensing/cloud_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/distance/ssch_distance.hpp"
+
+namespace kinsweep {
+namespace {
+
+bool finite(const Vec3& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+
+/// The self bodies bucketed on a coarse grid over the union of their boxes (grown by
+/// the padding): a point far from every body costs one box test, a point near them a
+/// box test per body of its bucket, and only points inside a body's box the exact test.
+class SelfBuckets {
+ public:
+  SelfBuckets(std::span<const Ssch> bodies, double padding) : bodies_(bodies), padding_(padding) {
+    lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
+    hi_ = -lo_;
+    box_lo_.reserve(bodies.size());
+    box_hi_.reserve(bodies.size());
+    double mean_size = 0.0;
+    for (const Ssch& b : bodies) {
+      Vec3 l = b.points[0], h = b.points[0];
+      for (const Vec3& p : b.points) l = l.cwiseMin(p), h = h.cwiseMax(p);
+      // Grown by a relative margin as well: the box test only culls, it must never
+      // cull a point the exact test would remove.
+      const double grow = (b.radius + padding) * (1.0 + 1e-9) + 1e-9 * (l.cwiseAbs().maxCoeff() + h.cwiseAbs().maxCoeff());
+      l.array() -= grow;
+      h.array() += grow;
+      box_lo_.push_back(l);
+      box_hi_.push_back(h);
+      lo_ = lo_.cwiseMin(l);
+      hi_ = hi_.cwiseMax(h);
+      mean_size += (h - l).maxCoeff();
+    }
+    if (bodies.empty()) return;
+    mean_size /= static_cast<double>(bodies.size());
+    // Buckets about a body's size, at most 32 per axis.
+    for (int k = 0; k < 3; ++k) {
+      dims_[k] = std::clamp(static_cast<int>((hi_[k] - lo_[k]) / std::max(mean_size, 1e-9)), 1, 32);
+      scale_[k] = dims_[k] / std::max(hi_[k] - lo_[k], 1e-300);
+    }
+    const int n_buckets = dims_[0] * dims_[1] * dims_[2];
+    start_.assign(static_cast<std::size_t>(n_buckets) + 1, 0);
+    // Two passes (count, fill): CSR lists of the bodies overlapping each bucket.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int bi = 0; bi < static_cast<int>(bodies.size()); ++bi) {
+        int a[3], e[3];
+        for (int k = 0; k < 3; ++k) {
+          a[k] = bucket(box_lo_[bi][k], k);
+          e[k] = bucket(box_hi_[bi][k], k);
+        }
+        for (int x = a[0]; x <= e[0]; ++x)
+          for (int y = a[1]; y <= e[1]; ++y)
+            for (int z = a[2]; z <= e[2]; ++z) {
+              const int cell = (x * dims_[1] + y) * dims_[2] + z;
+              if (pass == 0) {
+                ++start_[cell + 1];
+              } else {
+                list_[fill_[cell]++] = bi;
+              }
+            }
+      }
+      if (pass == 0) {
+        for (int c = 0; c < n_buckets; ++c) start_[c + 1] += start_[c];
+        list_.resize(start_[n_buckets]);
+        fill_.assign(start_.begin(), start_.end() - 1);
+      }
+    }
+  }
+
+  /// True when p is within the padding of some body.
+  bool near(const Vec3& p) const {
+    if (bodies_.empty()) return false;
+    if ((p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return false;
+    const int cell = (bucket(p.x(), 0) * dims_[1] + bucket(p.y(), 1)) * dims_[2] + bucket(p.z(), 2);
+    for (int i = start_[cell]; i < start_[cell + 1]; ++i) {
+      const int bi = list_[i];
+      if ((p.array() < box_lo_[bi].array()).any() || (p.array() > box_hi_[bi].array()).any()) continue;
+      const DistanceResult r =
+          ssch_distance(bodies_[bi].view(), SschView{std::span<const Vec3>(&p, 1), 0.0});
+      if (r.distance <= padding_) return true;
+    }
+    return false;
+  }
+
+ private:
+  int bucket(double x, int k) const {
+    return std::clamp(static_cast<int>((x - lo_[k]) * scale_[k]), 0, dims_[k] - 1);
+  }
+
+  std::span<const Ssch> bodies_;
+  double padding_;
+  Vec3 lo_, hi_;
+  int dims_[3] = {1, 1, 1};
+  double scale_[3] = {0, 0, 0};
+  std::vector<Vec3> box_lo_, box_hi_;
+  std::vector<int> start_, list_, fill_;
+};
+
+}  // namespace
+
+CloudFilterStats filter_cloud(std::span<const Vec3> in, const CloudFilter& filter, std::vector<Vec3>& out) {
+  require(std::isfinite(filter.self_padding) && filter.self_padding >= 0.0,
+          "filter_cloud: self_padding must be finite and >= 0, got " + std::to_string(filter.self_padding));
+  Isometry X_box_cloud = Isometry::Identity();
+  Vec3 half = Vec3::Zero();
+  if (filter.region) {
+    require(filter.region->X_cloud_box.matrix().allFinite(), "filter_cloud: region pose is not finite");
+    require(filter.region->half_extents.allFinite() && (filter.region->half_extents.array() >= 0.0).all(),
+            "filter_cloud: region half_extents must be finite and >= 0");
+    X_box_cloud = filter.region->X_cloud_box.inverse(Eigen::Isometry);
+    half = filter.region->half_extents;
+  }
+  if (filter.ground) {
+    const GroundFilter& g = *filter.ground;
+    require(g.normal.allFinite() && std::abs(g.normal.norm() - 1.0) <= 1e-6,
+            "filter_cloud: ground normal must be a finite unit vector");
+    require(std::isfinite(g.offset) && std::isfinite(g.height), "filter_cloud: ground offset and height must be finite");
+  }
+  for (std::size_t i = 0; i < filter.self_bodies.size(); ++i) {
+    const Ssch& b = filter.self_bodies[i];
+    bool ok = !b.points.empty() && std::isfinite(b.radius) && b.radius >= 0.0;
+    for (const Vec3& p : b.points) ok = ok && finite(p);
+    require(ok, "filter_cloud: self body " + std::to_string(i) +
+                    " must have points, all finite, and a finite radius >= 0");
+  }
+
+  const SelfBuckets self(filter.self_bodies, filter.self_padding);
+  CloudFilterStats stats;
+  stats.points_in = in.size();
+  out.clear();
+  out.reserve(in.size());
+  for (const Vec3& p : in) {
+    if (!finite(p)) {
+      ++stats.non_finite;
+      continue;
+    }
+    if (filter.region) {
+      const Vec3 b = X_box_cloud * p;
+      if (!(b.cwiseAbs().array() <= half.array()).all()) {
+        ++stats.outside_region;
+        continue;
+      }
+    }
+    if (filter.ground && filter.ground->normal.dot(p) - filter.ground->offset <= filter.ground->height) {
+      ++stats.ground;
+      continue;
+    }
+    if (self.near(p)) {
+      ++stats.self_filtered;
+      continue;
+    }
+    out.push_back(p);
+  }
+  stats.points_used = out.size();
+  return stats;
+}
+
+}  // namespace kinsweep
