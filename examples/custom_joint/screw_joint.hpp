@@ -34,6 +34,7 @@ class ScrewJoint final : public kinsweep::JointOperation {
   /// Throws kinsweep::Error on a non-finite pitch or pieces < 1.
   ScrewJoint(double pitch, int pieces);
 
+  kinsweep::JointKind motion_kind() const override { return kinsweep::JointKind::Custom; }
   std::string name() const override { return "screw" + std::to_string(pieces_); }
   int max_points() const override { return pieces_ * 4 > 8 ? pieces_ * 4 : 8; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

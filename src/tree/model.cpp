@@ -8,23 +8,18 @@
 
 namespace kinsweep {
 
-const char* to_string(JointKind kind) {
-  switch (kind) {
-    case JointKind::Fixed: return "fixed";
-    case JointKind::Revolute: return "revolute";
-    case JointKind::Prismatic: return "prismatic";
-    case JointKind::Location: return "location";
-    case JointKind::Orientation: return "orientation";
-    case JointKind::Vehicle: return "vehicle";
-    case JointKind::Custom: return "custom";
-  }
-  return "unknown";
-}
-
 namespace {
 int lookup(const std::unordered_map<std::string, int>& index, const std::string& name) {
   const auto it = index.find(name);
   return it == index.end() ? -1 : it->second;
+}
+// An operation reads the motion fields of one joint kind; on a joint of another kind it
+// would read fields that are never set (Circ2 on a location joint sees q = [0, 0] and
+// returns the point unmoved), so the swept volume would miss the motion.
+void require_matching_kind(const std::string& where, JointKind joint_kind, const JointOperation& op) {
+  require(op.motion_kind() == joint_kind,
+          where + ": operation '" + op.name() + "' sweeps " + to_string(op.motion_kind()) + " motion, but the joint is " +
+              to_string(joint_kind));
 }
 }  // namespace
 
@@ -74,6 +69,7 @@ int ModelBuilder::add_joint(const JointSpec& spec) {
   require(model_.find_frame(spec.child) < 0, where + ": child frame '" + spec.child + "' already exists");
   require(spec.X_parent_joint.matrix().allFinite(), where + ": non-finite origin");
   require(spec.kind == JointKind::Fixed || spec.op != nullptr, where + ": a moving joint needs an operation");
+  if (spec.kind != JointKind::Fixed) require_matching_kind(where, spec.kind, *spec.op);
   if (spec.kind == JointKind::Revolute || spec.kind == JointKind::Prismatic) {
     require(spec.axis.allFinite() && std::abs(spec.axis.norm() - 1.0) < 1e-9, where + ": axis must be a unit vector");
   }
@@ -184,6 +180,7 @@ void ModelBuilder::set_operation(const std::string& joint, JointOperationPtr op)
   require(j >= 0, "set_operation: unknown joint '" + joint + "'");
   require(op != nullptr, "set_operation: null operation for joint '" + joint + "'");
   require(model_.joints_[j].kind != JointKind::Fixed, "set_operation: joint '" + joint + "' is fixed");
+  require_matching_kind("set_operation: joint '" + joint + "'", model_.joints_[j].kind, *op);
   model_.joints_[j].op = std::move(op);
 }
 

@@ -132,6 +132,7 @@ TEST(OrientationMonteCarlo, Rot3D4) { orientation_monte_carlo("rot3d4", Rot3D4()
 // Rot3D4 with its square shrunk to f3 = 0.8·sin β (NOTES.md §1).
 class Rot3D4Shrunk final : public JointOperation {
  public:
+  kinsweep::JointKind motion_kind() const override { return kinsweep::JointKind::Orientation; }
   std::string name() const override { return "rot3d4 f3 = 0.8 sin(beta)"; }
   int max_points() const override { return 4; }
   PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {

@@ -415,6 +415,7 @@ TEST(VehicleMonteCarlo, DetectsNonConservativeBounds) {
       "printed eq. (19), expected to fail",
       [](int) {
         struct Printed final : JointOperation {
+          JointKind motion_kind() const override { return JointKind::Vehicle; }
           std::string name() const override { return "printed_vehicle_x"; }
           int max_points() const override { return 4; }
           PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
@@ -434,6 +435,7 @@ TEST(VehicleMonteCarlo, DetectsNonConservativeBounds) {
 // Eq. (22) with the sign of Q(α) flipped (NOTES.md) puts the apexes inside the arcs.
 TEST(VehicleMonteCarlo, DetectsFlippedSignOfQ) {
   struct Flipped final : JointOperation {
+    JointKind motion_kind() const override { return JointKind::Vehicle; }
     std::string name() const override { return "vehicle_circ:2 with -Q"; }
     int max_points() const override { return 13; }
     PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {

@@ -76,6 +76,7 @@ SweepResult apply_checked(const JointOperation& op, const JointMotion& m, const 
 class ScaledRadiusOperation final : public JointOperation {
  public:
   ScaledRadiusOperation(JointOperationPtr inner, double factor) : inner_(std::move(inner)), factor_(factor) {}
+  JointKind motion_kind() const override { return inner_->motion_kind(); }
   std::string name() const override { return inner_->name() + "*" + std::to_string(factor_); }
   int max_points() const override { return inner_->max_points(); }
   PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {

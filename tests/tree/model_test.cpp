@@ -110,5 +110,86 @@ TEST(Workspace, PointExplosionIsRefusedUpFront) {
   EXPECT_LE(capped.point_capacity(), 41u * 2u * WorkspaceOptions{}.max_points_per_volume + 8u);
 }
 
+namespace kind_match {
+
+// A user operation that reads the coordinate q of a joint whose kinematics the tree
+// does not know (a screw, a cam).
+struct CustomLift final : JointOperation {
+  JointKind motion_kind() const override { return JointKind::Custom; }
+  std::string name() const override { return "custom_lift"; }
+  int max_points() const override { return 1; }
+  PointSweep apply(const JointMotion&, const Vec3& p, Vec3* out) const override {
+    out[0] = p;
+    return {1, 1.0};
+  }
+};
+
+std::vector<JointOperationPtr> every_operation() {
+  std::vector<JointOperationPtr> ops;
+  for (const std::string& type : operation_types())
+    if (type != "fixed") ops.push_back(make_operation(OperationSpec{type}, Vec3::UnitZ()));
+  ops.push_back(std::make_shared<CustomLift>());
+  return ops;
+}
+
+constexpr JointKind moving_kinds[] = {JointKind::Revolute, JointKind::Prismatic, JointKind::Location,
+                                      JointKind::Orientation, JointKind::Vehicle, JointKind::Custom};
+
+}  // namespace kind_match
+
+// Circ2 on a location joint would read q = [0, 0] and return the point unmoved: not
+// conservative. Every (joint kind, operation) pair is tried, when the joint is added and
+// when its operation is replaced; only matching kinds are accepted, and the refusal
+// names the joint, the operation and both kinds.
+TEST(Model, OperationOfAnotherJointKindIsRefused) {
+  using namespace kind_match;
+  const auto ops = every_operation();
+  std::set<JointKind> op_kinds;
+  int accepted = 0, refused = 0;
+  for (const JointKind kind : moving_kinds) {
+    for (const JointOperationPtr& op : ops) {
+      op_kinds.insert(op->motion_kind());
+      const bool match = op->motion_kind() == kind;
+      const auto add = [&](ModelBuilder& b, const JointOperationPtr& with) {
+        ModelBuilder::JointSpec s;
+        s.name = "j";
+        s.kind = kind;
+        s.parent = "world";
+        s.child = "link";
+        s.op = with;
+        b.add_joint(s);
+      };
+      ModelBuilder direct("world");
+      if (match) {
+        EXPECT_NO_THROW(add(direct, op)) << op->name() << " on " << to_string(kind);
+        ++accepted;
+        continue;
+      }
+      ++refused;
+      try {
+        add(direct, op);
+        ADD_FAILURE() << op->name() << " accepted on a " << to_string(kind) << " joint";
+      } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("joint 'j'"), std::string::npos) << what;
+        EXPECT_NE(what.find(op->name()), std::string::npos) << what;
+        EXPECT_NE(what.find(to_string(kind)), std::string::npos) << what;
+        EXPECT_NE(what.find(to_string(op->motion_kind())), std::string::npos) << what;
+      }
+      // The same refusal when a matching joint's operation is replaced afterwards.
+      ModelBuilder replaced("world");
+      const auto matching = std::find_if(ops.begin(), ops.end(), [&](const auto& o) { return o->motion_kind() == kind; });
+      ASSERT_NE(matching, ops.end()) << "no operation of kind " << to_string(kind);
+      add(replaced, *matching);
+      EXPECT_THROW(replaced.set_operation("j", op), Error) << op->name() << " replaced onto " << to_string(kind);
+      EXPECT_NO_THROW(replaced.set_operation("j", *matching));
+    }
+  }
+  // Every moving kind has an operation, so both branches ran for each kind.
+  EXPECT_EQ(op_kinds.size(), std::size(moving_kinds));
+  EXPECT_EQ(accepted, static_cast<int>(ops.size()));
+  EXPECT_EQ(refused, static_cast<int>(ops.size()) * (static_cast<int>(std::size(moving_kinds)) - 1));
+}
+
 }  // namespace
 }  // namespace kinsweep

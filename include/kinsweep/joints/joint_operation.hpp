@@ -7,6 +7,7 @@
 #include <string>
 
 #include "kinsweep/core/types.hpp"
+#include "kinsweep/joints/joint_kind.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
 
 namespace kinsweep {
@@ -54,6 +55,13 @@ class JointOperation {
 
   /// Short identifier, e.g. "circ2" or "vehicle_circ".
   virtual std::string name() const = 0;
+
+  /// The joint kind whose motion fields this operation reads (Revolute: JointMotion::q
+  /// as an angle; Location: translation and position_error; ...). ModelBuilder refuses
+  /// the operation on a joint of any other kind: it would read fields that kind never
+  /// sets and return the point unmoved, which is not conservative. User operations on
+  /// joints whose kinematics the tree does not know declare JointKind::Custom.
+  virtual JointKind motion_kind() const = 0;
 
   /// Upper bound on the points apply() writes for one input point.
   virtual int max_points() const = 0;

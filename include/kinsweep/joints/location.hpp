@@ -13,6 +13,7 @@ namespace kinsweep {
 /// Result: the point p + t with radius Δ, exact. max_points() = 1.
 class Trans3D1 final : public JointOperation {
  public:
+  JointKind motion_kind() const override { return JointKind::Location; }
   std::string name() const override { return "trans3d1"; }
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

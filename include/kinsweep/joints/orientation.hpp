@@ -20,6 +20,7 @@ namespace kinsweep {
 /// never smaller. β = 0 or p = 0 give the point p*. max_points() = 1.
 class Rot3D1 final : public JointOperation {
  public:
+  JointKind motion_kind() const override { return JointKind::Orientation; }
   std::string name() const override { return "rot3d1"; }
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -37,6 +38,7 @@ class Rot3D1 final : public JointOperation {
 /// Rot3D1 does. β = 0 or p = 0 give the single point p*. max_points() = 4.
 class Rot3D4 final : public JointOperation {
  public:
+  JointKind motion_kind() const override { return JointKind::Orientation; }
   std::string name() const override { return "rot3d4"; }
   int max_points() const override { return 4; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

@@ -19,6 +19,7 @@ class Trans1 final : public JointOperation {
   /// a finite unit vector (|‖a‖ − 1| <= 1e-6; it is renormalised).
   explicit Trans1(const Vec3& axis_joint);
 
+  JointKind motion_kind() const override { return JointKind::Prismatic; }
   std::string name() const override { return "trans1"; }
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -38,6 +39,7 @@ class Trans2 final : public JointOperation {
   /// Same preconditions as Trans1.
   explicit Trans2(const Vec3& axis_joint);
 
+  JointKind motion_kind() const override { return JointKind::Prismatic; }
   std::string name() const override { return "trans2"; }
   int max_points() const override { return 2; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

@@ -44,6 +44,7 @@ class Circ1 final : public JointOperation {
   /// finite unit vector (|‖a‖ − 1| <= 1e-6; it is renormalised) and max_subarcs >= 1.
   explicit Circ1(const Vec3& axis_joint, int max_subarcs = 1);
 
+  JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override { return "circ1"; }
   int max_points() const override { return max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -77,6 +78,7 @@ class Circ2 final : public JointOperation {
   /// Same preconditions as Circ1.
   explicit Circ2(const Vec3& axis_joint, int max_subarcs = 1);
 
+  JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override { return "circ2"; }
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -117,6 +119,7 @@ class CircN final : public JointOperation {
   CircN(const Vec3& axis_joint, int n, int max_subarcs = 1);
 
   /// "circn:<N>", the spec string parse_operation_spec() accepts.
+  JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override;
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

@@ -50,6 +50,7 @@ class VehicleX final : public JointOperation {
   /// Throws Error unless max_subarcs >= 1.
   explicit VehicleX(int max_subarcs = 1);
 
+  JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override { return "vehicle_x"; }
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -74,6 +75,7 @@ class VehicleXOmni final : public JointOperation {
   /// Throws Error unless max_subarcs >= 1.
   explicit VehicleXOmni(int max_subarcs = 1);
 
+  JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override { return "vehicle_x_omni"; }
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -106,6 +108,7 @@ class VehicleCirc final : public JointOperation {
   explicit VehicleCirc(int L, int max_subarcs = 1);
 
   /// "vehicle_circ:<L>", the spec string parse_operation_spec() accepts.
+  JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override;
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -137,6 +140,7 @@ class VehicleCircOmni final : public JointOperation {
   explicit VehicleCircOmni(int L, int max_subarcs = 1);
 
   /// "vehicle_circ_omni:<L>".
+  JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override;
   int max_points() const override;
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

@@ -11,15 +11,11 @@
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/ssch.hpp"
+#include "kinsweep/joints/joint_kind.hpp"
 #include "kinsweep/joints/joint_operation.hpp"
 #include "kinsweep/monitor/braking.hpp"
 
 namespace kinsweep {
-
-/// What kind of motion an abstract joint has; selects which JointMotion fields it reads.
-enum class JointKind { Fixed, Revolute, Prismatic, Location, Orientation, Vehicle, Custom };
-
-const char* to_string(JointKind kind);
 
 /// A frame C_k of the tree. Frame 0 is the root.
 struct Frame {
