@@ -11,7 +11,7 @@ target_compile_definitions(kinsweep_test_support PUBLIC
   KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One executable per source module, mirroring src/.
-foreach(module core geometry joints tree distance monitor io viz cli)
+foreach(module core geometry joints tree distance monitor sensing sensor_io io viz cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   # The CLI tests run the kinsweep executable: none without it (KINSWEEP_BUILD_CLI=OFF).
   if(sources AND NOT (module STREQUAL "cli" AND NOT TARGET kinsweep_cli))
@@ -30,6 +30,9 @@ foreach(module core geometry joints tree distance monitor io viz cli)
     endif()
   endif()
 endforeach()
+if(TARGET test_sensor_io)
+  target_link_libraries(test_sensor_io PRIVATE kinsweep::sensor_io)
+endif()
 if(TARGET test_viz)
   target_link_libraries(test_viz PRIVATE kinsweep::viz assimp::assimp)  # reloads exported meshes
 endif()
