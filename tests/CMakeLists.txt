@@ -35,6 +35,7 @@ if(TARGET test_sensor_io)
 endif()
 if(TARGET test_viz)
   target_link_libraries(test_viz PRIVATE kinsweep::viz assimp::assimp)  # reloads exported meshes
+  target_link_libraries(test_viz PRIVATE kinsweep::sensor_io)  # reads depth images and clouds
 endif()
 if(TARGET test_cli AND TARGET kinsweep_cli)
   target_compile_definitions(test_cli PRIVATE KINSWEEP_CLI="$<TARGET_FILE:kinsweep_cli>")
