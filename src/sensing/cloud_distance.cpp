@@ -12,6 +12,13 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// max(0, x − s) computed so that it never exceeds the exact value: s rounded up by
+/// 2ε, the difference shrunk by 2ε (fl(a − b) errs by ε relative to a − b).
+double minus_certified(double x, double s) {
+  if (s == 0.0) return std::max(0.0, x);
+  return std::max(0.0, (x - s * (1.0 + 2.0 * kEps)) * (1.0 - 2.0 * kEps));
+}
+
 /// The body's box (points ± radius, rounded outward) and what the traversal needs.
 struct Query {
   SschView body;
@@ -21,13 +28,34 @@ struct Query {
   /// (GJK's certified lower bound) is below the true distance by at most GJK's
   /// tolerance, which this covers (docs/sensing.md#exactness).
   double slack_abs;
+  /// Separating slab along the direction u of the best cell found so far: for any
+  /// unit u, dist(body, X) >= min_{x∈X} u·x − (max_k u·p_k + r) (docs/realtime.md,
+  /// support gap). Near-ties under a flat face are then cleared without GJK.
+  bool has_slab = false;
+  Vec3 u = Vec3::Zero();
+  double support = 0.0;  ///< max_k u·p_k + r
+  double support_scale = 0.0;  ///< max_k ‖p_k‖₁ + r: bounds the rounding of the support
 };
 
-/// max(0, x − s) computed so that it never exceeds the exact value: s rounded up by
-/// 2ε, the difference shrunk by 2ε (fl(a − b) errs by ε relative to a − b).
-double minus_certified(double x, double s) {
-  if (s == 0.0) return std::max(0.0, x);
-  return std::max(0.0, (x - s * (1.0 + 2.0 * kEps)) * (1.0 - 2.0 * kEps));
+void set_slab(Query& q, const Vec3& u) {
+  if (!(u.squaredNorm() > 0.5) || !u.allFinite()) return;
+  double best = -std::numeric_limits<double>::infinity(), scale = 0.0;
+  for (const Vec3& p : q.body.points) {
+    best = std::max(best, u.dot(p));
+    scale = std::max(scale, p.lpNorm<1>());
+  }
+  q.has_slab = true;
+  q.u = u;
+  q.support = best + q.body.radius;
+  q.support_scale = scale + q.body.radius;
+}
+
+/// The slab bound of a set whose smallest u·x is m (computed from coordinates of size
+/// <= x_scale), grown by `grow`: 8ε of everything covers the dot products, the
+/// support and |u| = 1 ± ε.
+double slab_bound(const Query& q, double m, double x_scale, double grow) {
+  const double margin = 8.0 * kEps * (x_scale + q.support_scale + grow);
+  return minus_certified(m - q.support - margin, grow);
 }
 
 /// Lower bound of the distance from the body's box to a point set within [lo, hi]:
@@ -39,7 +67,16 @@ double box_bound(const Query& q, const Vec3& lo, const Vec3& hi, double grow) {
     const double g = std::max({0.0, lo[k] - q.hi[k], q.lo[k] - hi[k]});
     g2 += g * g;
   }
-  return minus_certified(std::sqrt(g2) * (1.0 - 4.0 * kEps), grow);
+  double b = minus_certified(std::sqrt(g2) * (1.0 - 4.0 * kEps), grow);
+  if (q.has_slab) {
+    double m = 0.0, scale = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      m += q.u[k] >= 0.0 ? q.u[k] * lo[k] : q.u[k] * hi[k];
+      scale += std::max(std::abs(lo[k]), std::abs(hi[k]));
+    }
+    b = std::max(b, slab_bound(q, m, scale, grow));
+  }
+  return b;
 }
 
 double cell_bound(const Query& q, const CellBall& c) {
@@ -48,12 +85,15 @@ double cell_bound(const Query& q, const CellBall& c) {
     const double g = std::max({0.0, c.center[k] - q.hi[k], q.lo[k] - c.center[k]});
     g2 += g * g;
   }
-  return minus_certified(std::sqrt(g2) * (1.0 - 4.0 * kEps), c.radius + q.inflation);
+  double b = minus_certified(std::sqrt(g2) * (1.0 - 4.0 * kEps), c.radius + q.inflation);
+  if (q.has_slab) b = std::max(b, slab_bound(q, q.u.dot(c.center), c.center.lpNorm<1>(), c.radius + q.inflation));
+  return b;
 }
 
 struct CellValue {
   double distance;
   Vec3 witness_body, witness_cloud;
+  Vec3 direction;  ///< unit, body towards cell; zero when they overlap
 };
 
 /// The exact SSCH distance from the body to one cell ball grown by the inflation, as
@@ -65,12 +105,13 @@ CellValue cell_value(const Query& q, const CellBall& c) {
   if (!(v.distance >= 0.0)) v.distance = 0.0;  // NaN: STOP
   v.witness_body = r.witness_a;
   v.witness_cloud = r.witness_b;
+  v.direction = r.direction;
   if (q.inflation > 0.0 && v.distance > 0.0) v.witness_cloud -= q.inflation * r.direction;
   return v;
 }
 
 /// Validates the query; false for anything that is not a finite, well-formed body.
-bool make_query(SschView body, double inflation, Query& q) {
+bool make_query(SschView body, double inflation, double cell_scale, Query& q) {
   if (body.points.empty() || !(body.radius >= 0.0) || !std::isfinite(body.radius) || !(inflation >= 0.0) ||
       std::isnan(inflation)) {
     return false;
@@ -89,7 +130,9 @@ bool make_query(SschView body, double inflation, Query& q) {
     q.hi[k] = std::nextafter(hi[k] + body.radius, kInf);
   }
   q.inflation = inflation;
-  q.slack_abs = 1e-12 * ((hi - lo).lpNorm<1>() + body.radius) + 1e-14;
+  // GJK's tolerance: 1e-12 relative to the core distance (<= distance + radii) and
+  // 16ε of the extents and of the difference vectors (docs/distance.md).
+  q.slack_abs = 1e-12 * ((hi - lo).lpNorm<1>() + body.radius + cell_scale) + 1e-13;
   return std::isfinite(q.lo.sum() + q.hi.sum());
 }
 
@@ -114,7 +157,8 @@ CloudQueryScratch::CloudQueryScratch(int max_depth)
 CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const CloudQueryOptions& options,
                              CloudQueryScratch& scratch) {
   Query q;
-  if (!make_query(body, options.inflation, q)) return stop_result();
+  if (!make_query(body, options.inflation, cloud.resolution() * 2.0 + cloud.point_radius(), q))
+    return stop_result();
   CloudDistance out;
   if (cloud.empty()) return out;
   if (cloud.depth() > scratch.max_depth_) return stop_result();
@@ -140,14 +184,16 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
   while (top > 0) {
     --top;
     const int ni = stack[top];
-    const double nb = shrink(q, bound[top]);
+    // A slab found since the node was pushed may clear it now.
+    const ObstacleCloud::Node& node = nodes[ni];
+    const double nb = shrink(q, q.has_slab ? std::max(bound[top], box_bound(q, node.lo, node.hi, q.inflation))
+                                           : bound[top]);
     if (nb > best) continue;  // nothing inside can beat best
     if (nb > stop_above || limit_hit) {
       left = std::min(left, nb);
       continue;
     }
     ++out.nodes_visited;
-    const ObstacleCloud::Node& node = nodes[ni];
     if (node.left < 0) {
       for (int i = node.begin; i < node.begin + node.count; ++i) {
         const double cb = shrink(q, cell_bound(q, cells[i]));
@@ -164,6 +210,7 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
           out.cell = i;
           out.witness_body = v.witness_body;
           out.witness_cloud = v.witness_cloud;
+          set_slab(q, v.direction);
         }
       }
       continue;
@@ -195,7 +242,7 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
 
 CloudDistance cloud_distance_reference(SschView body, const ObstacleCloud& cloud, double inflation) {
   Query q;
-  if (!make_query(body, inflation, q)) return stop_result();
+  if (!make_query(body, inflation, cloud.resolution() * 2.0 + cloud.point_radius(), q)) return stop_result();
   CloudDistance out;
   const auto cells = cloud.cells();
   for (int i = 0; i < static_cast<int>(cells.size()); ++i) {

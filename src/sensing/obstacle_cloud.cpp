@@ -40,7 +40,43 @@ struct BuildScratch {
   std::vector<std::uint32_t> order, order_tmp;
   std::vector<double> fine;  // fallback: 3 voxel indices per point
   std::vector<Vec3> sorted;
+  // Fast path: voxel key -> cell id (open addressing), each point's cell, and the
+  // cells' accumulators, in first-seen order.
+  std::vector<std::uint64_t> table_key;
+  std::vector<std::uint32_t> table_id, cell_of;
+  std::vector<std::uint64_t> cell_key;
+  std::vector<Vec3> cell_lo, cell_hi, cell_center;
+  std::vector<double> cell_sq;
 };
+
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // Morton keys use 63 bits
+
+std::size_t slot(std::uint64_t key, int log2_capacity) {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - log2_capacity));
+}
+
+void table_insert(BuildScratch& s, std::uint64_t key, std::uint32_t id, int log2_capacity) {
+  const std::size_t mask = (std::size_t{1} << log2_capacity) - 1;
+  std::size_t i = slot(key, log2_capacity);
+  while (s.table_key[i] != kEmpty) i = (i + 1) & mask;
+  s.table_key[i] = key;
+  s.table_id[i] = id;
+}
+
+void table_reset(BuildScratch& s, int log2_capacity) {
+  s.table_key.assign(std::size_t{1} << log2_capacity, kEmpty);
+  s.table_id.resize(std::size_t{1} << log2_capacity);
+  for (std::uint32_t id = 0; id < s.cell_key.size(); ++id) table_insert(s, s.cell_key[id], id, log2_capacity);
+}
+
+/// Radius of a ball about `center` holding balls of radius point_radius about points
+/// whose largest squared distance is max_sq, rounded up.
+double cell_radius(double max_sq, double point_radius) {
+  // |d|² has relative error <= 3ε, sqrt and the sum one each: 8ε covers them. Squares
+  // of components below 1e-154 may underflow: 1e-153 m covers what they lose.
+  const double core = std::sqrt(max_sq) + 1e-153;
+  return std::nextafter((core + point_radius) * (1.0 + 8.0 * kEps), std::numeric_limits<double>::infinity());
+}
 
 BuildScratch& build_scratch() {
   thread_local BuildScratch s;
@@ -61,16 +97,9 @@ CellBall make_cell(const Vec3* p, std::size_t n, double point_radius) {
   }
   CellBall c;
   c.center = 0.5 * lo + 0.5 * hi;  // no overflow, unlike 0.5·(lo + hi)
-  double max_sq = 0.0, max_l1 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 d = p[i] - c.center;
-    max_sq = std::max(max_sq, d.squaredNorm());
-    max_l1 = std::max(max_l1, d.lpNorm<1>());
-  }
-  // |d|² has relative error <= 3ε, sqrt and the sum one each: 8ε covers them. Below
-  // 1e-280 squares may underflow: the L1 norm (>= L2, no squares) bounds instead.
-  const double core = max_sq >= 1e-280 ? std::sqrt(max_sq) : max_l1;
-  c.radius = round_up((core + point_radius) * (1.0 + 8.0 * kEps));
+  double max_sq = 0.0;
+  for (std::size_t i = 0; i < n; ++i) max_sq = std::max(max_sq, (p[i] - c.center).squaredNorm());
+  c.radius = cell_radius(max_sq, point_radius);
   return c;
 }
 
@@ -144,9 +173,6 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
   if (n == 0) return;
 
   BuildScratch& s = build_scratch();
-  s.keys.resize(n);
-  s.order.resize(n);
-  s.sorted.resize(n);
   const double inv_h = 1.0 / h;
   // Voxel index of a coordinate: floor((x − lo)·(1/h)), monotone in x, so every index
   // lies in [0, index(hi)]. The same expression decides every point's cell.
@@ -155,22 +181,89 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
 
   const bool fallback = !(max_index < static_cast<double>(1u << kAxisBits));
   if (!fallback) {
-    // Fast path: 63-bit Morton keys, radix sort, O(n). Morton order makes the cells of
-    // a range of keys spatially compact, so the hierarchy splits ranges of the order.
-    int axis_bits = 0;
-    while (static_cast<double>(std::uint64_t{1} << axis_bits) <= max_index) ++axis_bits;
+    // Fast path, O(n), every pass over the points sequential: 63-bit Morton voxel keys
+    // into a hash table of cells (consecutive points of a depth frame mostly share a
+    // voxel: one compare), then the cells sorted by key. Morton order makes the cells
+    // of a range of keys spatially compact, so the hierarchy splits ranges of it.
+    s.cell_of.resize(n);
+    s.cell_key.clear();
+    s.cell_lo.clear();
+    s.cell_hi.clear();
+    int log2_capacity = 12;
+    table_reset(s, log2_capacity);
+    // The current run of points in one voxel accumulates its box locally; the cell's
+    // box is updated when the run ends (a depth row crosses a voxel every few points).
+    std::uint64_t last_ix = ~std::uint64_t{0}, last_iy = 0, last_iz = 0;
+    std::uint32_t id = 0;
+    Vec3 run_lo = Vec3::Zero(), run_hi = Vec3::Zero();
+    auto flush = [&] {
+      if (last_ix == ~std::uint64_t{0}) return;
+      s.cell_lo[id] = s.cell_lo[id].cwiseMin(run_lo);
+      s.cell_hi[id] = s.cell_hi[id].cwiseMax(run_hi);
+    };
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& p = points[i];
-      const auto ix = static_cast<std::uint64_t>(std::floor((p.x() - lo.x()) * inv_h));
-      const auto iy = static_cast<std::uint64_t>(std::floor((p.y() - lo.y()) * inv_h));
-      const auto iz = static_cast<std::uint64_t>(std::floor((p.z() - lo.z()) * inv_h));
-      s.keys[i] = spread(ix) | spread(iy) << 1 | spread(iz) << 2;
-      s.order[i] = static_cast<std::uint32_t>(i);
+      // (x − lo)·(1/h) >= 0: truncation is floor, and monotone in x (through int64:
+      // the unsigned conversion is slow on x86-64).
+      const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.x() - lo.x()) * inv_h));
+      const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.y() - lo.y()) * inv_h));
+      const auto iz = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.z() - lo.z()) * inv_h));
+      if (ix == last_ix && iy == last_iy && iz == last_iz) {
+        run_lo = run_lo.cwiseMin(p);
+        run_hi = run_hi.cwiseMax(p);
+        s.cell_of[i] = id;
+        continue;
+      }
+      flush();
+      last_ix = ix, last_iy = iy, last_iz = iz;
+      run_lo = run_hi = p;
+      const std::uint64_t key = spread(ix) | spread(iy) << 1 | spread(iz) << 2;
+      const std::size_t mask = (std::size_t{1} << log2_capacity) - 1;
+      std::size_t j = slot(key, log2_capacity);
+      while (s.table_key[j] != kEmpty && s.table_key[j] != key) j = (j + 1) & mask;
+      if (s.table_key[j] == key) {
+        id = s.table_id[j];
+      } else {
+        id = static_cast<std::uint32_t>(s.cell_key.size());
+        s.cell_key.push_back(key);
+        s.cell_lo.push_back(p);
+        s.cell_hi.push_back(p);
+        s.table_key[j] = key;
+        s.table_id[j] = id;
+        if (2 * s.cell_key.size() > (std::size_t{1} << log2_capacity)) table_reset(s, ++log2_capacity);
+      }
+      s.cell_of[i] = id;
     }
-    radix_sort(s, n, 3 * axis_bits);
+    flush();
+    const std::size_t n_cells = s.cell_key.size();
+    s.cell_center.resize(n_cells);
+    for (std::size_t c = 0; c < n_cells; ++c) s.cell_center[c] = 0.5 * s.cell_lo[c] + 0.5 * s.cell_hi[c];
+    s.cell_sq.assign(n_cells, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t c = s.cell_of[i];
+      const Vec3 d = points[i] - s.cell_center[c];
+      s.cell_sq[c] = std::max(s.cell_sq[c], d.squaredNorm());
+    }
+    // Cells in key order (the keys are distinct: the order is unique).
+    s.keys.assign(s.cell_key.begin(), s.cell_key.end());
+    s.order.resize(n_cells);
+    std::iota(s.order.begin(), s.order.end(), 0u);
+    int axis_bits = 0;
+    while (static_cast<double>(std::uint64_t{1} << axis_bits) <= max_index) ++axis_bits;
+    radix_sort(s, n_cells, 3 * axis_bits);
+    cells_.resize(n_cells);
+    for (std::size_t j = 0; j < n_cells; ++j) {
+      const std::uint32_t c = s.order[j];
+      cells_[j].center = s.cell_center[c];
+      cells_[j].radius = cell_radius(s.cell_sq[c], point_radius_);
+    }
   } else {
     // Huge extent for the resolution (> 2^21 voxels on an axis): voxel indices as
-    // doubles, ordered by a coarse Morton key and then the exact indices.
+    // doubles, ordered by a coarse Morton key and then the exact indices; a cell is a
+    // run of equal indices.
+    s.keys.resize(n);
+    s.order.resize(n);
+    s.sorted.resize(n);
     s.fine.resize(3 * n);
     const double coarse = (static_cast<double>(1u << kAxisBits) - 1.0) / max_index;
     for (std::size_t i = 0; i < n; ++i) {
@@ -190,25 +283,17 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
         if (f[3 * a + k] != f[3 * b + k]) return f[3 * a + k] < f[3 * b + k];
       return a < b;
     });
-    s.keys_tmp.resize(n);
-    for (std::size_t i = 0; i < n; ++i) s.keys_tmp[i] = s.keys[s.order[i]];
-    s.keys.swap(s.keys_tmp);
-  }
-  for (std::size_t i = 0; i < n; ++i) s.sorted[i] = points[s.order[i]];
-
-  // Cells: runs of one voxel in the sorted order.
-  auto same_voxel = [&](std::size_t a, std::size_t b) {
-    if (s.keys[a] != s.keys[b]) return false;
-    if (!fallback) return true;
-    const double* f = s.fine.data();
-    const std::uint32_t ia = s.order[a], ib = s.order[b];
-    return f[3 * ia] == f[3 * ib] && f[3 * ia + 1] == f[3 * ib + 1] && f[3 * ia + 2] == f[3 * ib + 2];
-  };
-  for (std::size_t b = 0; b < n;) {
-    std::size_t e = b + 1;
-    while (e < n && same_voxel(b, e)) ++e;
-    cells_.push_back(make_cell(s.sorted.data() + b, e - b, point_radius_));
-    b = e;
+    for (std::size_t i = 0; i < n; ++i) s.sorted[i] = points[s.order[i]];
+    auto same_voxel = [&](std::size_t a, std::size_t b) {
+      const std::uint32_t ia = s.order[a], ib = s.order[b];
+      return f[3 * ia] == f[3 * ib] && f[3 * ia + 1] == f[3 * ib + 1] && f[3 * ia + 2] == f[3 * ib + 2];
+    };
+    for (std::size_t b = 0; b < n;) {
+      std::size_t e = b + 1;
+      while (e < n && same_voxel(b, e)) ++e;
+      cells_.push_back(make_cell(s.sorted.data() + b, e - b, point_radius_));
+      b = e;
+    }
   }
 
   // Hierarchy: median split of the Morton-ordered cells; nodes in preorder, the left
