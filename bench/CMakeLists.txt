@@ -5,13 +5,14 @@
 # unavailable. (distance_micro.cpp is a stand-alone program, built by hand.)
 option(KINSWEEP_BENCH_BASELINES "Build the Bullet and FCL distance baselines of kinsweep bench" ON)
 
-add_library(kinsweep_baselines STATIC baselines/bullet_distance.cpp baselines/fcl_distance.cpp)
+add_library(kinsweep_baselines STATIC baselines/bullet_distance.cpp baselines/fcl_distance.cpp baselines/fcl_octree.cpp)
 target_include_directories(kinsweep_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinsweep_baselines PUBLIC kinsweep::kinsweep)
 target_compile_options(kinsweep_baselines PRIVATE -Wall -Wextra)
 
 set(KINSWEEP_HAVE_BULLET OFF)
 set(KINSWEEP_HAVE_FCL OFF)
+set(KINSWEEP_HAVE_FCL_OCTREE OFF)
 if(KINSWEEP_BENCH_BASELINES)
   # Bullet's double-precision build: the comparison runs on the same doubles.
   find_package(PkgConfig QUIET)
@@ -30,9 +31,18 @@ if(KINSWEEP_BENCH_BASELINES)
     target_link_libraries(kinsweep_baselines PRIVATE fcl Qhull::qhull_r)
     target_compile_definitions(kinsweep_baselines PRIVATE KINSWEEP_HAVE_FCL)
     set(KINSWEEP_HAVE_FCL ON)
+    # The cloud baseline: FCL's OcTree distance on an octomap::OcTree (fcl_octree.cpp
+    # also checks FCL_HAVE_OCTOMAP, how Debian's FCL was built).
+    find_package(octomap QUIET)
+    if(octomap_FOUND)
+      target_include_directories(kinsweep_baselines SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+      target_link_libraries(kinsweep_baselines PRIVATE ${OCTOMAP_LIBRARIES})
+      target_compile_definitions(kinsweep_baselines PRIVATE KINSWEEP_HAVE_FCL_OCTREE)
+      set(KINSWEEP_HAVE_FCL_OCTREE ON)
+    endif()
   endif()
 endif()
-message(STATUS "kinsweep bench baselines: Bullet ${KINSWEEP_HAVE_BULLET}, FCL ${KINSWEEP_HAVE_FCL}")
+message(STATUS "kinsweep bench baselines: Bullet ${KINSWEEP_HAVE_BULLET}, FCL ${KINSWEEP_HAVE_FCL}, FCL OcTree ${KINSWEEP_HAVE_FCL_OCTREE}")
 
 # Fitted against hull-vertex models (bench/fit_compare.sh, docs/fitting.md).
 add_executable(kinsweep_fit_compare fit_compare.cpp)
@@ -49,3 +59,9 @@ if(KINSWEEP_BUILD_TESTS)
   add_test(NAME scaling_smoke COMMAND kinsweep_scaling --quick)
   set_tests_properties(scaling_smoke PROPERTIES TIMEOUT 60)
 endif()
+
+# Speed and separation monitoring (ISO/TS 15066) beside the swept-volume check
+# (docs/iso-ts-15066.md).
+add_executable(kinsweep_separation separation.cpp)
+target_link_libraries(kinsweep_separation PRIVATE kinsweep::kinsweep nlohmann_json::nlohmann_json)
+target_compile_options(kinsweep_separation PRIVATE -Wall -Wextra)
