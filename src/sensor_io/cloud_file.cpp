@@ -17,7 +17,7 @@ PointCloud read_cloud(const std::string& path, double* leaf_size) {
   if (ext == ".ply") return read_ply(path);
   if (ext == ".bt" || ext == ".ot") return read_octomap(path, leaf_size);
   sensor_io_detail::fail(path, "extension",
-                         "'" + ext + "' is not a point-cloud file (.pcd, .ply, .bt, .ot)");
+                         sensor_io_detail::quoted(ext) + " is not a point-cloud file (.pcd, .ply, .bt, .ot)");
 }
 
 }  // namespace kinsweep

@@ -36,7 +36,7 @@ PointCloud read_octomap(const std::string& path, double* leaf_size) {
     std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
     if (!any) fail(path, "octree", "OctoMap could not read the .ot data");
     auto* oc = dynamic_cast<octomap::OcTree*>(any.get());
-    if (!oc) fail(path, "tree type", "'" + any->getTreeType() + "' is not an OcTree");
+    if (!oc) fail(path, "tree type", sensor_io_detail::quoted(any->getTreeType()) + " is not an OcTree");
     any.release();
     tree.reset(oc);
   } else {

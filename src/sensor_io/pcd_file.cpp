@@ -51,7 +51,7 @@ std::uint64_t parse_uint(std::string_view s, const std::string& path, const char
   std::uint64_t v = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size())
-    fail(path, field, "'" + std::string(s) + "' is not a non-negative integer");
+    fail(path, field, sensor_io_detail::quoted(s) + " is not a non-negative integer");
   return v;
 }
 
@@ -127,7 +127,7 @@ PointCloud read_pcd(const std::string& path) {
       if (n != 7) fail(path, "VIEWPOINT", "expects 7 values (tx ty tz qw qx qy qz)");
       for (std::size_t i = 1; i < tok.size(); ++i) {
         double v;
-        if (!parse_double(tok[i], v)) fail(path, "VIEWPOINT", "'" + std::string(tok[i]) + "' is not a number");
+        if (!parse_double(tok[i], v)) fail(path, "VIEWPOINT", sensor_io_detail::quoted(tok[i]) + " is not a number");
       }
     } else if (key == "DATA") {
       if (n != 1) fail(path, "DATA", "expects one encoding");

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "kinsweep/core/error.hpp"
 
@@ -14,6 +15,15 @@ namespace kinsweep::sensor_io_detail {
 
 [[noreturn]] inline void fail(const std::string& path, const std::string& field, const std::string& detail) {
   throw Error(path + ": " + field + ": " + detail);
+}
+
+/// 'text' (at most 40 characters of it), for messages. Built by appending: GCC 12's
+/// -Wrestrict misfires on "'" + std::string(...).
+inline std::string quoted(std::string_view text) {
+  std::string q(1, '\'');
+  q.append(text.substr(0, 40));
+  q += '\'';
+  return q;
 }
 
 /// The whole file; Error naming the file when it cannot be opened.

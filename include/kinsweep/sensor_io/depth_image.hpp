@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/sensor_io/point_cloud.hpp"
@@ -27,7 +28,8 @@ struct DepthOptions {
 /// Unknown space (off by default): pixels without a reading, and the space their
 /// rays cross inside `region` (a box in the camera's frame), become occupied points,
 /// sampled densely enough that every point of that space lies within `spacing`·√3/2
-/// of a sample (docs/sensing.md#unknown-space).
+/// of a sample (docs/sensor-input.md#unknown-space). Samples are the centres of the
+/// cells of edge `spacing`, anchored at `lo`, that meet such a frustum; deduplicated.
 struct UnknownSpace {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< axis-aligned box in the camera frame
   double spacing = 0.02;
@@ -36,6 +38,8 @@ struct UnknownSpace {
 /// An organised cloud (width × height, NaN where no reading) in the camera's optical
 /// frame. Error naming the file for an unreadable image, a type other than 16-bit
 /// unsigned or 32-bit float, one channel, or a size that differs from the intrinsics.
+/// A point is z·(x', y', 1) with z the depth along the optical axis and (x', y') the
+/// pixel's undistorted normalised coordinates (cv::undistortPoints, once per pixel).
 PointCloud read_depth_image(const std::string& path, const DepthIntrinsics& intrinsics, const DepthOptions& options = {});
 
 /// The points of `unknown` appended for every pixel of `depth` that has no reading
