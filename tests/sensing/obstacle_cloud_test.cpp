@@ -256,7 +256,7 @@ TEST(CloudDistance, AdversarialClouds) {
   const Vec3 base(0.40, -0.60, 0.80);  // multiples of h: the voxel is [base, base + h)
   for (int i = 0; i < kDense; ++i) dense.push_back(base + Vec3(0.0012, 0.0012, 0.0012) + uni_vec(rng, 0.0, 0.0176));
   const ObstacleCloud dense_cloud = ObstacleCloud::build(dense, {0.02, 0.005});
-  EXPECT_LE(dense_cloud.cells().size(), 8u);
+  EXPECT_EQ(dense_cloud.cells().size(), 1u);  // the grid starts at the cloud's minimum
   for (int i = 0; i < kDense; i += 997) {
     bool in = false;
     for (const CellBall& c : dense_cloud.cells()) in |= (dense[i] - c.center).norm() + 0.005 <= c.radius;
