@@ -1,11 +1,11 @@
-#include "kinsweep/viz/frame_poses.hpp"
+#include "kinsweep/monitor/frame_poses.hpp"
 
 #include <cmath>
 #include <string>
 
 #include "kinsweep/core/error.hpp"
 
-namespace kinsweep::viz {
+namespace kinsweep {
 namespace {
 
 Mat3 rotation_rpy(const Vec3& rpy) {
@@ -69,4 +69,4 @@ std::vector<Isometry> frame_poses(const Model& model, const State& state) {
   return X_root_frame;
 }
 
-}  // namespace kinsweep::viz
+}  // namespace kinsweep
