@@ -63,6 +63,11 @@ struct WorkspaceOptions {
   /// same; the points are far fewer where many bodies ride on one mobile base.
   /// docs/realtime.md#lifted-pairs.
   bool lift_fixed_bodies = true;
+  /// Frames (indices) every body whose path contains one of them is also swept down to,
+  /// with its bounding volumes kept: the check frames of sensed clouds
+  /// (docs/sensed-world.md). Through the same schedule, so each joint is still planned
+  /// once per cycle. Throws Error in the constructor for an index out of range.
+  std::vector<int> extra_frames;
 };
 
 class Workspace {
@@ -78,6 +83,8 @@ class Workspace {
   /// and under VolumeSet::Checked for volumes no pair is checked with.
   const BoundingSphere& bounds(int body, int level) const;
   int levels(int body) const;
+  /// Most points volume(body, level) can hold: scratch for copies of it is sized by this.
+  std::size_t volume_capacity(int body, int level) const { return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].capacity; }
   /// Whether sweep() computes volume(body, level): always under VolumeSet::Every.
   bool has_volume(int body, int level) const;
 
