@@ -164,4 +164,40 @@ VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const 
   return out;
 }
 
+double stop_time(double v, const JointBraking& braking) {
+  constexpr const char* fn = "stop_time";
+  require_finite(v, fn, "velocity");
+  require_nonnegative(braking.latency, fn, "latency");
+  require_positive(braking.deceleration, fn, "deceleration");
+  require_safety_factor(braking.safety_factor, fn);
+  require_nonnegative(braking.velocity_uncertainty, fn, "velocity_uncertainty");
+  require_nonnegative(braking.latency_acceleration, fn, "latency_acceleration");
+  const double a = braking.deceleration / braking.safety_factor;
+  // |u(L)| <= |u(0)| + A·L <= |v| + Δv + A·L; from there |u| falls at a rate of at least a.
+  const double speed = std::abs(v) + braking.velocity_uncertainty + braking.latency_acceleration * braking.latency;
+  const double t = braking.latency + speed / a;
+  if (!std::isfinite(t)) fail(fn, "velocity", "small enough for a finite stop time", v);
+  return t + kRoundingMargin * t;
+}
+
+double vehicle_stop_time(double v, double omega, const VehicleBraking& braking) {
+  constexpr const char* fn = "vehicle_stop_time";
+  require_finite(v, fn, "linear_velocity");
+  require_finite(omega, fn, "angular_velocity");
+  require_nonnegative(braking.latency, fn, "latency");
+  require_positive(braking.linear_deceleration, fn, "linear_deceleration");
+  require_positive(braking.angular_deceleration, fn, "angular_deceleration");
+  require_safety_factor(braking.safety_factor, fn);
+  require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
+  require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+  const double a_lin = braking.linear_deceleration / braking.safety_factor;
+  const double a_ang = braking.angular_deceleration / braking.safety_factor;
+  // t_b is increasing in |v| and |ω|: its maximum over the box is at the largest magnitudes.
+  const double t_b = std::max((std::abs(v) + braking.linear_velocity_uncertainty) / a_lin,
+                              (std::abs(omega) + braking.angular_velocity_uncertainty) / a_ang);
+  const double t = braking.latency + t_b;
+  if (!std::isfinite(t)) fail(fn, "linear_velocity", "small enough for a finite stop time", v);
+  return t + kRoundingMargin * t;
+}
+
 }  // namespace kinsweep

@@ -57,4 +57,17 @@ struct VehicleBrakingIntervals {
 };
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking);
 
+/// Certified bound on the time from the measurement until the joint stands still [s],
+/// for any true velocity within v ± velocity_uncertainty: the latency, then the largest
+/// speed reachable by then, (|v| + velocity_uncertainty + latency_acceleration·latency),
+/// removed at deceleration/safety_factor. The motion braking_interval() covers ends by
+/// then. Throws Error naming the parameter as braking_interval() does.
+/// Proof: docs/sensed-world.md#stop-time.
+double stop_time(double v, const JointBraking& braking);
+
+/// The same for a vehicle braking circularly from (v, omega) (vehicle_braking_intervals):
+/// latency + max(|v|'/a_lin, |omega|'/a_ang) at the largest |v|', |omega|' of the
+/// uncertainty box. Throws Error as vehicle_braking_intervals() does.
+double vehicle_stop_time(double v, double omega, const VehicleBraking& braking);
+
 }  // namespace kinsweep
