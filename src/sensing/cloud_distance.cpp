@@ -90,6 +90,24 @@ double cell_bound(const Query& q, const CellBall& c) {
   return b;
 }
 
+/// One support query from the best witness towards the cell: for u = unit(c − w),
+/// d(body, ball) >= u·c − max_k u·p_k − r − R. It costs one pass over the body's points
+/// (GJK takes several) and clears most cells near the best one without GJK.
+double witness_bound(const Query& q, const CellBall& c, const Vec3& witness) {
+  Vec3 u = c.center - witness;
+  const double len = u.norm();
+  if (!(len > 0.0)) return 0.0;
+  u /= len;
+  double h = -kInf, scale = 0.0;
+  for (const Vec3& p : q.body.points) {
+    h = std::max(h, u.dot(p));
+    scale = std::max(scale, p.lpNorm<1>());
+  }
+  const double grow = c.radius + q.inflation;
+  const double margin = 8.0 * kEps * (c.center.lpNorm<1>() + scale + q.body.radius + grow);
+  return minus_certified(u.dot(c.center) - h - q.body.radius - margin, grow);
+}
+
 struct CellValue {
   double distance;
   Vec3 witness_body, witness_cloud;
@@ -203,6 +221,7 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
           left = std::min(left, cb);
           continue;
         }
+        if (out.cell >= 0 && shrink(q, witness_bound(q, cells[i], out.witness_body)) > best) continue;
         ++out.cells_checked;
         const CellValue v = cell_value(q, cells[i]);
         if (v.distance < best) {
