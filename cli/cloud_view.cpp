@@ -1,0 +1,106 @@
+#include "cloud_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinsweep/core/error.hpp"
+#include "kinsweep/sensor_io/cloud_file.hpp"
+#include "kinsweep/sensor_io/depth_image.hpp"
+#include "kinsweep/viz/camera_file.hpp"
+#include "kinsweep/viz/frame_poses.hpp"
+
+namespace kinsweep::cli {
+namespace {
+
+/// True for a body some moving joint carries (the robot, not the environment).
+bool moves(const Model& model, int body) {
+  for (const int f : model.body_path(body)) {
+    const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
+    if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind != JointKind::Fixed) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void add_cloud_view_options(CLI::App& app, CloudViewOptions& o) {
+  app.add_option("--cloud", o.cloud, "Sensed cloud (.pcd, .ply, .bt, .ot) in the sensor's frame");
+  app.add_option("--depth", o.depth, "Depth image (16-bit PNG/TIFF, or float TIFF in metres) of the sensor camera");
+  app.add_option("--sensor", o.sensor, "CAMERA.json of the sensor (default: --camera)");
+  app.add_option("--depth-scale", o.depth_scale, "Metres per unit of a 16-bit depth image (default 0.001)");
+  app.add_option("--resolution", o.resolution, "Voxel edge of the obstacle cells [m] (default 0.02)");
+  app.add_option("--point-radius", o.point_radius, "Radius of every sensed point [m] (default 0.01)");
+  app.add_option("--self-padding", o.self_padding, "Points this near the robot's bodies are its own [m] (default 0.02)");
+  app.add_flag("!--no-self-filter", o.self_filter, "Keep the points on the robot's own bodies");
+}
+
+CloudView load_cloud_view(const Model& model, const State& state, const CloudViewOptions& o, const viz::Camera* camera) {
+  require(o.cloud.empty() || o.depth.empty(), "--cloud and --depth: give one");
+  CloudView view;
+  if (!o.any()) return view;
+  std::optional<viz::Camera> own;
+  if (!o.sensor.empty()) own = viz::load_camera(o.sensor);
+  const viz::Camera* sensor = own ? &*own : camera;
+  require(sensor != nullptr, "--cloud/--depth need the sensor's pose: give --sensor CAM.json (or --camera)");
+
+  const std::vector<Isometry> X_root_frame = viz::frame_poses(model, state);
+  Isometry X_root_sensor = sensor->X_camera_root.inverse();
+  if (!sensor->attached_frame.empty()) {
+    const int f = model.find_frame(sensor->attached_frame);
+    require(f >= 0, "sensor camera: frame '" + sensor->attached_frame + "' is not a frame of model '" + model.name() + "'");
+    X_root_sensor = X_root_frame[static_cast<std::size_t>(f)] * sensor->X_camera_frame.inverse();
+  }
+
+  PointCloud cloud;
+  if (!o.cloud.empty()) {
+    cloud = read_cloud(o.cloud);
+  } else {
+    const viz::Intrinsics& in = sensor->intrinsics;
+    DepthIntrinsics depth{.width = in.width, .height = in.height, .fx = in.fx, .fy = in.fy, .cx = in.cx, .cy = in.cy};
+    if (std::any_of(in.distortion.begin(), in.distortion.end(), [](double k) { return k != 0.0; }))
+      depth.distortion.assign(in.distortion.begin(), in.distortion.end());
+    cloud = read_depth_image(o.depth, depth, {.depth_scale = o.depth_scale});
+  }
+  view.read = cloud.points.size();
+  std::vector<Vec3> root;
+  root.reserve(cloud.points.size());
+  for (const Vec3& p : cloud.points) root.push_back(X_root_sensor * p);
+
+  // The robot's own points at the state's configuration (the capture configuration here).
+  std::vector<Ssch> self;
+  if (o.self_filter)
+    for (std::size_t b = 0; b < model.bodies().size(); ++b)
+      if (moves(model, static_cast<int>(b)))
+        self.push_back(transformed(X_root_frame[static_cast<std::size_t>(model.bodies()[b].frame)], model.bodies()[b].shape));
+  CloudFilter filter;
+  filter.self_bodies = self;
+  filter.self_padding = o.self_padding;
+  view.stats = filter_cloud(root, filter, view.points_root);
+  view.cells_root = ObstacleCloud::build(view.points_root, {.resolution = o.resolution, .point_radius = o.point_radius});
+  return view;
+}
+
+std::vector<SschView> root_volumes(const Model& model, const Workspace& ws) {
+  std::vector<SschView> v;
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
+    const int body = static_cast<int>(b);
+    v.push_back(ws.volume(body, ws.levels(body) - 1));
+  }
+  return v;
+}
+
+std::vector<BodyCloudDistance> body_cloud_distances(const Model& model, const Workspace& ws, const ObstacleCloud& cells) {
+  std::vector<BodyCloudDistance> out;
+  if (cells.empty()) return out;
+  CloudQueryScratch scratch(std::max(64, cells.depth()));
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
+    const int body = static_cast<int>(b);
+    if (!moves(model, body)) continue;
+    out.push_back({body, cloud_distance(ws.volume(body, ws.levels(body) - 1), cells, {}, scratch)});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const BodyCloudDistance& a, const BodyCloudDistance& b) { return a.distance.distance < b.distance.distance; });
+  return out;
+}
+
+}  // namespace kinsweep::cli
