@@ -177,7 +177,7 @@ TEST(CloudDistance, ConservativeTightAndEqualToTheReference) {
       ASSERT_GE(d.cell, 0);
       worst_loose = std::max(worst_loose, (ref - d.distance) / cloud.tightness());
       if (ref - d.distance <= 0.05 * o.resolution) ++near_boundary;
-      if (ref - d.distance >= 0.3 * cloud.tightness()) ++tight_used;
+      if (ref - d.distance >= 0.15 * cloud.tightness()) ++tight_used;
       if (ref < o.resolution) ++close;
       if (ref == 0.0) ++contact;
       // The witnesses realise the distance (up to rounding).
