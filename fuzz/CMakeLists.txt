@@ -4,7 +4,7 @@
 # executables link the fuzzer's main.
 find_package(console_bridge REQUIRED)
 
-foreach(target urdf srdf model_file state labels pcd ply)
+foreach(target urdf srdf model_file state labels pcd ply depth octomap)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE kinsweep::kinsweep ${console_bridge_LIBRARIES})
   target_include_directories(fuzz_${target} PRIVATE ${console_bridge_INCLUDE_DIRS})
@@ -14,3 +14,5 @@ endforeach()
 target_link_libraries(fuzz_labels PRIVATE kinsweep::viz nlohmann_json::nlohmann_json)
 target_link_libraries(fuzz_pcd PRIVATE kinsweep::sensor_io)
 target_link_libraries(fuzz_ply PRIVATE kinsweep::sensor_io)
+target_link_libraries(fuzz_depth PRIVATE kinsweep::sensor_io)
+target_link_libraries(fuzz_octomap PRIVATE kinsweep::sensor_io)

@@ -20,8 +20,9 @@ namespace {
 using sensor_io_detail::fail;
 
 // Expanded points of one file; a map with large occupied pruned regions is refused
-// rather than filling memory (2^25 points are 800 MB).
-constexpr std::uint64_t kMaxPoints = 1ull << 25;
+// rather than filling memory and time (2^22 points are 100 MB; a room's surfaces at
+// 2 cm are well below that).
+constexpr std::uint64_t kMaxPoints = 1ull << 22;
 
 }  // namespace
 
@@ -46,15 +47,21 @@ PointCloud read_octomap(const std::string& path, double* leaf_size) {
   const double res = tree->getResolution();
   const unsigned max_depth = tree->getTreeDepth();
   if (!(res > 0) || !std::isfinite(res)) fail(path, "resolution", "not a positive number");
-  PointCloud cloud;
+  // Count first: the limit is checked before anything is expanded, then one allocation.
   std::uint64_t total = 0;
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     if (!tree->isNodeOccupied(*it)) continue;
-    const unsigned depth = it.getDepth();
-    const std::uint64_t n = std::uint64_t(1) << (max_depth - depth);  // finest cells per axis
-    total += n * n * n;
+    const unsigned shift = max_depth - it.getDepth();
+    if (shift > 7) total = kMaxPoints + 1;  // 8^8 cells alone exceed the limit
+    else total += std::uint64_t(1) << (3 * shift);
     if (total > kMaxPoints)
       fail(path, "occupied leaves", "more than " + std::to_string(kMaxPoints) + " cells at the finest resolution");
+  }
+  PointCloud cloud;
+  cloud.points.reserve(total);
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+    if (!tree->isNodeOccupied(*it)) continue;
+    const std::uint64_t n = std::uint64_t(1) << (max_depth - it.getDepth());  // finest cells per axis
     const octomap::point3d c = it.getCoordinate();
     if (n == 1) {
       cloud.points.emplace_back(c.x(), c.y(), c.z());

@@ -25,7 +25,7 @@ PointCloud read_ply(const std::string& path);
 /// smallest leaf [m], the map's resolution (every occupied point of the map lies within
 /// half a leaf diagonal of a centre, so a point radius of leaf_size·√3/2 keeps
 /// containment). Coarser (pruned) occupied leaves are expanded into the centres of
-/// their finest cells; Error beyond 2^25 points.
+/// their finest cells; Error beyond 2^22 points.
 PointCloud read_octomap(const std::string& path, double* leaf_size = nullptr);
 
 /// By extension (any case): .pcd, .ply, .bt, .ot. Error naming the file for any other.
