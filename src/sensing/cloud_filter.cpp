@@ -37,6 +37,7 @@ class SelfBuckets {
       hi_ = hi_.cwiseMax(h);
       mean_size += (h - l).maxCoeff();
     }
+    cache_.resize(bodies.size());
     if (bodies.empty()) return;
     mean_size /= static_cast<double>(bodies.size());
     // Buckets about a body's size, at most 32 per axis.
@@ -73,22 +74,43 @@ class SelfBuckets {
     }
   }
 
-  /// True when p is within the padding of some body.
+  /// True when p is within the padding of some body. Points of a depth image come
+  /// in rows: the body that removed the previous point is tried first, and GJK is warm
+  /// started from that body's last direction.
   bool near(const Vec3& p) const {
     if (bodies_.empty()) return false;
     if ((p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return false;
+    // Within the padding of the last point removed by GJK, by the triangle inequality:
+    // d(p) <= |p − a| + d(a) (a 1e-9 margin for the rounding of both).
+    if (anchor_d_ >= 0.0 && ((p - anchor_).norm() + anchor_d_) * (1.0 + 1e-9) <= padding_) return true;
+    if (last_ >= 0 && within(last_, p)) return true;
     const int cell = (bucket(p.x(), 0) * dims_[1] + bucket(p.y(), 1)) * dims_[2] + bucket(p.z(), 2);
     for (int i = start_[cell]; i < start_[cell + 1]; ++i) {
       const int bi = list_[i];
-      if ((p.array() < box_lo_[bi].array()).any() || (p.array() > box_hi_[bi].array()).any()) continue;
-      const DistanceResult r =
-          ssch_distance(bodies_[bi].view(), SschView{std::span<const Vec3>(&p, 1), 0.0});
-      if (r.distance <= padding_) return true;
+      if (bi != last_ && within(bi, p)) {
+        last_ = bi;
+        return true;
+      }
     }
     return false;
   }
 
  private:
+  bool within(int bi, const Vec3& p) const {
+    if ((p.array() < box_lo_[bi].array()).any() || (p.array() > box_hi_[bi].array()).any()) return false;
+    const Ssch& b = bodies_[bi];
+    // A vertex within the padding decides without GJK (its distance bounds the hull's
+    // from above), with a relative margin for its rounding.
+    const double reach = b.radius + padding_;
+    for (const Vec3& v : b.points)
+      if ((v - p).squaredNorm() * (1.0 + 1e-12) <= reach * reach) return true;
+    const DistanceResult r = ssch_distance(b.view(), SschView{std::span<const Vec3>(&p, 1), 0.0}, {}, &cache_[bi]);
+    if (!(r.distance <= padding_)) return false;
+    anchor_ = p;
+    anchor_d_ = r.distance;
+    return true;
+  }
+
   int bucket(double x, int k) const {
     return std::clamp(static_cast<int>((x - lo_[k]) * scale_[k]), 0, dims_[k] - 1);
   }
@@ -100,6 +122,10 @@ class SelfBuckets {
   double scale_[3] = {0, 0, 0};
   std::vector<Vec3> box_lo_, box_hi_;
   std::vector<int> start_, list_, fill_;
+  mutable std::vector<DistanceCache> cache_;
+  mutable int last_ = -1;
+  mutable Vec3 anchor_ = Vec3::Zero();
+  mutable double anchor_d_ = -1.0;
 };
 
 }  // namespace

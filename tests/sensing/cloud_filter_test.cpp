@@ -161,6 +161,46 @@ TEST(CloudFilter, SelfFilterRemovesExactlyThePointsWithinThePadding) {
   EXPECT_GT(near_out, 100u);
 }
 
+// Points in scan lines, as a depth image gives them: consecutive points are close, so
+// the filter's shortcuts (the last removing body first, the triangle inequality from the
+// last point GJK removed) decide most of them. Checked both ways against the reference.
+TEST(CloudFilter, SelfFilterOnScanLinesMatchesTheReference) {
+  Rng rng(34);
+  const int kRuns = testing::scaled(6, 3);
+  std::size_t removed = 0, kept = 0;
+  for (int t = 0; t < kRuns; ++t) {
+    std::vector<Ssch> bodies;
+    for (int b = 0; b < 8; ++b) bodies.push_back(random_body(rng, 12, 0.4));
+    CloudFilter f;
+    f.self_bodies = bodies;
+    f.self_padding = uni(rng, 0.005, 0.05);
+    std::vector<Vec3> in;
+    const double z = uni(rng, -0.4, 0.4);
+    for (double y = -0.5; y <= 0.5; y += 0.02)
+      for (double x = -0.5; x <= 0.5; x += 0.003) in.push_back(Vec3(x, y, z + 0.01 * std::sin(20 * x)));
+    std::vector<Vec3> out;
+    filter_cloud(in, f, out);
+    std::size_t j = 0;
+    for (const Vec3& p : in) {
+      double d = kInf;
+      for (const Ssch& b : bodies)
+        d = std::min(d, std::max(0.0, reference_point_hull_distance(b.points, p).distance - b.radius));
+      const bool was_kept = j < out.size() && out[j] == p;
+      if (was_kept) ++j;
+      const double band = 1e-9 * (1.0 + d) + 1e-12;
+      if (d <= f.self_padding - band) {
+        ASSERT_FALSE(was_kept) << d;
+        ++removed;
+      } else if (d > f.self_padding + band) {
+        ASSERT_TRUE(was_kept) << d;
+        ++kept;
+      }
+    }
+  }
+  EXPECT_GT(removed, 1000u);
+  EXPECT_GT(kept, 1000u);
+}
+
 TEST(CloudFilter, FiltersComposeAndEveryPointIsCountedOnce) {
   Rng rng(33);
   std::vector<Vec3> in;
