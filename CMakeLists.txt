@@ -106,7 +106,8 @@ endif()
 
 # Installed CMake package: find_package(kinsweep) gives kinsweep::kinsweep.
 include(CMakePackageConfigHelpers)
-install(TARGETS kinsweep EXPORT kinsweepTargets
+set_target_properties(kinsweep_sensor_io PROPERTIES EXPORT_NAME sensor_io)
+install(TARGETS kinsweep kinsweep_sensor_io EXPORT kinsweepTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/kinsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
