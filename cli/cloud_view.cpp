@@ -84,6 +84,7 @@ std::vector<SschView> root_volumes(const Model& model, const Workspace& ws) {
   std::vector<SschView> v;
   for (std::size_t b = 0; b < model.bodies().size(); ++b) {
     const int body = static_cast<int>(b);
+    if (!moves(model, body)) continue;  // the cloud sees the environment itself
     v.push_back(ws.volume(body, ws.levels(body) - 1));
   }
   return v;

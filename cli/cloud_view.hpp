@@ -55,7 +55,8 @@ struct BodyCloudDistance {
 };
 std::vector<BodyCloudDistance> body_cloud_distances(const Model& model, const Workspace& ws, const ObstacleCloud& cells);
 
-/// The swept volumes in the root frame as views into `ws`.
+/// The swept volumes of the robot's bodies (a moving joint on their path) in the root frame,
+/// as views into `ws`: what cloud points are measured against.
 std::vector<SschView> root_volumes(const Model& model, const Workspace& ws);
 
 }  // namespace kinsweep::cli

@@ -16,11 +16,14 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cloud_view.hpp"
 #include "common.hpp"
 #include "registry.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/viz/camera_file.hpp"
+#include "kinsweep/viz/cloud_draw.hpp"
+#include "kinsweep/viz/depth_render.hpp"
 #include "kinsweep/viz/frame_poses.hpp"
 #include "kinsweep/viz/render.hpp"
 #include "kinsweep/viz/scene.hpp"
@@ -44,6 +47,9 @@ struct OverlayOptions {
   std::string log, frames;
   double fps = 0;       // 0: from the video file
   double start = NAN;   // log time of the first frame (default: the first sample)
+  CloudViewOptions cloud;
+  bool draw_cloud = false;
+  int cloud_px = 1;
 };
 
 struct RenderOptions {
@@ -53,7 +59,31 @@ struct RenderOptions {
   double floor = 0;
   int segments = 24;
   std::uint64_t seed = 1;
+  CloudViewOptions cloud;
+  bool draw_cloud = false;
+  int cloud_px = 1;
+  std::string depth_out;  // 16-bit depth image of the bodies, millimetres
 };
+
+constexpr std::size_t kMarkedBodies = 5;  // nearest obstacle points marked, one per body
+
+/// The cloud's points into `image`, coloured by their distance to the swept volumes of the
+/// cycle just run on `ws`, with the nearest obstacle point of the nearest bodies marked.
+void draw_sensed(cv::Mat& image, const Model& model, const State& state, const Workspace& ws, const viz::Camera& camera,
+                 const Isometry& X_camera_root, const CloudViewOptions& options, int radius_px) {
+  const CloudView cloud = load_cloud_view(model, state, options, &camera);
+  const viz::CloudColours colours;
+  const std::vector<double> d = viz::point_distances(cloud.points_root, root_volumes(model, ws), colours.span);
+  const std::size_t drawn = viz::draw_cloud(image, camera.intrinsics, X_camera_root, cloud.points_root, d,
+                                            {.radius_px = radius_px, .colours = colours, .highlight_below = 0.05});
+  std::vector<Vec3> nearest;
+  for (const BodyCloudDistance& b : body_cloud_distances(model, ws, cloud.cells_root))
+    if (b.distance.cell >= 0 && nearest.size() < kMarkedBodies) nearest.push_back(b.distance.witness_cloud);
+  viz::draw_markers(image, camera.intrinsics, X_camera_root, nearest, cv::Scalar(255, 255, 255));
+  viz::draw_cloud_legend(image, colours);
+  std::printf("cloud: %zu points kept of %zu (%zu the robot's own), %zu drawn\n", cloud.points_root.size(), cloud.read,
+              cloud.stats.self_filtered, drawn);
+}
 
 /// The camera's root pose at the state's configuration (attached cameras move with a link).
 Isometry camera_pose(const Model& model, const viz::Camera& camera, const State& state) {
@@ -150,6 +180,7 @@ CycleResult overlay_frame(cv::Mat& image, const Model& model, const State& state
     draw.outline = true;
     viz::draw_meshes(image, camera.intrinsics, X_camera_root, bodies, draw);
   }
+  if (o.draw_cloud) draw_sensed(image, model, state, ws, camera, X_camera_root, o.cloud, o.cloud_px);
   const std::vector<viz::NamedMesh> volumes = viz::swept_volume_meshes(model, ws, tess, colours);
   viz::draw_meshes(image, camera.intrinsics, X_camera_root, volumes);
   if (o.legend) draw_legend(image, model, &result, colours);
@@ -284,7 +315,9 @@ int run_overlay(const OverlayOptions& o) {
   require(o.segments >= 4, "--segments must be >= 4");
   require(o.span > 0 && std::isfinite(o.span), "--span must be > 0");
   require(o.alpha >= 0 && o.alpha <= 1, "--alpha must be in [0, 1]");
+  require(!o.draw_cloud || o.cloud.any(), "--draw-cloud needs --cloud or --depth");
   if (o.video) {
+    require(!o.draw_cloud, "--draw-cloud draws one image, not a --video");
     require(!o.log.empty() && !o.frames.empty(), "overlay --video needs --log and --frames");
     require(o.state.empty() && o.image.empty(), "overlay --video takes --log and --frames, not --state and --image");
   } else {
@@ -318,8 +351,22 @@ int run_render(const RenderOptions& o) {
   options.floor_size = o.floor;
   options.seed = o.seed;
   options.tessellation.segments = o.segments;
-  const cv::Mat image = viz::render_synthetic(model, state, camera.intrinsics, camera_pose(model, camera, state), options);
+  require(!o.draw_cloud || o.cloud.any(), "--draw-cloud needs --cloud or --depth");
+  const Isometry X_camera_root = camera_pose(model, camera, state);
+  cv::Mat image = viz::render_synthetic(model, state, camera.intrinsics, X_camera_root, options);
+  if (o.draw_cloud) {
+    // Coloured by the swept volumes of the state's cycle, as the overlay.
+    Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});
+    const CycleResult result = run_cycle(model, state, ws);
+    if (result.error != StateError::None) throw Error(describe_error(model, result));
+    draw_sensed(image, model, state, ws, camera, X_camera_root, o.cloud, o.cloud_px);
+  }
   require(cv::imwrite(o.out, image), "--out '" + o.out + "': cannot write the image");
+  if (!o.depth_out.empty()) {
+    const viz::DepthRender depth = viz::render_depth(model, state, camera.intrinsics, X_camera_root, {});
+    require(cv::imwrite(o.depth_out, viz::to_depth16(depth.depth, 0.001)),
+            "--depth-out '" + o.depth_out + "': cannot write the image");
+  }
   return kSafe;
 }
 
@@ -342,6 +389,9 @@ const RegisterCommand register_overlay{[](CLI::App& app) -> std::pair<CLI::App*,
   sub->add_option("--frames", o->frames, "--video: video file, image folder, or pattern like frames/%04d.png");
   sub->add_option("--fps", o->fps, "--video: frame rate (default: the video's; required for images)");
   sub->add_option("--start", o->start, "--video: log time of the first frame [s] (default: the first sample)");
+  add_cloud_view_options(*sub, o->cloud);
+  sub->add_flag("--draw-cloud", o->draw_cloud, "Draw the cloud's points, coloured by distance to the nearest volume");
+  sub->add_option("--cloud-px", o->cloud_px, "Radius of a drawn cloud point [px] (default 1)");
   return {sub, [o] { return run_overlay(*o); }};
 }};
 
@@ -357,6 +407,10 @@ const RegisterCommand register_render{[](CLI::App& app) -> std::pair<CLI::App*, 
   sub->add_option("--floor", o->floor, "Checkered floor at z = 0, this many metres square (default 0: none)");
   sub->add_option("--segments", o->segments, "Tessellation: segments per full circle (default 24)");
   sub->add_option("--seed", o->seed, "Seed of the textured background");
+  sub->add_option("--depth-out", o->depth_out, "Also write the bodies' depth image (16-bit PNG, millimetres; exact SSCH ray casts)");
+  add_cloud_view_options(*sub, o->cloud);
+  sub->add_flag("--draw-cloud", o->draw_cloud, "Draw the cloud's points, coloured by distance to the nearest volume");
+  sub->add_option("--cloud-px", o->cloud_px, "Radius of a drawn cloud point [px] (default 1)");
   return {sub, [o] { return run_render(*o); }};
 }};
 
