@@ -202,10 +202,9 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
   while (top > 0) {
     --top;
     const int ni = stack[top];
-    // A slab found since the node was pushed may clear it now.
+    // (Re-bounding a node with a slab found since it was pushed cost more than it saved.)
     const ObstacleCloud::Node& node = nodes[ni];
-    const double nb = shrink(q, q.has_slab ? std::max(bound[top], box_bound(q, node.lo, node.hi, q.inflation))
-                                           : bound[top]);
+    const double nb = shrink(q, bound[top]);
     if (nb > best) continue;  // nothing inside can beat best
     if (nb > stop_above || limit_hit) {
       left = std::min(left, nb);
