@@ -14,6 +14,8 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/geometry/shape/convex.h>
 
+#include "baselines/fcl_convex.hpp"
+
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
@@ -168,6 +170,8 @@ std::shared_ptr<fcl::Convex<double>> make_convex(const Hull& hull) {
 }
 
 }  // namespace
+
+std::shared_ptr<fcl::Convex<double>> fcl_hull_convex(std::span<const Vec3> points) { return make_convex(hull_faces(points)); }
 
 struct FclSschDistance::Impl {
   Hull hull_a, hull_b;
