@@ -16,6 +16,9 @@
 
 #include "baselines/bullet_distance.hpp"
 #include "baselines/fcl_distance.hpp"
+#ifdef KINSWEEP_BENCH_CLOUD
+#include "bench_cloud.hpp"
+#endif
 #include "common.hpp"
 #include "flops.hpp"
 #include "kinsweep/core/error.hpp"
@@ -461,6 +464,43 @@ double paper(const Row& r, const char* key) {
   return r.paper.contains(key) && r.paper[key].is_number() ? r.paper[key].get<double>() : std::nan("");
 }
 
+// The cloud section on one row's model and state: --row's first, else the baseline row.
+json run_cloud_section(const fs::path& model_path, const json& bench, const json& state_doc, const std::string& baseline_row,
+                       const BenchOptions& options, const std::string& path) {
+#ifdef KINSWEEP_BENCH_CLOUD
+  const std::string name = options.rows.empty() ? baseline_row : options.rows.front();
+  for (std::size_t i = 0; i < bench["rows"].size(); ++i) {
+    const json& row = bench["rows"][i];
+    if (row.value("name", "row " + std::to_string(i + 1)) != name) continue;
+    const Loaded loaded = load_row(model_path, bench, state_doc, row, path + ": row '" + name + "'");
+    WorkspaceOptions wo;
+    wo.max_points_per_volume = options.max_points;
+    wo.lift_fixed_bodies = options.lift;
+    CloudBenchOptions co;
+    co.frames = options.cloud_frames;
+    co.reps = options.cloud_reps;
+    co.cycles = options.cycles;
+    co.scaling = options.cloud_scaling;
+    co.baselines = options.baselines;
+    json cloud = run_cloud_bench(loaded.model, loaded.state, wo, co);
+    cloud["row"] = name;
+    return cloud;
+  }
+  throw Error(path + ": no row matches --row");
+#else
+  (void)model_path, (void)bench, (void)state_doc, (void)baseline_row, (void)options, (void)path;
+  throw Error("--cloud: this binary was built without the cloud section (kinsweep-rt); use kinsweep");
+#endif
+}
+
+void print_cloud(const json& cloud) {
+#ifdef KINSWEEP_BENCH_CLOUD
+  print_cloud_bench(cloud);
+#else
+  (void)cloud;
+#endif
+}
+
 }  // namespace
 
 int run_bench(const std::string& path, const BenchOptions& options) {
@@ -490,6 +530,13 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   const std::string baseline_row =
       bench.value("baseline_row", bench["rows"].back().value("name", std::string("row ") + std::to_string(bench["rows"].size())));
 
+  if (options.cloud_only) {
+    const json cloud = run_cloud_section(model_path, bench, state_doc, baseline_row, options, path);
+    if (as_json) std::cout << json{{"benchmark", path}, {"model", model_path.string()}, {"cloud", cloud}}.dump() << "\n";
+    else print_cloud(cloud);
+    return kSafe;
+  }
+
   std::vector<Row> rows;
   std::vector<PairVolumes> pairs;
   for (std::size_t i = 0; i < bench["rows"].size(); ++i) {
@@ -509,6 +556,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   }
   require(!rows.empty(), path + ": no row matches --row");
   const BaselineReport rep = run_baselines(baseline_row, pairs, options.baselines);
+  const json cloud = options.cloud ? run_cloud_section(model_path, bench, state_doc, baseline_row, options, path) : json();
 
   if (as_json) {
     json out;
@@ -573,6 +621,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
     }
     out["distance_vs_bullet"] = baseline_json(rep, rep.bullet, pairs);
     out["distance_vs_fcl"] = baseline_json(rep, rep.fcl, pairs);
+    if (options.cloud) out["cloud"] = cloud;
     std::cout << out.dump() << "\n";
     return kSafe;
   }
@@ -662,6 +711,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                   j["max_err_vs_reference"]["kinsweep"].get<double>());
     }
   }
+  if (options.cloud) print_cloud(cloud);
   std::printf("\nAbsolute times on a shared machine are noisy; ratios within one run are the robust figures.\n");
   return kSafe;
 }

@@ -56,4 +56,9 @@ struct BenchOptions {
 };
 int run_bench(const std::string& bench_path, const BenchOptions& options);
 
+  // The cloud section (bench_cloud.hpp): --cloud adds it, --cloud-only runs it alone.
+  bool cloud = false, cloud_only = false;
+  std::vector<std::string> cloud_frames;  ///< PCD frames (default: the Kinect frames)
+  int cloud_reps = 30;                    ///< timed ingests per frame
+  bool cloud_scaling = true;              ///< the points and resolution sweeps
 }  // namespace kinsweep::cli
