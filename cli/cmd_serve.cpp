@@ -85,6 +85,13 @@ int run_serve(const ServeCommand& command) {
       res.set_content(api.image_bytes(), api.image_mime());
     });
   });
+  server.Get("/api/cloud", [&](const httplib::Request&, httplib::Response& res) {
+    answer(res, [&] {
+      if (!api.has_cloud()) return reply_json(res, {{"error", "no cloud (start with --cloud or --depth)"}}, 404);
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(api.cloud_bytes(), "application/octet-stream");
+    });
+  });
   server.Get("/api/labels", [&](const httplib::Request&, httplib::Response& res) {
     answer(res, [&] { reply_json(res, api.labels()); });
   });
@@ -139,6 +146,8 @@ const RegisterCommand reg{[](CLI::App& app) {
   sub->add_option("--labels", command->serve.labels, "LABELS.json the page loads and saves");
   sub->add_option("--port", command->port, "TCP port (0: a free one; the URL is printed)");
   sub->add_option("--segments", command->serve.segments, "Mesh segments per circle sent to the page");
+  add_cloud_view_options(*sub, command->serve.cloud);
+  sub->add_option("--max-cloud-points", command->serve.max_cloud_points, "Most cloud points sent to the page (default 100000)");
   sub->add_option("--web-root", command->web_root, "Serve the page from this directory (page development)");
   return std::pair<CLI::App*, CommandRunner>{sub, [command] { return run_serve(*command); }};
 }};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/viz/camera_file.hpp"
 #include "kinsweep/viz/camera_pose.hpp"
+#include "kinsweep/viz/cloud_draw.hpp"
 #include "kinsweep/viz/frame_poses.hpp"
 #include "kinsweep/viz/labels_file.hpp"
 #include "kinsweep/viz/mesh_export.hpp"
@@ -25,6 +27,24 @@ namespace {
 using json = nlohmann::json;
 
 constexpr std::size_t kNearestPairs = 5;  // pairs the page highlights
+constexpr std::size_t kNearestCloud = 5;  // bodies whose nearest cloud point the page marks
+constexpr double kCloudSpan = 0.5;        // [m] the page's ramp: red at 0, blue from here
+
+std::string base64(const void* data, std::size_t size) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::string s;
+  s.reserve((size + 2) / 3 * 4);
+  for (std::size_t i = 0; i < size; i += 3) {
+    const std::uint32_t triple = (std::uint32_t{bytes[i]} << 16) | ((i + 1 < size ? bytes[i + 1] : 0u) << 8) |
+                                 (i + 2 < size ? bytes[i + 2] : 0u);
+    s += kAlphabet[(triple >> 18) & 63];
+    s += kAlphabet[(triple >> 12) & 63];
+    s += i + 1 < size ? kAlphabet[(triple >> 6) & 63] : '=';
+    s += i + 2 < size ? kAlphabet[triple & 63] : '=';
+  }
+  return s;
+}
 
 std::string read_file(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -128,6 +148,19 @@ ServeApi::ServeApi(Model model, ServeOptions options)
     intrinsics_.cx = 0.5 * (w - 1);
     intrinsics_.cy = 0.5 * (h - 1);
   }
+  if (options_.cloud.any()) {
+    // Captured at the null configuration: the page's sliders start there.
+    cloud_ = load_cloud_view(model_, State::null(model_), options_.cloud, camera_ ? &*camera_ : nullptr);
+    cloud_shown_ = viz::subsample(cloud_->points_root, options_.max_cloud_points);
+  }
+}
+
+std::string ServeApi::cloud_bytes() const {
+  std::vector<float> xyz;
+  xyz.reserve(3 * cloud_shown_.size());
+  for (const Vec3& p : cloud_shown_)
+    for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
+  return std::string(reinterpret_cast<const char*>(xyz.data()), xyz.size() * sizeof(float));  // x86: little-endian
 }
 
 json ServeApi::model_info() const {
@@ -153,6 +186,13 @@ json ServeApi::model_info() const {
                {"intrinsics", viz::intrinsics_to_json(intrinsics_)},
                {"image", has_image() ? json{{"width", image_bgr_.cols}, {"height", image_bgr_.rows}} : json()},
                {"labels_file", !options_.labels.empty()}};
+  info["cloud"] = cloud_ ? json{{"points", cloud_shown_.size()},
+                                {"points_kept", cloud_->points_root.size()},
+                                {"points_read", cloud_->read},
+                                {"self_filtered", cloud_->stats.self_filtered},
+                                {"cells", cloud_->cells_root.cells().size()},
+                                {"span", kCloudSpan}}
+                         : json();
   if (camera_) {
     info["camera"] = viz::camera_to_json(*camera_);
     // The page draws in the root frame: an attached camera at the null configuration.
@@ -260,7 +300,30 @@ json ServeApi::sweep(const json& request) {
     }
     pairs.push_back(std::move(entry));
   }
+  json cloud;
+  if (cloud_) {
+    // Per shown point, its distance to the nearest robot volume (capped where the ramp ends),
+    // as float32 in base64; per body, the certified distance to the cells and the witnesses.
+    const std::vector<double> d = viz::point_distances(cloud_shown_, root_volumes(model_, ws_), kCloudSpan);
+    std::vector<float> f(d.begin(), d.end());
+    json near = json::array();
+    double min_distance = std::numeric_limits<double>::infinity();
+    for (const BodyCloudDistance& b : body_cloud_distances(model_, ws_, cloud_->cells_root)) {
+      min_distance = std::min(min_distance, b.distance.distance);
+      if (near.size() >= kNearestCloud || b.distance.cell < 0) continue;
+      near.push_back({{"body", model_.bodies()[static_cast<std::size_t>(b.body)].name},
+                      {"distance", b.distance.distance},
+                      {"exact", b.distance.exact},
+                      {"witness_body", vec_json(b.distance.witness_body)},
+                      {"witness_cloud", vec_json(b.distance.witness_cloud)}});
+    }
+    cloud = {{"distances_f32", base64(f.data(), f.size() * sizeof(float))},
+             {"span", kCloudSpan},
+             {"min_distance", std::isfinite(min_distance) ? json(min_distance) : json()},
+             {"nearest", std::move(near)}};
+  }
   return {{"verdict", result.verdict == Verdict::Stop ? "STOP" : "SAFE"},
+          {"cloud", std::move(cloud)},
           {"min_distance", std::isfinite(result.min_distance) ? json(result.min_distance) : json()},
           {"safety_distance", model_.safety_distance()},
           {"pairs", std::move(pairs)},

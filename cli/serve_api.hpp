@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "cloud_view.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/viz/camera.hpp"
 
@@ -21,6 +22,8 @@ struct ServeOptions {
   std::string camera;  ///< CAMERA.json: intrinsics (and a starting pose); empty: a guess from the image
   std::string labels;  ///< LABELS.json read by GET and written by POST /api/labels; empty: none
   int segments = 12;   ///< tessellation of the meshes sent to the page
+  CloudViewOptions cloud;  ///< a sensed cloud shown with the volumes; its sensor defaults to `camera`
+  std::size_t max_cloud_points = 100000;  ///< the page gets at most this many (viz::subsample)
 };
 
 class ServeApi {
@@ -44,6 +47,10 @@ class ServeApi {
   /// bodies (and swept volumes) drawn on the camera image.
   std::vector<unsigned char> overlay_png(const nlohmann::json& request);
 
+  /// GET /api/cloud: the shown cloud points, root frame, float32 x y z each, little-endian.
+  std::string cloud_bytes() const;
+  bool has_cloud() const { return cloud_.has_value(); }
+
   bool has_image() const { return !image_bytes_.empty(); }
   const std::string& image_bytes() const { return image_bytes_; }
   const std::string& image_mime() const { return image_mime_; }
@@ -64,6 +71,8 @@ class ServeApi {
   cv::Mat image_bgr_;
   std::optional<viz::Camera> camera_;
   viz::Intrinsics intrinsics_;  // the camera's, or a guess from the image size
+  std::optional<CloudView> cloud_;
+  std::vector<Vec3> cloud_shown_;  // subsampled for the page
 };
 
 }  // namespace kinsweep::cli

@@ -4,7 +4,7 @@ import { getJson, postJson } from './api.js';
 import { matrixFromRows, rowsFromMatrix } from './camera_math.js';
 import { Labelling } from './labelling.js';
 import { Sliders } from './sliders.js';
-import { View3D } from './view3d.js';
+import { View3D, cloudColour } from './view3d.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -60,6 +60,34 @@ function showSweep(reply) {
     return li;
   });
   $('nearest').replaceChildren(...rows);
+  const c = reply.cloud;
+  $('cloud-info').hidden = !c;
+  if (c) {
+    $('cloud-min').textContent = c.min_distance === null ? 'no cloud cells'
+      : `cloud: nearest ${(1000 * c.min_distance).toFixed(1)} mm`;
+    $('cloud-nearest').replaceChildren(...c.nearest.map((n) => {
+      const li = document.createElement('li');
+      li.textContent = `${n.body}: ${(1000 * n.distance).toFixed(1)} mm${n.exact ? '' : ' (lower bound)'}`;
+      return li;
+    }));
+  }
+}
+
+/// The float32 array of a base64 string (little-endian, as the server writes it).
+function float32OfBase64(text) {
+  const bytes = Uint8Array.from(atob(text), (ch) => ch.charCodeAt(0));
+  return new Float32Array(bytes.buffer);
+}
+
+/// The legend of the cloud ramp: a CSS gradient through the colours of cloudColour.
+function cloudLegend(span) {
+  const stops = [];
+  for (let i = 0; i <= 8; ++i) {
+    const [r, g, b] = cloudColour((span * i) / 8, span).map((x) => Math.round(255 * x));
+    stops.push(`rgb(${r},${g},${b}) ${(100 * i) / 8}%`);
+  }
+  $('cloud-ramp').style.background = `linear-gradient(to right, ${stops.join(', ')})`;
+  $('cloud-span').textContent = `≥ ${span.toFixed(2)} m`;
 }
 
 async function main() {
@@ -99,9 +127,20 @@ async function main() {
   };
   let labelling = null;
 
+  if (model.cloud) {
+    const response = await fetch('/api/cloud', { cache: 'no-store' });
+    if (!response.ok) throw new Error(`/api/cloud: ${response.status}`);
+    view.setCloud(new Float32Array(await response.arrayBuffer()));
+    cloudLegend(model.cloud.span);
+    $('show-cloud-label').hidden = false;
+  }
   const sweeper = new Sweeper(async (reply) => {
     await view.loadGltf(reply.gltf);
     view.setNearest(reply.nearest);
+    if (reply.cloud) {
+      view.setCloudDistances(float32OfBase64(reply.cloud.distances_f32), reply.cloud.span);
+      view.setCloudNearest(reply.cloud.nearest);
+    }
     showSweep(reply);
   });
   const sliders = new Sliders($('joints'), model.inputs, (state) => {
@@ -123,8 +162,10 @@ async function main() {
   });
   labelling.enabled = Boolean(model.image);
 
-  for (const id of ['show-bodies', 'show-swept']) {
-    $(id).addEventListener('change', () => view.setVisible({ bodies: $('show-bodies').checked, swept: $('show-swept').checked }));
+  for (const id of ['show-bodies', 'show-swept', 'show-cloud']) {
+    $(id).addEventListener('change', () => view.setVisible({
+      bodies: $('show-bodies').checked, swept: $('show-swept').checked, cloud: $('show-cloud').checked,
+    }));
   }
   $('reset-view').addEventListener('click', () => view.frameAll());
   $('reset-joints').addEventListener('click', () => sliders.reset());
@@ -165,6 +206,7 @@ async function main() {
       await sweeper.idle();
     },
     idle: () => sweeper.idle(),
+    cloudStats: () => view.cloudStats(),
     ready: true,
   };
 }

@@ -4,6 +4,7 @@
 import {
   AmbientLight, BufferGeometry, Color, DirectionalLight, Group, HemisphereLight, Line, LineBasicMaterial,
   Mesh, MeshBasicMaterial, Raycaster, Scene, SphereGeometry, Vector2, Vector3, WebGLRenderer, Box3,
+  BufferAttribute, Points, PointsMaterial, LineSegments,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -32,7 +33,9 @@ export class View3D {
     this.swept = new Group();
     this.nearest = new Group();
     this.markers = new Group();
-    this.scene.add(this.bodies, this.swept, this.nearest, this.markers);
+    this.cloud = new Group();        // the sensed cloud (three.js Points), coloured by distance
+    this.cloudNearest = new Group(); // per body, its nearest cloud point and the line to it
+    this.scene.add(this.bodies, this.swept, this.nearest, this.markers, this.cloud, this.cloudNearest);
 
     this.camera = new IntrinsicCamera();
     this.camera.up.set(0, 0, 1);
@@ -130,9 +133,13 @@ export class View3D {
     this.requestRender();
   }
 
-  setVisible({ bodies, swept }) {
+  setVisible({ bodies, swept, cloud }) {
     this.bodies.visible = bodies;
     this.swept.visible = swept;
+    if (cloud !== undefined) {
+      this.cloud.visible = cloud;
+      this.cloudNearest.visible = cloud;
+    }
     this.requestRender();
   }
 
@@ -254,4 +261,90 @@ export class View3D {
     }
     this.requestRender();
   }
+
+  /// The cloud's points (root frame, x y z per point) as one Points object, grey until the
+  /// first distances arrive.
+  setCloud(xyz) {
+    for (const child of [...this.cloud.children]) {
+      child.geometry.dispose();
+      child.material.dispose();
+      this.cloud.remove(child);
+    }
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new BufferAttribute(xyz, 3));
+    geometry.setAttribute('color', new BufferAttribute(new Float32Array(xyz.length).fill(0.6), 3));
+    const points = new Points(geometry, new PointsMaterial({ size: 2.5, sizeAttenuation: false, vertexColors: true }));
+    points.name = 'cloud';
+    this.cloud.add(points);
+    this.requestRender();
+  }
+
+  /// Colours every cloud point by its distance to the nearest swept volume (cloudColour).
+  setCloudDistances(distances, span) {
+    const points = this.cloud.children[0];
+    if (!points) return;
+    this.cloudDistances = { distances, span };
+    const colour = points.geometry.getAttribute('color');
+    const c = new Color();
+    for (let i = 0; i < colour.count; ++i) {
+      const [r, g, b] = cloudColour(distances[i], span);
+      c.setRGB(r, g, b);  // linear, as the server's images
+      colour.setXYZ(i, c.r, c.g, c.b);
+    }
+    colour.needsUpdate = true;
+    this.requestRender();
+  }
+
+  /// The nearest cloud point of each listed body: a white ball, and a line to the body's volume.
+  setCloudNearest(nearest) {
+    for (const child of [...this.cloudNearest.children]) {
+      child.geometry.dispose();
+      child.material.dispose();
+      this.cloudNearest.remove(child);
+    }
+    nearest.forEach((n, rank) => {
+      const dot = new Mesh(new SphereGeometry(rank === 0 ? 0.025 : 0.018, 12, 8),
+        new MeshBasicMaterial({ color: rank === 0 ? 0xffffff : 0xd0d0ff, depthTest: false }));
+      dot.position.set(...n.witness_cloud);
+      dot.renderOrder = 3;
+      dot.userData = { body: n.body, distance: n.distance };
+      this.cloudNearest.add(dot);
+      const line = new LineSegments(new BufferGeometry().setFromPoints([new Vector3(...n.witness_cloud),
+        new Vector3(...n.witness_body)]), new LineBasicMaterial({ color: 0xffffff, depthTest: false }));
+      line.renderOrder = 3;
+      this.cloudNearest.add(line);
+    });
+    this.requestRender();
+  }
+
+  /// Cloud points in the scene, the marked nearest points, and how many points are drawn
+  /// red-ish (within a fifth of the ramp) and blue (at its end).
+  cloudStats() {
+    const points = this.cloud.children[0];
+    if (!points) return { points: 0, markers: 0 };
+    const colour = points.geometry.getAttribute('color');
+    let red = 0;
+    let blue = 0;
+    for (let i = 0; i < colour.count; ++i) {
+      if (colour.getX(i) > 0.99 && colour.getY(i) < 0.81 && colour.getZ(i) === 0) red += 1;
+      if (colour.getZ(i) > 0.99 && colour.getX(i) === 0 && colour.getY(i) < 0.01) blue += 1;
+    }
+    return {
+      points: points.geometry.getAttribute('position').count,
+      visible: this.cloud.visible,
+      markers: this.cloudNearest.children.filter((c) => c.isMesh).length,
+      red,
+      blue,
+    };
+  }
+}
+
+/// The ramp of viz::cloud_colour: hue 0° (red, d <= 0) to 240° (blue, d >= span), linear RGB.
+export function cloudColour(d, span) {
+  let t = span > 0 ? d / span : (d > 0 ? 1 : 0);
+  t = Number.isNaN(t) ? 0 : Math.min(1, Math.max(0, t));
+  const h = 4 * t;
+  const sector = Math.min(3, Math.floor(h));
+  const f = h - sector;
+  return [[1, f, 0], [1 - f, 1, 0], [0, 1, f], [0, 1 - f, 1]][sector];
 }
