@@ -5,6 +5,9 @@ set_target_properties(kinsweep_cli PROPERTIES OUTPUT_NAME kinsweep RUNTIME_OUTPU
 target_link_libraries(kinsweep_cli PRIVATE kinsweep::kinsweep kinsweep::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(kinsweep_cli PRIVATE kinsweep_baselines)  # `kinsweep bench` (bench/)
 target_compile_definitions(kinsweep_cli PRIVATE KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# check and sweep take sensed clouds (cloud_options.cpp, reading files through sensor_io).
+target_link_libraries(kinsweep_cli PRIVATE kinsweep::sensor_io)
+target_compile_definitions(kinsweep_cli PRIVATE KINSWEEP_CLI_CLOUD)
 target_link_libraries(kinsweep_cli PRIVATE kinsweep::sensor_io)
 target_compile_definitions(kinsweep_cli PRIVATE KINSWEEP_BENCH_CLOUD)  # bench_cloud.cpp: `kinsweep bench --cloud`
 install(TARGETS kinsweep_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

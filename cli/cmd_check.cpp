@@ -1,34 +1,115 @@
-// `kinsweep check` and `kinsweep sweep`: one monitor cycle on a STATE.json.
+// `kinsweep check` and `kinsweep sweep`: one monitor cycle on a STATE.json, with a sensed
+// cloud when --cloud or --depth is given (docs/sensed-world.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <optional>
 
 #include "common.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
+#ifdef KINSWEEP_CLI_CLOUD
+#include "cloud_options.hpp"
+#endif
 
 namespace kinsweep::cli {
 
-int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle) {
+namespace {
+
+#ifdef KINSWEEP_CLI_CLOUD
+// The nearest cloud pairs, nearest first, at most `limit` rows.
+void print_cloud_table(const Model& model, const SensedWorkspace& sws, std::size_t limit) {
+  const auto pairs = sws.pairs();
+  std::vector<std::size_t> order(pairs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return pairs[x].distance.distance < pairs[y].distance.distance; });
+  std::printf("%4s  %-22s %-22s %-20s %12s  %s\n", "#", "body", "cloud", "frame", "distance [m]", "");
+  for (std::size_t r = 0; r < std::min(limit, order.size()); ++r) {
+    const SensedPair& p = pairs[order[r]];
+    const double d = p.distance.distance;
+    std::printf("%4zu  %-22s %-22s %-20s %12.6f  %s\n", r + 1, model.bodies()[static_cast<std::size_t>(p.body)].name.c_str(),
+                "(cloud)", model.frames()[static_cast<std::size_t>(p.frame)].name.c_str(), d,
+                !(d > model.safety_distance()) ? "<= safety distance" : !p.distance.exact ? "(lower bound)" : "");
+  }
+}
+#endif
+
+}  // namespace
+
+int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle,
+              const CloudOptions* cloud_options) {
   const Model model = load(options);
   const State state = load_state(state_path, model);
   // The JSON form lists every body's volume in every frame.
-  Workspace ws(model, WorkspaceOptions{.volumes = json ? VolumeSet::Every : VolumeSet::Checked});
-  run_cycle(model, state, ws, cycle);  // warms caches; the timed cycle below is the reported one
+  WorkspaceOptions ws_options{.volumes = json ? VolumeSet::Every : VolumeSet::Checked};
+#ifdef KINSWEEP_CLI_CLOUD
+  std::optional<LoadedCloud> cloud;
+  if (cloud_options && cloud_options->given()) {
+    cloud = load_cloud(model, state, *cloud_options);  // errors name the file: exit 2, STOP
+    ws_options = cloud->world->workspace_options(ws_options);
+  }
+#else
+  (void)cloud_options;
+#endif
+  Workspace ws(model, ws_options);
+#ifdef KINSWEEP_CLI_CLOUD
+  std::optional<SensedWorkspace> sws;
+  if (cloud) sws.emplace(*cloud->world, ws);
+  const auto cycle_once = [&] {
+    return cloud ? run_cycle(model, state, ws, *cloud->world, *sws, cycle, cloud->sensed) : run_cycle(model, state, ws, cycle);
+  };
+#else
+  const auto cycle_once = [&] { return run_cycle(model, state, ws, cycle); };
+#endif
+  cycle_once();  // warms caches; the timed cycle below is the reported one
   const auto t0 = std::chrono::steady_clock::now();
-  const CycleResult result = run_cycle(model, state, ws, cycle);
+  const CycleResult result = cycle_once();
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (result.error != StateError::None) {
     std::cerr << "kinsweep: error: " << describe_error(model, result) << "\nverdict: STOP\n";
     return kInputError;
   }
+#ifdef KINSWEEP_CLI_CLOUD
+  // A sensed error of the command line's making (no --horizon for intervals): an input error.
+  if (cloud && sws->result().error != SensedError::None) {
+    std::cerr << "kinsweep: error: " << cloud->file << ": " << describe_error(model, *cloud->world, sws->result())
+              << "\nverdict: STOP\n";
+    return kInputError;
+  }
+#endif
   if (json) {
-    std::cout << sweep_to_json(model, ws, result).dump() << "\n";
+    nlohmann::json doc = sweep_to_json(model, ws, result);
+#ifdef KINSWEEP_CLI_CLOUD
+    if (cloud) {
+      doc["environment"] = environment_to_json(model, *cloud->world, *sws);
+      doc["environment"]["file"] = cloud->file;
+      doc["environment"]["age"] = cloud_options->cloud_age;
+    }
+#endif
+    std::cout << doc.dump() << "\n";
   } else {
     print_pair_table(model, ws, -1);
     std::printf("\n%zu pairs (%d exact, %d lower bounds only), safety distance %.4f m, cycle %.1f us\n",
                 model.pairs().size(), result.pairs_converged, result.pairs_bounded, model.safety_distance(), us);
+#ifdef KINSWEEP_CLI_CLOUD
+    if (cloud) {
+      const SensedWorld& w = *cloud->world;
+      const CloudFilterStats& st = cloud->report.stats;
+      std::printf("\ncloud %s: attached to '%s', checked in '%s': %zu points in, %zu used (%zu non-finite, %zu self-filtered), "
+                  "%zu cells; inflation %.4f m, stop time %.3f s\n",
+                  cloud->file.c_str(), model.frames()[static_cast<std::size_t>(w.attached_frame(0))].name.c_str(),
+                  model.frames()[static_cast<std::size_t>(w.check_frame(0))].name.c_str(), st.points_in, st.points_used,
+                  st.non_finite, st.self_filtered, cloud->report.cells,
+                  sws->pairs().empty() ? 0.0 : sws->pairs()[0].inflation, sws->result().stop_time);
+      print_cloud_table(model, *sws, 10);
+      std::printf("%zu cloud pairs (%d exact, %d lower bounds only)\n", sws->pairs().size(), sws->result().exact,
+                  sws->result().bounded);
+    }
+#endif
     std::printf("verdict: %s\n", result.verdict == Verdict::Stop ? "STOP" : "SAFE");
   }
   return result.verdict == Verdict::Stop ? kStop : kSafe;

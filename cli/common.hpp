@@ -35,7 +35,10 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit);
 int run_demo(const ModelOptions& options, int steps, int every);
 /// Adds --budget-us and --refine-below (CycleOptions) to a subcommand.
 void add_cycle_options(CLI::App& app, CycleOptions& cycle);
-int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle = {});
+struct CloudOptions;  // cloud_options.hpp
+/// check (json false) and sweep (json true); with a sensed cloud when `cloud` gives one.
+int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle = {},
+              const CloudOptions* cloud = nullptr);
 
 struct FitCommand {
   int points = 12;             ///< most points per fitted body

@@ -4,6 +4,9 @@
 
 #include "common.hpp"
 #include "registry.hpp"
+#ifdef KINSWEEP_CLI_CLOUD
+#include "cloud_options.hpp"
+#endif
 #include "kinsweep/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -25,6 +28,10 @@ int main(int argc, char** argv) {
   check->add_option("--state", check_state, "STATE.json")->required();
   kinsweep::CycleOptions check_cycle;
   add_cycle_options(*check, check_cycle);
+#ifdef KINSWEEP_CLI_CLOUD
+  CloudOptions check_cloud;
+  add_cloud_options(*check, check_cloud);
+#endif
 
   ModelOptions sweep_options;
   std::string sweep_state;
@@ -35,6 +42,10 @@ int main(int argc, char** argv) {
   sweep->add_flag("--json", sweep_json, "Print the JSON contract (docs/cli.md)");
   kinsweep::CycleOptions sweep_cycle;
   add_cycle_options(*sweep, sweep_cycle);
+#ifdef KINSWEEP_CLI_CLOUD
+  CloudOptions sweep_cloud;
+  add_cloud_options(*sweep, sweep_cloud);
+#endif
 
   std::string bench_file;
   BenchOptions bench_options;
@@ -82,8 +93,13 @@ int main(int argc, char** argv) {
       if (demo_options.model.empty()) demo_options.model = bundled_model_path();
       return run_demo(demo_options, demo_steps, demo_every);
     }
+#ifdef KINSWEEP_CLI_CLOUD
+    if (*check) return run_check(check_options, check_state, false, check_cycle, &check_cloud);
+    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle, &sweep_cloud);
+#else
     if (*check) return run_check(check_options, check_state, false, check_cycle);
     if (*sweep) return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle);
+#endif
     if (*fit) return run_fit(fit_options, fit_command);
     for (const auto& [sub, runner] : registered)
       if (sub->parsed()) return runner();

@@ -1,5 +1,7 @@
 #include "kinsweep/io/sweep_json.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace kinsweep {
@@ -46,6 +48,57 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
               {"bodies", std::move(bodies)},
               {"pairs", std::move(pairs)},
               {"stop", result.verdict == Verdict::Stop}};
+}
+
+nlohmann::json environment_to_json(const Model& model, const SensedWorld& world, const SensedWorkspace& sws,
+                                   int sensor) {
+  using json = nlohmann::json;
+  const auto frames = model.frames();
+  const SensorSpec& spec = world.spec(sensor);
+  const SensedResult& r = sws.result();
+  const CloudSnapshot* snap = sws.snapshot(sensor);
+  const auto number = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  const auto vec = [](const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json pairs = json::array();
+  double inflation = 0.0;
+  for (const SensedPair& p : sws.pairs()) {
+    if (p.sensor != sensor) continue;
+    inflation = std::max(inflation, p.inflation);
+    json entry = {{"body", model.bodies()[static_cast<std::size_t>(p.body)].name},
+                  {"frame", frames[static_cast<std::size_t>(p.frame)].name},
+                  {"distance", number(p.distance.distance)},
+                  {"lower_bound_only", !p.distance.exact}};
+    if (p.distance.cell >= 0) {
+      entry["witness_body"] = vec(p.distance.witness_body);
+      entry["witness_cloud"] = vec(p.distance.witness_cloud);
+    }
+    pairs.push_back(std::move(entry));
+  }
+  bool stop = false;
+  for (const SensedPair& p : sws.pairs())
+    if (p.sensor == sensor && !(p.distance.distance > model.safety_distance())) stop = true;
+  const CloudFilterStats stats = snap ? snap->stats : CloudFilterStats{};
+  json out = {{"sensor", spec.name},
+              {"frame", frames[static_cast<std::size_t>(world.attached_frame(sensor))].name},
+              {"check_frame", frames[static_cast<std::size_t>(world.check_frame(sensor))].name},
+              {"points_in", stats.points_in},
+              {"points_used", stats.points_used},
+              {"non_finite", stats.non_finite},
+              {"outside_region", stats.outside_region},
+              {"ground", stats.ground},
+              {"self_filtered", stats.self_filtered},
+              {"cells", snap ? snap->cloud.cells().size() : 0},
+              {"point_radius", spec.cells.point_radius},
+              {"resolution", spec.cells.resolution},
+              {"tightness", snap ? snap->cloud.tightness() : 0.0},
+              {"capture_inflation", snap ? snap->capture_inflation : 0.0},
+              {"inflation", inflation},
+              {"stop_time", r.stop_time},
+              {"stop", stop || (r.error != SensedError::None && r.error_sensor == sensor)},
+              {"pairs", std::move(pairs)}};
+  if (r.error != SensedError::None && (r.error_sensor == sensor || r.error_sensor < 0))
+    out["error"] = describe_error(model, world, r);
+  return out;
 }
 
 }  // namespace kinsweep

@@ -4,11 +4,22 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "kinsweep/monitor/monitor.hpp"
+#include "kinsweep/monitor/sensed_world.hpp"
 
 namespace kinsweep {
 
 /// {"root", "safety_distance", "bodies": [{name, link, volumes: [{frame, radius, points}]}],
 ///  "pairs": [{a, b, frame, distance}], "stop"} for the cycle just run on `ws`.
 nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const CycleResult& result);
+
+/// The "environment" section of one sensor after a sensed cycle (docs/cli.md):
+/// {"sensor", "frame" (attached), "check_frame", "points_in", "points_used", "non_finite",
+///  "outside_region", "ground", "self_filtered", "cells", "point_radius", "resolution",
+///  "tightness", "capture_inflation", "inflation", "age", "stop_time", "stop", "error"?,
+///  "pairs": [{"body", "frame", "distance", "lower_bound_only", "witness_body",
+///  "witness_cloud"}]}, one pair per checked body (its nearest obstacle), witnesses in
+/// the pair's frame. A distance with no obstacle is null (infinite).
+nlohmann::json environment_to_json(const Model& model, const SensedWorld& world, const SensedWorkspace& sws,
+                                   int sensor = 0);
 
 }  // namespace kinsweep
