@@ -85,6 +85,19 @@ class CycleResult:
     def pairs(self) -> list[PairEntry]: ...
     @property
     def distances(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def cloud_pairs(self) -> list[CloudPairEntry]: ...
+    @property
+    def cloud_min_distance(self) -> float: ...
+
+class CloudPairEntry(TypedDict):
+    body: str
+    frame: str
+    distance: float
+    lower_bound_only: bool
+    witness_body: _Points
+    witness_cloud: _Points
+    inflation: float
 
 class Monitor:
     def __init__(self, model: Model, max_points_per_volume: int = 64) -> None: ...
@@ -106,7 +119,26 @@ class Monitor:
         budget_us: float = 0.0,
         max_refinements: int = -1,
         refine_below: float = ...,
+        now: Optional[float] = None,
     ) -> CycleResult: ...
+    def set_point_cloud(
+        self,
+        points: npt.NDArray[np.float64],
+        *,
+        frame: Optional[str] = None,
+        pose: Optional[_ArrayLike] = None,
+        point_radius: float = 0.01,
+        speed: float = 0.0,
+        resolution: float = 0.02,
+        capture_time: Optional[float] = None,
+        age: Optional[float] = None,
+        self_filter: bool = True,
+        self_padding: float = 0.02,
+        horizon: Optional[float] = None,
+        max_age: float = ...,
+    ) -> None: ...
+    def clear_point_cloud(self) -> None: ...
+    def point_cloud_info(self) -> dict[str, Any]: ...
     def volumes(self, body: Union[str, int]) -> list[Tuple[str, float, _Points]]: ...
     def volume(self, body: Union[str, int], frame: Optional[str] = None) -> Tuple[float, _Points]: ...
     def sweep_json(self) -> dict[str, Any]: ...

@@ -15,6 +15,7 @@
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
 #include "kinsweep/monitor/monitor.hpp"
+#include "kinsweep/monitor/sensed_world.hpp"
 
 namespace kinsweep::python {
 namespace {
@@ -38,6 +39,21 @@ struct CycleOutcome {
   std::string error;                     ///< empty when the state was valid
   std::vector<DistanceResult> distances;  ///< per model pair; empty on error
   std::vector<int> frames;                ///< per model pair: the frame it was checked in
+  std::vector<SensedPair> cloud;           ///< per (sensor, checked body); empty without a cloud
+  double cloud_min_distance = std::numeric_limits<double>::infinity();
+
+  py::dict cloud_pair(std::size_t k) const {
+    const SensedPair& p = cloud[k];
+    py::dict out;
+    out["body"] = model->bodies()[static_cast<std::size_t>(p.body)].name;
+    out["frame"] = model->frames()[static_cast<std::size_t>(p.frame)].name;
+    out["distance"] = p.distance.distance;
+    out["lower_bound_only"] = !p.distance.exact;
+    out["witness_body"] = vec3_array(p.distance.witness_body);
+    out["witness_cloud"] = vec3_array(p.distance.witness_cloud);
+    out["inflation"] = p.inflation;
+    return out;
+  }
 
   py::dict pair(std::size_t p) const {
     const BodyPair& bp = model->pairs()[p];
@@ -89,17 +105,24 @@ class Monitor {
     commit(std::move(next), error);
   }
 
-  CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options) {
+  CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options, std::optional<double> now) {
     if (state) set_state(*state);
     CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size()),
-                     std::vector<int>(model_->pairs().size())};
+                     std::vector<int>(model_->pairs().size()), {}, std::numeric_limits<double>::infinity()};
     {
       // The GIL is released first and re-taken only after the lock is dropped, so no
       // thread ever waits for the GIL while holding the lock.
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
+      std::string cloud_error;
       if (!state_error_.empty()) {
         out.error = state_error_;  // CycleResult{} is already Stop
+      } else if (world_) {
+        SensedOptions sensed = sensed_;
+        if (now) sensed.now = *now;
+        out.result = run_cycle(*model_, state_, ws_, *world_, *sws_, options, sensed);
+        if (out.result.error != StateError::None) out.error = describe_error(*model_, out.result);
+        else cloud_error = describe_error(*model_, *world_, sws_->result());
       } else {
         out.result = run_cycle(*model_, state_, ws_, options);
         if (out.result.error != StateError::None) out.error = describe_error(*model_, out.result);
@@ -107,13 +130,90 @@ class Monitor {
       last_ = out.result;
       last_error_ = out.error;
       has_cycle_ = true;
-      if (out.error.empty())
+      if (out.error.empty()) {
         for (std::size_t p = 0; p < out.distances.size(); ++p) {
           out.distances[p] = ws_.pairs()[p].distance;
           out.frames[p] = ws_.distance_frame(static_cast<int>(p));
         }
+        if (world_) {
+          out.cloud.assign(sws_->pairs().begin(), sws_->pairs().end());
+          out.cloud_min_distance = sws_->result().min_distance;
+          out.error = cloud_error;  // the cloud could not be used: the verdict is Stop
+        }
+      }
     }
-    if (!out.error.empty()) out.distances.clear();
+    if (!out.error.empty() && out.cloud.empty()) out.distances.clear();
+    return out;
+  }
+
+  // Points: (N, 3) float64, C-contiguous, read in place (no copy) while the GIL is released.
+  void set_point_cloud(const py::array& points, const std::optional<std::string>& frame,
+                       const std::optional<py::array>& pose, double point_radius, double speed, double resolution,
+                       std::optional<double> capture_time, std::optional<double> age, bool self_filter,
+                       double self_padding, std::optional<double> horizon, double max_age) {
+    const std::string where = "set_point_cloud";
+    require(points.dtype().is(py::dtype::of<double>()),
+            where + ": points: expected a float64 array (np.asarray(points, dtype=np.float64)), got dtype " +
+                std::string(py::str(points.dtype())));
+    require(points.ndim() == 2 && points.shape(1) == 3, where + ": points: expected shape (N, 3), got " + shape_of(points));
+    require(points.flags() & py::array::c_style,
+            where + ": points: expected a C-contiguous array (np.ascontiguousarray(points))");
+    require(!(capture_time && age), where + ": give capture_time or age, not both");
+    SensorSpec spec;
+    spec.name = "cloud";
+    spec.frame = frame ? *frame : model_->frames()[0].name;
+    if (pose) {
+      const py::array_t<double, py::array::c_style | py::array::forcecast> m(*pose);
+      require(m.ndim() == 2 && m.shape(0) == 4 && m.shape(1) == 4, where + ": pose: expected a 4x4 matrix, got " + shape_of(m));
+      Eigen::Matrix4d X;
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) X(r, c) = m.at(r, c);
+      spec.X_frame_sensor.matrix() = X;
+    }
+    spec.cells.point_radius = point_radius;
+    spec.cells.resolution = resolution;
+    spec.obstacle_speed = speed;
+    spec.self_filter = self_filter;
+    spec.self_padding = self_padding;
+    spec.max_age = max_age;
+    static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+    const std::span<const Vec3> p_sensor(reinterpret_cast<const Vec3*>(points.data()), static_cast<std::size_t>(points.shape(0)));
+    auto world = std::make_unique<SensedWorld>(*model_, std::vector<SensorSpec>{spec});  // throws naming the field
+    auto sws = std::make_unique<SensedWorkspace>(*world, ws_);
+    SensedOptions sensed;
+    sensed.horizon = horizon ? *horizon : std::numeric_limits<double>::quiet_NaN();
+    if (!capture_time) sensed.now = age ? *age : 0.0;  // capture at 0, seen `age` later
+    State capture;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      require(state_error_.empty(), where + ": the monitor holds no valid state (" + state_error_ + ")");
+      capture = state_;
+    }
+    {
+      py::gil_scoped_release release;
+      world->feed(0).ingest(p_sensor, capture, capture_time ? *capture_time : 0.0);
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    sws_ = std::move(sws);
+    world_ = std::move(world);
+    sensed_ = sensed;
+  }
+
+  void clear_point_cloud() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sws_.reset();
+    world_.reset();
+  }
+
+  py::dict point_cloud_info() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    require(world_ != nullptr, "point_cloud_info: no point cloud set");
+    py::dict out;
+    out["frame"] = model_->frames()[static_cast<std::size_t>(world_->attached_frame(0))].name;
+    out["check_frame"] = model_->frames()[static_cast<std::size_t>(world_->check_frame(0))].name;
+    py::list bodies;
+    for (const int b : world_->checked_bodies(0)) bodies.append(model_->bodies()[static_cast<std::size_t>(b)].name);
+    out["checked_bodies"] = bodies;
     return out;
   }
 
@@ -151,7 +251,9 @@ class Monitor {
   py::object sweep_json() {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.sweep_json");
-    return from_json(sweep_to_json(*model_, ws_, last_));
+    nlohmann::json doc = sweep_to_json(*model_, ws_, last_);
+    if (world_ && sws_->snapshot(0)) doc["environment"] = environment_to_json(*model_, *world_, *sws_);
+    return from_json(doc);
   }
 
  private:
@@ -256,6 +358,9 @@ class Monitor {
   CycleResult last_;
   std::string last_error_;
   bool has_cycle_ = false;
+  std::unique_ptr<SensedWorld> world_;  // set_point_cloud; the workspace sweeps every frame already
+  std::unique_ptr<SensedWorkspace> sws_;
+  SensedOptions sensed_;
   std::mutex mutex_;  // guards everything above against concurrent calls on one monitor
 };
 
@@ -325,6 +430,22 @@ Built on each access.)doc")
             return out;
           },
           "Pair distances [m] as a numpy array, in Model.pairs order (empty when the state was invalid).")
+      .def_property_readonly(
+          "cloud_pairs",
+          [](const CycleOutcome& c) {
+            py::list out;
+            for (std::size_t k = 0; k < c.cloud.size(); ++k) out.append(c.cloud_pair(k));
+            return out;
+          },
+          R"doc(With a point cloud (Monitor.set_point_cloud): one dict per checked body, its nearest
+grown obstacle: body, frame (the check frame: the root, or below a mobile base the
+frame before its braking joint; docs/sensed-world.md), distance [m] (certified lower
+bound; 0 where the body reaches an obstacle; inf for an empty cloud),
+lower_bound_only, witness_body, witness_cloud (numpy (3,), in `frame`), inflation [m]
+(the obstacles' growth). Empty without a cloud.)doc")
+      .def_property_readonly(
+          "cloud_min_distance", [](const CycleOutcome& c) { return c.cloud_min_distance; },
+          "Smallest cloud distance [m] (inf without a cloud or obstacle).")
       .def("__repr__", [](const CycleOutcome& c) {
         std::string s = "<kinsweep.CycleResult ";
         s += c.result.verdict == Verdict::Stop ? "stop" : "safe";
@@ -383,13 +504,13 @@ The values themselves are checked by cycle() (see the class documentation).
       .def(
           "cycle",
           [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
-             double refine_below) {
+             double refine_below, std::optional<double> now) {
             return self.cycle(state, CycleOptions{.budget_us = budget_us,
                                                              .max_refinements = max_refinements,
-                                                             .refine_below = refine_below});
+                                                             .refine_below = refine_below}, now);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("budget_us") = 0.0, py::arg("max_refinements") = -1,
-          py::arg("refine_below") = std::numeric_limits<double>::infinity(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
+          py::arg("refine_below") = std::numeric_limits<double>::infinity(), py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
 dict is given): braking intervals, swept volumes, pair distances, verdict.
 The GIL is released while the cycle runs. Returns a kinsweep.CycleResult.
 
@@ -400,7 +521,43 @@ exact distance in order of increasing lower bound, until one of these limits
     budget_us: wall-clock budget for the refinement [µs]; 0: none.
     max_refinements: most pairs refined; -1: all.
     refine_below: pairs whose lower bound exceeds this [m] are not refined.
+    now: the current time [s] on the clock of set_point_cloud's capture_time (default:
+        the age given there, or time.monotonic()).
+With a point cloud set, every checked body is also checked against it
+(CycleResult.cloud_pairs); a cloud that cannot be used (too old, no stop time) gives
+'stop' with CycleResult.error saying why.
 )doc")
+      .def("set_point_cloud", &Monitor::set_point_cloud, py::arg("points"), py::kw_only(), py::arg("frame") = py::none(),
+           py::arg("pose") = py::none(), py::arg("point_radius") = 0.01, py::arg("speed") = 0.0,
+           py::arg("resolution") = 0.02, py::arg("capture_time") = py::none(), py::arg("age") = py::none(),
+           py::arg("self_filter") = true, py::arg("self_padding") = 0.02, py::arg("horizon") = py::none(),
+           py::arg("max_age") = std::numeric_limits<double>::infinity(),
+           R"doc(Sets the sensed point cloud every later cycle checks the robot against
+(docs/sensed-world.md). The current state is the capture configuration.
+
+Args:
+    points: numpy array of shape (N, 3), dtype float64, C-contiguous, in the sensor's
+        frame [m]; read in place, not copied. Other dtypes or layouts raise
+        kinsweep.Error (convert with np.ascontiguousarray(p, dtype=np.float64)). NaN rows
+        are dropped and counted.
+    frame: the frame the sensor is attached to (default: the root).
+    pose: 4x4 pose of the sensor in `frame` (maps sensor to frame coordinates); None:
+        identity.
+    point_radius: radius of each point [m] (sensor noise).
+    speed: bound on the obstacles' speed [m/s] (ISO 13855: 1.6 walking, 2.0 hands).
+    resolution: voxel edge of the obstacle cells [m].
+    capture_time: capture time [s] on time.monotonic()'s clock (cycles then use
+        time.monotonic(), or their `now`); or
+    age: the cloud's fixed age at every later cycle [s] (default 0).
+    self_filter, self_padding: drop points within self_padding [m] of the robot's
+        checked bodies at the capture configuration.
+    horizon: time to standstill [s] of joints given as intervals (needed with speed > 0).
+    max_age: a cloud older than this [s] gives 'stop'.
+Raises kinsweep.Error naming the field: unknown frame, NaN pose, bad shapes or dtypes.
+)doc")
+      .def("clear_point_cloud", &Monitor::clear_point_cloud, "Removes the point cloud: cycles check the pairs only.")
+      .def("point_cloud_info", &Monitor::point_cloud_info,
+           "{'frame', 'check_frame', 'checked_bodies'} of the point cloud set. Raises kinsweep.Error without one.")
       .def("volumes", &Monitor::volumes, py::arg("body"), R"doc(The swept volumes of one body (name or index) after the last cycle, from its own
 link frame (the static SSCH) down to the root: a list of (frame, radius, points)
 with points a numpy array of shape (n, 3) in that frame [m]. The volume in frame F
