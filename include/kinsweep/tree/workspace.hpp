@@ -67,7 +67,7 @@ struct WorkspaceOptions {
   /// with its bounding volumes kept: the check frames of sensed clouds
   /// (docs/sensed-world.md). Through the same schedule, so each joint is still planned
   /// once per cycle. Throws Error in the constructor for an index out of range.
-  std::vector<int> extra_frames;
+  std::vector<int> extra_frames = {};
 };
 
 class Workspace {
