@@ -300,6 +300,7 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   const int samples = testing::scaled(80, 20);
   std::vector<Isometry> joint_samples(m.joints().size(), Isometry::Identity());
   int checked = 0;
+  double best_gap = std::numeric_limits<double>::infinity();  // not vacuous: some pair is near its brute force
   for (const SensedPair& pair : sws.pairs()) {
     // The nearer pairs are the interesting ones; the rest are checked on a few samples.
     const int n = pair.distance.distance < 0.3 ? samples : samples / 10 + 1;
@@ -322,8 +323,10 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
     }
     EXPECT_LE(pair.distance.distance, brute + 1e-9) << body.name << " in " << m.frames()[static_cast<std::size_t>(pair.frame)].name;
     if (pair.distance.distance < 0.3) ++checked;
+    if (pair.distance.distance > 0) best_gap = std::min(best_gap, brute - pair.distance.distance);
   }
   EXPECT_GT(checked, 0);
+  if (std::isfinite(best_gap)) EXPECT_LT(best_gap, 0.1);  // (all 0 when the inflation swallows the robot)
 }
 
 TEST(SensedWorld, MonteCarloHeadCameraInVehiclePose) {
