@@ -4,12 +4,45 @@
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/io/model_file.hpp"
 #include "kinsweep/io/srdf.hpp"
 
 namespace kinsweep {
+
+namespace {
+
+// A body's static shape in an ancestor frame it reaches through fixed joints only.
+Ssch rigid_shape_in(const Model& m, int body, int frame) {
+  Isometry X = Isometry::Identity();
+  for (int f = m.bodies()[body].frame; f != frame; f = m.frames()[f].parent)
+    X = m.joints()[m.frames()[f].parent_joint].X_parent_joint * X;
+  return transformed(X, m.bodies()[body].shape);
+}
+
+// Rigid pairs are not checked (PairFilter::skip_rigid); one that overlaps is most likely a
+// modelling error (a gripper inside its flange's volume) worth naming, once per link pair.
+void warn_overlapping_rigid_pairs(const Model& m, std::vector<std::string>& warnings) {
+  std::map<std::pair<int, int>, std::pair<int, double>> by_links;  // frames -> (pairs, closest)
+  for (const BodyPair& p : m.rigid_pairs()) {
+    const Ssch a = rigid_shape_in(m, p.a, p.frame), b = rigid_shape_in(m, p.b, p.frame);
+    const double d = ssch_distance(a.view(), b.view()).distance;
+    if (d > m.safety_distance()) continue;
+    auto& [count, closest] = by_links.try_emplace({m.bodies()[p.a].frame, m.bodies()[p.b].frame}, 0, d).first->second;
+    ++count;
+    closest = std::min(closest, d);
+  }
+  for (const auto& [links, entry] : by_links)
+    warnings.push_back("links '" + m.frames()[links.first].name + "' and '" + m.frames()[links.second].name + "': " +
+                       std::to_string(entry.first) + " body pair(s) within the safety distance (closest " +
+                       std::to_string(entry.second) +
+                       " m), but no moving joint lies between them, so they are not checked");
+}
+
+}  // namespace
 
 Model load_model(const std::string& path, const LoadOptions& options) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -59,6 +92,9 @@ Model load_model(const std::string& path, const LoadOptions& options) {
   }
   if (options.safety_distance) builder.set_safety_distance(*options.safety_distance);
 
+  builder.set_pair_filter(std::move(filter));
+  Model model = builder.build();
+  warn_overlapping_rigid_pairs(model, warnings);
   for (const std::string& w : warnings) {
     if (options.warnings) {
       options.warnings->push_back(w);
@@ -66,8 +102,7 @@ Model load_model(const std::string& path, const LoadOptions& options) {
       std::cerr << "kinsweep: warning: " << w << '\n';
     }
   }
-  builder.set_pair_filter(std::move(filter));
-  return builder.build();
+  return model;
 }
 
 }  // namespace kinsweep

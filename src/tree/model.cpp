@@ -212,7 +212,14 @@ Model ModelBuilder::build() {
     return false;
   };
 
+  // Whether a frame reaches `ancestor` through fixed joints only.
+  const auto fixed_up_to = [&](int frame, int ancestor) {
+    for (int f = frame; f != ancestor; f = m.frames_[f].parent)
+      if (m.joints_[m.frames_[f].parent_joint].kind != JointKind::Fixed) return false;
+    return true;
+  };
   m.pairs_.clear();
+  m.rigid_pairs_.clear();
   const int n = static_cast<int>(m.bodies_.size());
   for (int i = 0; i < n; ++i) {
     for (int k = i + 1; k < n; ++k) {
@@ -220,8 +227,13 @@ Model ModelBuilder::build() {
       bool check = fa != fb;
       if (check && filter_.skip_adjacent && (m.parent_link(fa) == fb || m.parent_link(fb) == fa)) check = false;
       if (check && listed(filter_.disabled, i, k)) check = false;
+      const int common = m.common_frame(fa, fb);
+      if (check && filter_.skip_rigid && fixed_up_to(fa, common) && fixed_up_to(fb, common)) {
+        m.rigid_pairs_.push_back(BodyPair{i, k, common});
+        check = false;
+      }
       if (listed(filter_.allowed, i, k)) check = true;
-      if (check) m.pairs_.push_back(BodyPair{i, k, m.common_frame(fa, fb)});
+      if (check) m.pairs_.push_back(BodyPair{i, k, common});
     }
   }
   return std::move(model_);

@@ -345,5 +345,27 @@ TEST(ModelFile, ErrorsNameFileLineAndKey) {
   }
 }
 
+// The Panda's hand is welded to link 7 through two fixed joints, and their primitive
+// volumes overlap: without skipping, that pair alone would stop the robot in every
+// posture. It is left out, and the loader names the two links once.
+TEST(LoadModel, OverlappingRigidPairsAreLeftOutWithOneWarningPerLinkPair) {
+  std::vector<std::string> warnings;
+  LoadOptions options;
+  options.warnings = &warnings;
+  const Model m = load_model(data("panda/panda_primitives.urdf"), options);
+  const int link7 = m.find_frame("panda_link7"), hand = m.find_frame("panda_hand");
+  for (const BodyPair& p : m.pairs())
+    EXPECT_FALSE(m.bodies()[p.a].frame == link7 && m.bodies()[p.b].frame == hand) << m.bodies()[p.a].name;
+  int rigid_link7_hand = 0;
+  for (const BodyPair& p : m.rigid_pairs())
+    rigid_link7_hand += m.bodies()[p.a].frame == link7 && m.bodies()[p.b].frame == hand;
+  EXPECT_GT(rigid_link7_hand, 0);
+  int named = 0;
+  for (const std::string& w : warnings)
+    named += w.find("links 'panda_link7' and 'panda_hand'") != std::string::npos &&
+             w.find("not checked") != std::string::npos;
+  EXPECT_EQ(named, 1);
+}
+
 }  // namespace
 }  // namespace kinsweep

@@ -193,3 +193,49 @@ TEST(Model, OperationOfAnotherJointKindIsRefused) {
 
 }  // namespace
 }  // namespace kinsweep
+
+namespace kinsweep {
+namespace {
+
+// A gripper welded to a flange (fixed joint), a second body on the same link, and a
+// table fixed in the world: pairs with no moving joint between them are left out, listed
+// in rigid_pairs(), and kept when the user allows them.
+ModelBuilder welded(PairFilter filter = {}) {
+  ModelBuilder b("world");
+  ModelBuilder::JointSpec arm{"j1", JointKind::Revolute, "world", "arm"};
+  arm.op = make_operation(OperationSpec{"circ1"}, Vec3::UnitZ());
+  b.add_joint(arm);
+  b.add_joint({"weld", JointKind::Fixed, "arm", "flange"});
+  b.add_joint({"tool", JointKind::Fixed, "flange", "gripper"});
+  b.add_joint({"room", JointKind::Fixed, "world", "table_frame"});
+  b.add_joint({"room2", JointKind::Fixed, "world", "wall_frame"});
+  b.add_input("j1", InputKind::OneDof, {{"j1"}});
+  b.add_body("arm", "arm", cube(0.1));
+  b.add_body("gripper", "gripper", cube(0.1));
+  b.add_body("table", "table_frame", cube(0.5));
+  b.add_body("wall", "wall_frame", cube(0.5));
+  b.set_pair_filter(std::move(filter));
+  return b;
+}
+
+TEST(Model, PairsWithNoMovingJointBetweenThemAreLeftOut) {
+  const Model m = welded().build();
+  const auto names = pair_names(m);
+  EXPECT_FALSE(names.count({"arm", "gripper"}));  // through two fixed joints
+  EXPECT_FALSE(names.count({"table", "wall"}));   // both fixed in the world
+  EXPECT_TRUE(names.count({"arm", "table"}));
+  EXPECT_TRUE(names.count({"gripper", "wall"}));
+  std::set<std::pair<std::string, std::string>> rigid;
+  for (const BodyPair& p : m.rigid_pairs()) rigid.insert({m.bodies()[p.a].name, m.bodies()[p.b].name});
+  EXPECT_EQ(rigid, (std::set<std::pair<std::string, std::string>>{{"arm", "gripper"}, {"table", "wall"}}));
+
+  PairFilter keep;
+  keep.skip_rigid = false;
+  EXPECT_TRUE(pair_names(welded(keep).build()).count({"arm", "gripper"}));
+  PairFilter allow;
+  allow.allowed = {{"table", "wall"}};
+  EXPECT_TRUE(pair_names(welded(allow).build()).count({"table", "wall"}));
+}
+
+}  // namespace
+}  // namespace kinsweep

@@ -83,6 +83,10 @@ class Model {
   std::span<const Input> inputs() const { return inputs_; }
   std::span<const Body> bodies() const { return bodies_; }
   std::span<const BodyPair> pairs() const { return pairs_; }
+  /// Pairs left out because no moving joint lies between their bodies (both reach their
+  /// common frame through fixed joints only): their distance never changes, so braking
+  /// cannot change it either (PairFilter::skip_rigid). Loaders warn when one overlaps.
+  std::span<const BodyPair> rigid_pairs() const { return rigid_pairs_; }
   double safety_distance() const { return safety_distance_; }
 
   /// Frames from the body's own frame down to the root (inclusive).
@@ -108,6 +112,7 @@ class Model {
   std::vector<Input> inputs_;
   std::vector<Body> bodies_;
   std::vector<BodyPair> pairs_;
+  std::vector<BodyPair> rigid_pairs_;
   std::vector<int> path_frames_;    // concatenated body paths
   std::vector<int> path_offset_;    // body -> first index in path_frames_, size bodies+1
   double safety_distance_ = 0.0;
@@ -117,6 +122,10 @@ class Model {
 /// Which body pairs are checked. Names may be body names or link (frame) names.
 struct PairFilter {
   bool skip_adjacent = true;  ///< skip parent-child link pairs (links joined by one joint)
+  /// Skip pairs with no moving joint between them (Model::rigid_pairs): a welded
+  /// gripper and its flange, two bodies of the room. They would stop the robot forever
+  /// if they touch, and can never come closer if they do not.
+  bool skip_rigid = true;
   /// Pairs never checked (SRDF disable_collisions, user deny list).
   std::vector<std::pair<std::string, std::string>> disabled;
   /// Pairs always checked, even when adjacent or disabled (user allow list).
