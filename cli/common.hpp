@@ -56,12 +56,12 @@ struct BenchOptions {
   double budget_us = 0.0;  ///< > 0: also time budgeted cycles and report their p99.9
   bool verdict = true;     ///< also time the verdict cycle
   bool lift = true;        ///< WorkspaceOptions::lift_fixed_bodies
-};
-int run_bench(const std::string& bench_path, const BenchOptions& options);
-
   // The cloud section (bench_cloud.hpp): --cloud adds it, --cloud-only runs it alone.
   bool cloud = false, cloud_only = false;
   std::vector<std::string> cloud_frames;  ///< PCD frames (default: the Kinect frames)
   int cloud_reps = 30;                    ///< timed ingests per frame
   bool cloud_scaling = true;              ///< the points and resolution sweeps
+};
+int run_bench(const std::string& bench_path, const BenchOptions& options);
+
 }  // namespace kinsweep::cli

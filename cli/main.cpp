@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
                   "Check every pair in its common frame (no environment lifted through the mobile base)");
   bench->add_option("--budget-us", bench_options.budget_us, "Also time cycles with this distance budget [us] and report p99.9")
       ->check(CLI::PositiveNumber);
+  bench->add_flag("--cloud", bench_options.cloud, "Also run the sensed-cloud section (docs/performance.md#sensed-clouds)");
+  bench->add_flag("--cloud-only", bench_options.cloud_only, "Run only the sensed-cloud section");
+  bench->add_option("--cloud-frame", bench_options.cloud_frames, "PCD frame for the cloud section (repeatable)");
+  bench->add_option("--cloud-reps", bench_options.cloud_reps, "Timed ingests per frame")->check(CLI::PositiveNumber);
+  bench->add_flag("!--no-cloud-scaling", bench_options.cloud_scaling, "Skip the cloud scaling sweeps");
 
   ModelOptions fit_options;
   FitCommand fit_command;
@@ -74,11 +79,6 @@ int main(int argc, char** argv) {
 
   // Commands that register themselves (cli/registry.hpp), in link order.
   std::vector<std::pair<CLI::App*, CommandRunner>> registered;
-  bench->add_flag("--cloud", bench_options.cloud, "Also run the sensed-cloud section (docs/performance.md#sensed-clouds)");
-  bench->add_flag("--cloud-only", bench_options.cloud_only, "Run only the sensed-cloud section");
-  bench->add_option("--cloud-frame", bench_options.cloud_frames, "PCD frame for the cloud section (repeatable)");
-  bench->add_option("--cloud-reps", bench_options.cloud_reps, "Timed ingests per frame")->check(CLI::PositiveNumber);
-  bench->add_flag("!--no-cloud-scaling", bench_options.cloud_scaling, "Skip the cloud scaling sweeps");
   for (const CommandSetup& setup : registered_commands()) registered.push_back(setup(app));
 
   try {
