@@ -186,6 +186,9 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
   // NaN stop_above: never stop early (the exact distance is always safe).
   const double stop_above = std::isnan(options.stop_above) ? kInf : options.stop_above;
   const long max_exact = options.max_exact < 0 ? std::numeric_limits<long>::max() : options.max_exact;
+  // What is within `tol` of best is left with its bound; 0 keeps the exact search (the
+  // comparisons against best - 0 are those against best).
+  const double tol = options.exact_within > 0.0 ? options.exact_within : 0.0;
 
   double best = kInf;
   // Smallest bound of what was left unexamined (stop_above or max_exact): the result
@@ -205,7 +208,10 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
     // (Re-bounding a node with a slab found since it was pushed cost more than it saved.)
     const ObstacleCloud::Node& node = nodes[ni];
     const double nb = shrink(q, bound[top]);
-    if (nb > best) continue;  // nothing inside can beat best
+    if (nb > best - tol) {  // nothing inside can beat best (by more than tol)
+      if (nb <= best) left = std::min(left, nb);
+      continue;
+    }
     if (nb > stop_above || limit_hit) {
       left = std::min(left, nb);
       continue;
@@ -214,13 +220,22 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
     if (node.left < 0) {
       for (int i = node.begin; i < node.begin + node.count; ++i) {
         const double cb = shrink(q, cell_bound(q, cells[i]));
-        if (cb > best) continue;
+        if (cb > best - tol) {
+          if (cb <= best) left = std::min(left, cb);
+          continue;
+        }
         if (cb > stop_above || out.cells_checked >= max_exact) {
           limit_hit |= out.cells_checked >= max_exact;
           left = std::min(left, cb);
           continue;
         }
-        if (out.cell >= 0 && shrink(q, witness_bound(q, cells[i], out.witness_body)) > best) continue;
+        if (out.cell >= 0) {
+          const double wb = shrink(q, witness_bound(q, cells[i], out.witness_body));
+          if (wb > best - tol) {
+            if (wb <= best) left = std::min(left, wb);
+            continue;
+          }
+        }
         ++out.cells_checked;
         const CellValue v = cell_value(q, cells[i]);
         if (v.distance < best) {

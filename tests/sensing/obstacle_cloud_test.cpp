@@ -374,6 +374,44 @@ TEST(CloudDistance, StopAboveAndMaxExactGiveFlaggedLowerBounds) {
   EXPECT_GT(exact_anyway, kRuns / 10);
 }
 
+/// exact_within: a certified lower bound at most the tolerance below the exact value,
+/// flagged unless it is the exact value; 0, NaN and negative tolerances are exact.
+TEST(CloudDistance, ExactWithinGivesALowerBoundWithinTheTolerance) {
+  Rng rng(30);
+  CloudQueryScratch scratch;
+  const int kRuns = testing::scaled(800, 160);
+  int inexact = 0;
+  for (int t = 0; t < kRuns; ++t) {
+    const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
+    const ObstacleCloud cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
+    const Ssch body = random_body(rng, 10, 1.2);
+    CloudQueryOptions o;
+    o.inflation = (t % 2) ? uni(rng, 0.0, 0.03) : 0.0;
+    const CloudDistance exact = cloud_distance(body.view(), cloud, o, scratch);
+    ASSERT_TRUE(exact.exact);
+    CloudQueryOptions w = o;
+    w.exact_within = (t % 3 == 0) ? uni(rng, 0.0, 0.002) : uni(rng, 0.0, 0.05);
+    const CloudDistance d = cloud_distance(body.view(), cloud, w, scratch);
+    ASSERT_LE(d.distance, exact.distance);
+    ASSERT_GE(d.distance, exact.distance - w.exact_within);
+    ASSERT_LE(d.cells_checked, exact.cells_checked);
+    if (d.exact) {
+      ASSERT_EQ(d.distance, exact.distance);
+    } else {
+      ++inexact;
+    }
+    for (const double off : {0.0, -1.0, std::nan("")}) {
+      CloudQueryOptions z = o;
+      z.exact_within = off;
+      const CloudDistance e = cloud_distance(body.view(), cloud, z, scratch);
+      ASSERT_TRUE(e.exact);
+      ASSERT_EQ(e.distance, exact.distance);
+      ASSERT_EQ(e.nodes_visited, exact.nodes_visited);
+    }
+  }
+  EXPECT_GT(inexact, kRuns / 10);
+}
+
 TEST(CloudDistance, StopAboveClearsFarBodiesCheaply) {
   Rng rng(26);
   const auto pts = random_cloud(rng, 20000, 0.5);

@@ -24,13 +24,19 @@ struct CloudQueryOptions {
   /// Most exact SSCH-to-cell-ball distances per query; -1: no limit. Past it, the
   /// result is the certified lower bound of the nodes left (bounded cost).
   int max_exact = -1;
+  /// Tolerance [m], >= 0 (NaN or negative: 0). 0: exact to the cell balls. Above 0, a
+  /// node or cell whose bound is within this of the best value found is not examined:
+  /// the result is then the smallest such bound (a certified lower bound at most this
+  /// below the exact distance to the cell balls) with exact = false, unless nothing
+  /// left could beat the best value. Far bodies facing a wide surface get cheap.
+  double exact_within = 0.0;
 };
 
 struct CloudDistance {
   /// Certified lower bound of the distance between the body and every point ball
   /// (grown by the inflation); exact to the cell balls when `exact`.
   double distance = std::numeric_limits<double>::infinity();
-  bool exact = true;   ///< false: only a lower bound (stop_above or max_exact reached)
+  bool exact = true;   ///< false: only a lower bound (stop_above, max_exact or exact_within)
   int cell = -1;       ///< nearest cell found, -1 for none (empty cloud or not reached)
   Vec3 witness_body = Vec3::Zero();   ///< closest points, in the cloud's frame
   Vec3 witness_cloud = Vec3::Zero();
