@@ -31,6 +31,8 @@ void add_cloud_options(CLI::App& app, CloudOptions& o) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--horizon", o.horizon, "Time to standstill of joints given as intervals [s] (needed with --obstacle-speed)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--tracked", o.tracked, "Tracked objects (TRACKED.json, root frame) swept until standstill")
+      ->check(CLI::ExistingFile);
   app.add_option("--capture-state", o.capture_state, "STATE.json at capture (default: --state's positions)");
   app.add_option("--self-padding", o.self_padding, "Points within this of the robot at capture are its own [m] (0.02)")
       ->check(CLI::NonNegativeNumber);

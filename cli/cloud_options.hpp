@@ -28,6 +28,7 @@ struct CloudOptions {
   bool no_self_filter = false;
   bool unknown_as_occupied = false;
   std::vector<double> region;  ///< xmin ymin zmin xmax ymax zmax in the camera frame
+  std::string tracked;         ///< TRACKED.json: tracked objects in the root frame
 
   bool given() const { return !cloud.empty() || !depth.empty(); }
 };

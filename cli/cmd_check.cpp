@@ -13,6 +13,8 @@
 #include "kinsweep/io/sweep_json.hpp"
 #ifdef KINSWEEP_CLI_CLOUD
 #include "cloud_options.hpp"
+#include "kinsweep/io/tracked_file.hpp"
+#include "kinsweep/monitor/tracked_world.hpp"
 #endif
 
 namespace kinsweep::cli {
@@ -52,6 +54,19 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
     cloud = load_cloud(model, state, *cloud_options);  // errors name the file: exit 2, STOP
     ws_options = cloud->world->workspace_options(ws_options);
   }
+  // Tracked objects, published as captured at time 0 and checked at their file's age.
+  std::optional<TrackedWorld> tracked;
+  TrackedFile tracked_file;
+  if (cloud_options && !cloud_options->tracked.empty()) {
+    tracked_file = load_tracked_file(cloud_options->tracked);  // errors name the file: exit 2, STOP
+    TrackerSpec spec;
+    spec.name = cloud_options->tracked;
+    spec.max_objects = std::max<std::size_t>(1, tracked_file.objects.size());
+    for (const TrackedObject& o : tracked_file.objects) spec.max_points = std::max(spec.max_points, o.shape.points.size());
+    tracked.emplace(model, spec);
+    tracked->publish(tracked_file.objects, 0.0);
+    ws_options = tracked->workspace_options(ws_options);
+  }
 #else
   (void)cloud_options;
 #endif
@@ -59,8 +74,18 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
 #ifdef KINSWEEP_CLI_CLOUD
   std::optional<SensedWorkspace> sws;
   if (cloud) sws.emplace(*cloud->world, ws);
+  std::optional<TrackedWorkspace> tws;
+  if (tracked) tws.emplace(*tracked, ws);
+  SensedOptions tracked_options;
+  tracked_options.now = tracked_file.age;
+  if (cloud_options) tracked_options.horizon = cloud_options->horizon;
   const auto cycle_once = [&] {
-    return cloud ? run_cycle(model, state, ws, *cloud->world, *sws, cycle, cloud->sensed) : run_cycle(model, state, ws, cycle);
+    CycleResult r = cloud ? run_cycle(model, state, ws, *cloud->world, *sws, cycle, cloud->sensed)
+                          : run_cycle(model, state, ws, cycle);
+    if (tracked && r.error == StateError::None &&
+        update_tracked(model, state, ws, *tracked, *tws, tracked_options).verdict == Verdict::Stop)
+      r.verdict = Verdict::Stop;
+    return r;
   };
 #else
   const auto cycle_once = [&] { return run_cycle(model, state, ws, cycle); };
@@ -80,6 +105,15 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
               << "\nverdict: STOP\n";
     return kInputError;
   }
+  if (tracked && tws->result().error != SensedError::None) {
+    std::cerr << "kinsweep: error: " << cloud_options->tracked << ": "
+              << (tws->result().error == SensedError::NoStopTime
+                      ? "moving objects need --horizon for joints given as intervals (input '" +
+                            model.inputs()[static_cast<std::size_t>(tws->result().error_input)].name + "')"
+                      : std::string("the tracked objects cannot be checked"))
+              << "\nverdict: STOP\n";
+    return kInputError;
+  }
 #endif
   if (json) {
     nlohmann::json doc = sweep_to_json(model, ws, result);
@@ -88,6 +122,18 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       doc["environment"] = environment_to_json(model, *cloud->world, *sws);
       doc["environment"]["file"] = cloud->file;
       doc["environment"]["age"] = cloud_options->cloud_age;
+    }
+    if (tracked) {
+      nlohmann::json pairs = nlohmann::json::array();
+      for (const TrackedPair& p : tws->pairs())
+        pairs.push_back({{"object", tracked_file.objects[static_cast<std::size_t>(p.object)].name},
+                         {"body", model.bodies()[static_cast<std::size_t>(p.body)].name},
+                         {"frame", model.frames()[0].name},
+                         {"distance", p.distance.distance},
+                         {"lower_bound_only", !is_exact(p.distance.status)}});
+      doc["tracked"] = {{"file", cloud_options->tracked}, {"age", tracked_file.age},
+                        {"stop_time", tws->result().stop_time}, {"min_distance", tws->result().min_distance},
+                        {"pairs", pairs}};
     }
 #endif
     std::cout << doc.dump() << "\n";
@@ -108,6 +154,18 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       print_cloud_table(model, *sws, 10);
       std::printf("%zu cloud pairs (%d exact, %d lower bounds only)\n", sws->pairs().size(), sws->result().exact,
                   sws->result().bounded);
+    }
+    if (tracked) {
+      const TrackedResult& t = tws->result();
+      std::printf("\ntracked %s: %zu objects, age %.3f s, swept over a stop time of %.3f s\n",
+                  cloud_options->tracked.c_str(), tracked_file.objects.size(), tracked_file.age, t.stop_time);
+      if (t.closest >= 0) {
+        const TrackedPair& p = tws->pairs()[static_cast<std::size_t>(t.closest)];
+        std::printf("nearest: %s to %s, %.6f m%s\n", tracked_file.objects[static_cast<std::size_t>(p.object)].name.c_str(),
+                    model.bodies()[static_cast<std::size_t>(p.body)].name.c_str(), p.distance.distance,
+                    p.distance.distance <= model.safety_distance() ? "  <= safety distance" : "");
+      }
+      std::printf("%zu tracked pairs (%d exact, %d lower bounds only)\n", tws->pairs().size(), t.exact, t.bounded);
     }
 #endif
     std::printf("verdict: %s\n", result.verdict == Verdict::Stop ? "STOP" : "SAFE");

@@ -1,6 +1,6 @@
 // A tracked obstacle (a person from a people tracker, a forklift): an SSCH at capture
 // with a velocity estimate and a bound on its error, swept over the time it may move
-// before the robot stands still. Proof: docs/sensing.md#tracked-objects.
+// before the robot stands still. Proof: docs/sensed-world.md#tracked-objects.
 #pragma once
 
 #include <cstddef>
