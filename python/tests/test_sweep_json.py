@@ -73,5 +73,7 @@ def test_error_message_equals_cli(tmp_path, panda, monitor):
     with pytest.raises(kinsweep.Error) as e:
         monitor.set_state(state)
     # Same message; only the source differs ("state file '<path>'" vs "state").
-    cli_message = run.stderr.splitlines()[0].removeprefix("kinsweep: error: ")
+    # (Warnings about the model, e.g. overlapping rigid pairs, may come first.)
+    error_line = next(line for line in run.stderr.splitlines() if line.startswith("kinsweep: error: "))
+    cli_message = error_line.removeprefix("kinsweep: error: ")
     assert cli_message.replace(f"state file '{state_file}'", "state") == str(e.value)
