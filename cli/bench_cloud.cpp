@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "baselines/fcl_octree.hpp"
+#include "bench_stats.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/sensing/cloud_distance.hpp"
@@ -25,7 +26,11 @@ namespace kinsweep::cli {
 namespace {
 
 using json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using bench_stats::Clock;
+using bench_stats::median;
+using bench_stats::percentile;
+using bench_stats::round_to;
+using bench_stats::us_between;
 namespace fs = std::filesystem;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -38,26 +43,6 @@ constexpr double kDefaultSafety = 0.02;
 volatile double g_sink = 0.0;
 
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-double us_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
-
-double round_to(double x, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  return std::round(x * scale) / scale;
-}
 
 json stats(const std::vector<double>& v, int decimals) {
   return {{"median", round_to(median(v), decimals)}, {"p99", round_to(percentile(v, 0.99), decimals)}, {"samples", v.size()}};

@@ -19,6 +19,7 @@
 #ifdef KINSWEEP_BENCH_CLOUD
 #include "bench_cloud.hpp"
 #endif
+#include "bench_stats.hpp"
 #include "common.hpp"
 #include "flops.hpp"
 #include "kinsweep/core/error.hpp"
@@ -30,37 +31,16 @@ namespace kinsweep::cli {
 namespace {
 
 using json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using bench_stats::Clock;
+using bench_stats::median;
+using bench_stats::percentile;
+using bench_stats::round_to;
+using bench_stats::us_between;
 namespace fs = std::filesystem;
 using bench::bullet_available;
 using bench::BulletSschDistance;
 using bench::fcl_available;
 using bench::FclSschDistance;
-
-double us_between(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::micro>(b - a).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-// Nearest-rank percentile (q in (0, 1]).
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
-
-// x rounded to `decimals` places (division last, so the JSON shows the short form).
-double round_to(double x, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  return std::round(x * scale) / scale;
-}
 
 json read_json(const fs::path& path) {
   std::ifstream in(path);

@@ -68,6 +68,15 @@ double max_displacement(double u, double latency, double latency_acceleration, d
   return std::max(0.0, p + v_pos * v_pos / (2.0 * a));
 }
 
+void require_valid(const VehicleBraking& braking, const char* fn) {
+  require_nonnegative(braking.latency, fn, "latency");
+  require_positive(braking.linear_deceleration, fn, "linear_deceleration");
+  require_positive(braking.angular_deceleration, fn, "angular_deceleration");
+  require_safety_factor(braking.safety_factor, fn);
+  require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
+  require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+}
+
 }  // namespace
 
 Interval braking_interval(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits) {
@@ -121,12 +130,7 @@ VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const 
   constexpr const char* fn = "vehicle_braking_intervals";
   require_finite(v, fn, "linear_velocity");
   require_finite(omega, fn, "angular_velocity");
-  require_nonnegative(braking.latency, fn, "latency");
-  require_positive(braking.linear_deceleration, fn, "linear_deceleration");
-  require_positive(braking.angular_deceleration, fn, "angular_deceleration");
-  require_safety_factor(braking.safety_factor, fn);
-  require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
-  require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+  require_valid(braking, fn);
 
   const double a_lin = braking.linear_deceleration / braking.safety_factor;
   const double a_ang = braking.angular_deceleration / braking.safety_factor;
@@ -184,12 +188,7 @@ double vehicle_stop_time(double v, double omega, const VehicleBraking& braking) 
   constexpr const char* fn = "vehicle_stop_time";
   require_finite(v, fn, "linear_velocity");
   require_finite(omega, fn, "angular_velocity");
-  require_nonnegative(braking.latency, fn, "latency");
-  require_positive(braking.linear_deceleration, fn, "linear_deceleration");
-  require_positive(braking.angular_deceleration, fn, "angular_deceleration");
-  require_safety_factor(braking.safety_factor, fn);
-  require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
-  require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+  require_valid(braking, fn);
   const double a_lin = braking.linear_deceleration / braking.safety_factor;
   const double a_ang = braking.angular_deceleration / braking.safety_factor;
   // t_b is increasing in |v| and |ω|: its maximum over the box is at the largest magnitudes.

@@ -67,12 +67,6 @@ bool is_rigid(const Isometry& X) {
          X.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
 }
 
-double now_seconds(const SensedOptions& o) {
-  if (std::isfinite(o.now)) return o.now;
-  if (o.clock_s) return o.clock_s();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 double now_us(const CycleOptions& o) {
   if (o.clock_us) return o.clock_us();
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -86,6 +80,12 @@ double sphere_box_gap(const Vec3& c, double r, const Vec3& lo, const Vec3& hi) {
 }
 
 }  // namespace
+
+double sensed_now(const SensedOptions& o) {
+  if (std::isfinite(o.now)) return o.now;
+  if (o.clock_s) return o.clock_s();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 int sensor_check_frame(const Model& model, int frame) {
   const auto frames = model.frames();
@@ -322,7 +322,7 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
       r.error_input = input;
     }
   };
-  const double now = now_seconds(options);
+  const double now = sensed_now(options);
   bool moving = false;
   for (int s = 0; s < world.sensors(); ++s) moving = moving || world.spec(s).obstacle_speed > 0.0;
   int missing = -1;

@@ -1,6 +1,5 @@
 #include "kinsweep/monitor/tracked_world.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "kinsweep/core/error.hpp"
@@ -8,12 +7,6 @@
 
 namespace kinsweep {
 namespace {
-
-double now_seconds(const SensedOptions& o) {
-  if (!std::isnan(o.now)) return o.now;
-  if (o.clock_s) return o.clock_s();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 bool moves_in_root(const Model& model, int body) {
   for (const int f : model.body_path(body)) {
@@ -73,7 +66,7 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
   TrackedResult r;
   tws.count_ = 0;
   const TrackedList& list = world.latest();
-  const double now = now_seconds(options);
+  const double now = sensed_now(options);
   const auto fail = [&](SensedError e) {
     r.verdict = Verdict::Stop;
     r.error = e;

@@ -215,6 +215,10 @@ class SensedWorkspace {
   SensedResult result_;
 };
 
+/// The current time of `options` [s]: `now` when finite, else clock_s(), else
+/// std::chrono::steady_clock. Shared by the sensed and the tracked steps.
+double sensed_now(const SensedOptions& options);
+
 /// T_stop: the longest certified time to standstill of the state's inputs [s]; inputs given
 /// as intervals take `horizon`. NaN with *missing_input set when one has none and horizon
 /// is NaN. Never throws, never allocates.
