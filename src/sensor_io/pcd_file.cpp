@@ -18,6 +18,8 @@ namespace kinsweep {
 
 namespace {
 
+using sensor_io_detail::split;
+
 using sensor_io_detail::fail;
 using sensor_io_detail::mul_within;
 
@@ -33,19 +35,6 @@ struct Field {
   char type = 0;
   std::uint64_t offset = 0;  // bytes before this field in one point (array of structs)
 };
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
 
 std::uint64_t parse_uint(std::string_view s, const std::string& path, const char* field) {
   std::uint64_t v = 0;

@@ -17,6 +17,8 @@ namespace kinsweep {
 
 namespace {
 
+using sensor_io_detail::split;
+
 using sensor_io_detail::fail;
 
 enum class Kind { Int, Uint, Float };
@@ -50,19 +52,6 @@ struct Element {
   std::uint64_t count = 0;
   std::vector<Property> props;
 };
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
 
 // One binary scalar as double; the file's byte order is swapped to the host's.
 double load(const unsigned char* p, Scalar t, bool big_endian) {

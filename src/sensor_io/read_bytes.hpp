@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "kinsweep/core/error.hpp"
 
@@ -24,6 +25,20 @@ inline std::string quoted(std::string_view text) {
   q.append(text.substr(0, 40));
   q += '\'';
   return q;
+}
+
+/// The whitespace-separated tokens of one header line (spaces, tabs, a CR of CRLF files).
+inline std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
 }
 
 /// The whole file; Error naming the file when it cannot be opened.
