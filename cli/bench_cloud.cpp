@@ -105,37 +105,31 @@ struct Ingest {
   Isometry X_check_sensor = Isometry::Identity();
   CloudFilter filter;
   CloudBuildOptions build;
-  std::vector<Vec3> p_check, kept;
+  std::vector<Vec3> kept;
   SnapshotBuffer<ObstacleCloud> buffer;
   CloudFilterStats stats;
-  double transform_ms = 0, filter_ms = 0, rebuild_ms = 0;
+  double filter_ms = 0, rebuild_ms = 0;
   std::vector<Vec3> scratch;
 
   // filter_cloud without the self filter, for the profile of the ingest.
-  double filter_without_self_ms() {
+  double filter_without_self_ms(const std::vector<Vec3>& p_sensor) {
     CloudFilter f = filter;
     f.self_bodies = {};
     const auto t0 = Clock::now();
-    filter_cloud(p_check, f, scratch);
+    filter_cloud(p_sensor, X_check_sensor, f, scratch);
     return ms_between(t0, Clock::now());
   }
 
   double run(const std::vector<Vec3>& p_sensor) {
     const auto t0 = Clock::now();
-    p_check.resize(p_sensor.size());
-    const Mat3 R = X_check_sensor.linear();
-    const Vec3 t = X_check_sensor.translation();
-    for (std::size_t i = 0; i < p_sensor.size(); ++i) p_check[i] = R * p_sensor[i] + t;
+    stats = filter_cloud(p_sensor, X_check_sensor, filter, kept);  // transformed while filtered
     const auto t1 = Clock::now();
-    stats = filter_cloud(p_check, filter, kept);
-    const auto t2 = Clock::now();
     buffer.back().rebuild(kept, build);
     buffer.publish();
-    const auto t3 = Clock::now();
-    transform_ms = ms_between(t0, t1);
-    filter_ms = ms_between(t1, t2);
-    rebuild_ms = ms_between(t2, t3);
-    return ms_between(t0, t3);
+    const auto t2 = Clock::now();
+    filter_ms = ms_between(t0, t1);
+    rebuild_ms = ms_between(t1, t2);
+    return ms_between(t0, t2);
   }
 };
 
@@ -367,7 +361,7 @@ json run_cloud_bench(const Model& model, const State& state, const WorkspaceOpti
 
   json out;
   out["frames"] = json::array();
-  std::vector<double> decode_pcd, decode_tiff, ingest_all, transform_all, filter_all, rebuild_all, filter_no_self;
+  std::vector<double> decode_pcd, decode_tiff, ingest_all, filter_all, rebuild_all, filter_no_self;
   std::vector<Vec3> sensor0, kept0;
   std::string tiff_error;
   const int decode_reps = std::max(3, options.reps / 3);
@@ -397,10 +391,9 @@ json run_cloud_bench(const Model& model, const State& state, const WorkspaceOpti
     ingest.run(pc.points);  // warm: the buffers reach their size
     for (int r = 0; r < options.reps; ++r) {
       in.push_back(ingest.run(pc.points));
-      transform_all.push_back(ingest.transform_ms);
       filter_all.push_back(ingest.filter_ms);
       rebuild_all.push_back(ingest.rebuild_ms);
-      filter_no_self.push_back(ingest.filter_without_self_ms());
+      filter_no_self.push_back(ingest.filter_without_self_ms(pc.points));
     }
     json f = {{"path", path},
               {"width", pc.width},
@@ -440,7 +433,6 @@ json run_cloud_bench(const Model& model, const State& state, const WorkspaceOpti
   out["decode_ms"] = {{"pcd", stats(decode_pcd, 3)}, {"tiff", decode_tiff.empty() ? json(nullptr) : stats(decode_tiff, 3)}};
   if (!tiff_error.empty()) out["decode_ms"]["tiff_error"] = tiff_error;
   out["ingest_ms"] = stats(ingest_all, 3);
-  out["ingest_ms"]["transform_median"] = round_to(median(transform_all), 3);
   out["ingest_ms"]["filter_median"] = round_to(median(filter_all), 3);
   out["ingest_ms"]["rebuild_median"] = round_to(median(rebuild_all), 3);
   out["ingest_ms"]["filter_without_self_median"] = round_to(median(filter_no_self), 3);
@@ -585,10 +577,10 @@ void print_cloud_bench(const json& c) {
   std::printf("%-44s %10s %10s\n", "decode PCD [ms] (not in ingest)", ms(c["decode_ms"]["pcd"]).c_str(),
               std::to_string(c["decode_ms"]["pcd"]["p99"].get<double>()).substr(0, 6).c_str());
   std::printf("%-44s %10s\n", "decode depth TIFF [ms] (not in ingest)", ms(c["decode_ms"]["tiff"]).c_str());
-  std::printf("%-44s %10.3f %10.3f   (target <= %.0f ms)\n", "ingest: transform+filter+rebuild [ms]", in["median"].get<double>(),
+  std::printf("%-44s %10.3f %10.3f   (target <= %.0f ms)\n", "ingest: filter+rebuild [ms]", in["median"].get<double>(),
               in["p99"].get<double>(), in["target"].get<double>());
-  std::printf("%-44s %10.3f / %.3f / %.3f   (filter without the self filter %.3f)\n", "  of which transform / filter / rebuild",
-              in["transform_median"].get<double>(), in["filter_median"].get<double>(), in["rebuild_median"].get<double>(),
+  std::printf("%-44s %10.3f / %.3f   (filter without the self filter %.3f)\n", "  of which transform+filter / rebuild",
+              in["filter_median"].get<double>(), in["rebuild_median"].get<double>(),
               in["filter_without_self_median"].get<double>());
   const json& cy = c["cycle"];
   std::printf("%-44s %10.2f %10.2f   (target <= %.0f us)\n",

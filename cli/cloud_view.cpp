@@ -62,10 +62,6 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
     cloud = read_depth_image(o.depth, depth, {.depth_scale = o.depth_scale});
   }
   view.read = cloud.points.size();
-  std::vector<Vec3> root;
-  root.reserve(cloud.points.size());
-  for (const Vec3& p : cloud.points) root.push_back(X_root_sensor * p);
-
   // The robot's own points at the state's configuration (the capture configuration here).
   std::vector<Ssch> self;
   if (o.self_filter)
@@ -75,7 +71,7 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
   CloudFilter filter;
   filter.self_bodies = self;
   filter.self_padding = o.self_padding;
-  view.stats = filter_cloud(root, filter, view.points_root);
+  view.stats = filter_cloud(cloud.points, X_root_sensor, filter, view.points_root);
   view.cells_root = ObstacleCloud::build(view.points_root, {.resolution = o.resolution, .point_radius = o.point_radius});
   return view;
 }

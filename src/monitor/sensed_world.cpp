@@ -185,13 +185,6 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   const Isometry X_check_sensor =
       X_check_root * X_root_frame[static_cast<std::size_t>(w.attached_frame(sensor_))] * spec.X_frame_sensor;
 
-  p_check_.resize(p_sensor.size());
-  double range = 0.0;  // farthest finite point from the sensor origin
-  for (std::size_t i = 0; i < p_sensor.size(); ++i) {
-    p_check_[i] = X_check_sensor * p_sensor[i];
-    if (p_sensor[i].allFinite()) range = std::max(range, p_sensor[i].norm());
-  }
-
   CloudFilter filter;
   if (spec.region) {
     const Isometry X_check_box = X_check_root * X_root_frame[static_cast<std::size_t>(w.region_frame_[static_cast<std::size_t>(sensor_)])] *
@@ -220,8 +213,10 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   filter.self_padding = spec.self_padding;
 
   CloudSnapshot& slot = buffer_.back();
-  slot.stats = filter_cloud(p_check_, filter, kept_);
+  // Transformed into the check frame while filtered: one pass over the frame.
+  slot.stats = filter_cloud(p_sensor, X_check_sensor, filter, kept_);
   slot.cloud.rebuild(kept_, spec.cells);
+  const double range = slot.stats.input_range;  // farthest finite point from the sensor origin
   // Rot3D1's bound: a point at distance r from the sensor moves by at most 2 sin(β/2)·r
   // when the sensor turns by β (2r for β >= π); plus the position error Δ. The rounding of
   // the transform adds a relative 1e-12.

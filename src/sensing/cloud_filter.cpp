@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "kinsweep/core/error.hpp"
@@ -38,11 +39,12 @@ class SelfBuckets {
       mean_size += (h - l).maxCoeff();
     }
     cache_.resize(bodies.size());
+    outside_.resize(bodies.size());
     if (bodies.empty()) return;
     mean_size /= static_cast<double>(bodies.size());
-    // Buckets about a body's size, at most 32 per axis.
+    // Buckets about half a body's size, at most 64 per axis: most lists hold one body or none.
     for (int k = 0; k < 3; ++k) {
-      dims_[k] = std::clamp(static_cast<int>((hi_[k] - lo_[k]) / std::max(mean_size, 1e-9)), 1, 32);
+      dims_[k] = std::clamp(static_cast<int>(2.0 * (hi_[k] - lo_[k]) / std::max(mean_size, 1e-9)), 1, 64);
       scale_[k] = dims_[k] / std::max(hi_[k] - lo_[k], 1e-300);
     }
     const int n_buckets = dims_[0] * dims_[1] * dims_[2];
@@ -99,13 +101,21 @@ class SelfBuckets {
   bool within(int bi, const Vec3& p) const {
     if ((p.array() < box_lo_[bi].array()).any() || (p.array() > box_hi_[bi].array()).any()) return false;
     const Ssch& b = bodies_[bi];
+    // Outside the padding by the triangle inequality from this body's last point that GJK
+    // found outside: d(p) >= d(q) − |p − q| (a 1e-9 margin for the rounding of both).
+    // Such a point is kept, so an error here could only keep a point, never drop one.
+    Outside& o = outside_[bi];
+    if (o.distance > 0.0 && ((p - o.point).norm() + padding_) * (1.0 + 1e-9) < o.distance) return false;
     // A vertex within the padding decides without GJK (its distance bounds the hull's
     // from above), with a relative margin for its rounding.
     const double reach = b.radius + padding_;
     for (const Vec3& v : b.points)
       if ((v - p).squaredNorm() * (1.0 + 1e-12) <= reach * reach) return true;
     const DistanceResult r = ssch_distance(b.view(), SschView{std::span<const Vec3>(&p, 1), 0.0}, {}, &cache_[bi]);
-    if (!(r.distance <= padding_)) return false;
+    if (!(r.distance <= padding_)) {
+      if (r.distance > padding_) o = {p, r.distance};
+      return false;
+    }
     anchor_ = p;
     anchor_d_ = r.distance;
     return true;
@@ -123,6 +133,11 @@ class SelfBuckets {
   std::vector<Vec3> box_lo_, box_hi_;
   std::vector<int> start_, list_, fill_;
   mutable std::vector<DistanceCache> cache_;
+  struct Outside {
+    Vec3 point = Vec3::Zero();
+    double distance = 0.0;  ///< its distance to the body; 0: none yet
+  };
+  mutable std::vector<Outside> outside_;
   mutable int last_ = -1;
   mutable Vec3 anchor_ = Vec3::Zero();
   mutable double anchor_d_ = -1.0;
@@ -130,17 +145,15 @@ class SelfBuckets {
 
 }  // namespace
 
-CloudFilterStats filter_cloud(std::span<const Vec3> in, const CloudFilter& filter, std::vector<Vec3>& out) {
+namespace {
+
+void validate(const CloudFilter& filter) {
   require(std::isfinite(filter.self_padding) && filter.self_padding >= 0.0,
           "filter_cloud: self_padding must be finite and >= 0, got " + std::to_string(filter.self_padding));
-  Isometry X_box_cloud = Isometry::Identity();
-  Vec3 half = Vec3::Zero();
   if (filter.region) {
     require(filter.region->X_cloud_box.matrix().allFinite(), "filter_cloud: region pose is not finite");
     require(filter.region->half_extents.allFinite() && (filter.region->half_extents.array() >= 0.0).all(),
             "filter_cloud: region half_extents must be finite and >= 0");
-    X_box_cloud = filter.region->X_cloud_box.inverse(Eigen::Isometry);
-    half = filter.region->half_extents;
   }
   if (filter.ground) {
     const GroundFilter& g = *filter.ground;
@@ -155,36 +168,99 @@ CloudFilterStats filter_cloud(std::span<const Vec3> in, const CloudFilter& filte
     require(ok, "filter_cloud: self body " + std::to_string(i) +
                     " must have points, all finite, and a finite radius >= 0");
   }
+}
 
+/// One pass over the points: transform (unless the input is already in the cloud's
+/// frame), then every filter. The cheap tests are evaluated without branches and the
+/// output written at a cursor that only advances for a kept point: the NaN holes and
+/// region edges of a depth frame come in runs a branch predictor misses.
+constexpr double kMax = std::numeric_limits<double>::max();
+
+template <bool kTransform>
+CloudFilterStats run_filter(std::span<const Vec3> in, const Isometry& X_cloud_in, const CloudFilter& filter,
+                            std::vector<Vec3>& out) {
   const SelfBuckets self(filter.self_bodies, filter.self_padding);
+  const Mat3 R = X_cloud_in.linear();
+  const Vec3 t = X_cloud_in.translation();
+  Mat3 R_box = Mat3::Identity();
+  Vec3 t_box = Vec3::Zero(), half = Vec3::Constant(std::numeric_limits<double>::infinity());
+  if (filter.region) {
+    const Isometry X_box_cloud = filter.region->X_cloud_box.inverse(Eigen::Isometry);
+    R_box = X_box_cloud.linear();
+    t_box = X_box_cloud.translation();
+    half = filter.region->half_extents;
+  }
+  // Without a ground filter the level is −∞: no finite point is at or below it.
+  const Vec3 g_normal = filter.ground ? filter.ground->normal : Vec3::UnitZ();
+  const double g_offset = filter.ground ? filter.ground->offset : 0.0;
+  const double g_height = filter.ground ? filter.ground->height : -std::numeric_limits<double>::infinity();
+
   CloudFilterStats stats;
   stats.points_in = in.size();
-  out.clear();
-  out.reserve(in.size());
-  for (const Vec3& p : in) {
-    if (!finite(p)) {
-      ++stats.non_finite;
-      continue;
+  out.resize(in.size());
+  Vec3* cursor = out.data();
+  std::size_t non_finite = 0, outside = 0, low = 0, own = 0;
+  double range_sq = 0.0;
+  // The matrices as scalars: Eigen's fixed-size products spill them in this loop.
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2), r20 = R(2, 0),
+               r21 = R(2, 1), r22 = R(2, 2), tx = t.x(), ty = t.y(), tz = t.z();
+  const double b00 = R_box(0, 0), b01 = R_box(0, 1), b02 = R_box(0, 2), b10 = R_box(1, 0), b11 = R_box(1, 1),
+               b12 = R_box(1, 2), b20 = R_box(2, 0), b21 = R_box(2, 1), b22 = R_box(2, 2), bx = t_box.x(), by = t_box.y(),
+               bz = t_box.z(), hx = half.x(), hy = half.y(), hz = half.z();
+  const double gx = g_normal.x(), gy = g_normal.y(), gz = g_normal.z();
+  for (const Vec3& p_in : in) {
+    const double x = p_in.x(), y = p_in.y(), z = p_in.z();
+    const bool fin = std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax;
+    double px = x, py = y, pz = z;
+    if constexpr (kTransform) {
+      px = r00 * x + r01 * y + r02 * z + tx;
+      py = r10 * x + r11 * y + r12 * z + ty;
+      pz = r20 * x + r21 * y + r22 * z + tz;
     }
-    if (filter.region) {
-      const Vec3 b = X_box_cloud * p;
-      if (!(b.cwiseAbs().array() <= half.array()).all()) {
-        ++stats.outside_region;
-        continue;
-      }
+    // Without a region the half extents are infinite: every finite point is inside.
+    const bool inside = std::abs(b00 * px + b01 * py + b02 * pz + bx) <= hx &&
+                        std::abs(b10 * px + b11 * py + b12 * pz + by) <= hy &&
+                        std::abs(b20 * px + b21 * py + b22 * pz + bz) <= hz;
+    // The old filter's expression, negated: a NaN is "above", but it is counted non-finite.
+    const bool above = !(gx * px + gy * py + gz * pz - g_offset <= g_height);
+    const double r2 = x * x + y * y + z * z;
+    range_sq = std::max(range_sq, fin ? r2 : 0.0);
+    non_finite += !fin;
+    outside += fin & !inside;
+    low += fin & inside & !above;
+    bool keep = fin & inside & above;
+    const Vec3 p(px, py, pz);
+    if (keep && self.near(p)) {
+      ++own;
+      keep = false;
     }
-    if (filter.ground && filter.ground->normal.dot(p) - filter.ground->offset <= filter.ground->height) {
-      ++stats.ground;
-      continue;
-    }
-    if (self.near(p)) {
-      ++stats.self_filtered;
-      continue;
-    }
-    out.push_back(p);
+    *cursor = p;
+    cursor += keep;
   }
+  out.resize(static_cast<std::size_t>(cursor - out.data()));
+  stats.non_finite = non_finite;
+  stats.outside_region = outside;
+  stats.ground = low;
+  stats.self_filtered = own;
   stats.points_used = out.size();
+  stats.input_range = range_sq > 0.0 ? std::nextafter(std::sqrt(range_sq) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon()),
+                                                      std::numeric_limits<double>::infinity())
+                                     : 0.0;
   return stats;
+}
+
+}  // namespace
+
+CloudFilterStats filter_cloud(std::span<const Vec3> in, const CloudFilter& filter, std::vector<Vec3>& out) {
+  validate(filter);
+  return run_filter<false>(in, Isometry::Identity(), filter, out);
+}
+
+CloudFilterStats filter_cloud(std::span<const Vec3> in, const Isometry& X_cloud_in, const CloudFilter& filter,
+                              std::vector<Vec3>& out) {
+  require(X_cloud_in.matrix().allFinite(), "filter_cloud: X_cloud_in is not finite");
+  validate(filter);
+  return run_filter<true>(in, X_cloud_in, filter, out);
 }
 
 }  // namespace kinsweep

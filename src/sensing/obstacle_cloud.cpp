@@ -40,13 +40,12 @@ struct BuildScratch {
   std::vector<std::uint32_t> order, order_tmp;
   std::vector<double> fine;  // fallback: 3 voxel indices per point
   std::vector<Vec3> sorted;
-  // Fast path: voxel key -> cell id (open addressing), each point's cell, and the
-  // cells' accumulators, in first-seen order.
+  // Fast path: packed voxel index -> cell id (open addressing), and the cells' keys
+  // and boxes, in first-seen order.
   std::vector<std::uint64_t> table_key;
-  std::vector<std::uint32_t> table_id, cell_of;
+  std::vector<std::uint32_t> table_id;
   std::vector<std::uint64_t> cell_key;
-  std::vector<Vec3> cell_lo, cell_hi, cell_center;
-  std::vector<double> cell_sq;
+  std::vector<Vec3> cell_lo, cell_hi;
 };
 
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // Morton keys use 63 bits
@@ -86,21 +85,28 @@ BuildScratch& build_scratch() {
 double round_down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
 double round_up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
 
-/// The ball of one cell: centre = midpoint of the points' bounding box (so every point
-/// is within half its diagonal, <= h·√3/2: the tightness proof), radius = farthest point
-/// + point_radius, rounded up to cover the rounding of its own computation.
+/// The ball of one cell from its points' bounding box [lo, hi]: centre = the box's
+/// midpoint, radius = the distance to the box's farthest corner + point_radius, rounded
+/// up. Every point lies in the box, so every point ball is inside, and the radius is at
+/// most half the voxel diagonal + point_radius (the tightness proof). The box is known
+/// after one pass; the farthest point itself would need a second pass over the points.
+CellBall box_cell(const Vec3& lo, const Vec3& hi, double point_radius) {
+  CellBall c;
+  c.center = 0.5 * lo + 0.5 * hi;  // no overflow, unlike 0.5·(lo + hi)
+  // Per axis the larger of the two computed gaps: every point's gap to the centre on
+  // that axis is at most it (before rounding, which cell_radius covers).
+  const Vec3 e = (hi - c.center).cwiseMax(c.center - lo);
+  c.radius = cell_radius(e.squaredNorm(), point_radius);
+  return c;
+}
+
 CellBall make_cell(const Vec3* p, std::size_t n, double point_radius) {
   Vec3 lo = p[0], hi = p[0];
   for (std::size_t i = 1; i < n; ++i) {
     lo = lo.cwiseMin(p[i]);
     hi = hi.cwiseMax(p[i]);
   }
-  CellBall c;
-  c.center = 0.5 * lo + 0.5 * hi;  // no overflow, unlike 0.5·(lo + hi)
-  double max_sq = 0.0;
-  for (std::size_t i = 0; i < n; ++i) max_sq = std::max(max_sq, (p[i] - c.center).squaredNorm());
-  c.radius = cell_radius(max_sq, point_radius);
-  return c;
+  return box_cell(lo, hi, point_radius);
 }
 
 // LSD radix sort of (key, index) on the low `bits` bits of the keys.
@@ -151,41 +157,39 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
     throw Error("ObstacleCloud: point_radius must be finite and >= 0, got " + std::to_string(options.point_radius));
   if (points.size() >= (std::size_t{1} << 32)) throw Error("ObstacleCloud: more than 2^32 points");
 
-  // Validate everything before touching this object: a throw leaves it unchanged.
+  // One pass validates every point and hashes it into its voxel. Nothing of this object changes before the pass is through: a throw
+  // leaves it as it was.
   const std::size_t n = points.size();
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& p = points[i];
-    if (!(std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate &&
-          std::abs(p.z()) <= kMaxCoordinate)) {
-      throw Error("ObstacleCloud: point " + std::to_string(i) + " is not finite or beyond 1e9 m");
-    }
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-
-  resolution_ = h;
-  point_radius_ = options.point_radius;
-  points_used_ = n;
-  cells_.clear();
-  nodes_.clear();
-  depth_ = 0;
-  if (n == 0) return;
-
+  auto bad = [&](const Vec3& p) {
+    return !(std::abs(p.x()) <= kMaxCoordinate && std::abs(p.y()) <= kMaxCoordinate && std::abs(p.z()) <= kMaxCoordinate);
+  };
+  auto throw_bad = [](std::size_t i) {
+    throw Error("ObstacleCloud: point " + std::to_string(i) + " is not finite or beyond 1e9 m");
+  };
   BuildScratch& s = build_scratch();
   const double inv_h = 1.0 / h;
-  // Voxel index of a coordinate: floor((x − lo)·(1/h)), monotone in x, so every index
-  // lies in [0, index(hi)]. The same expression decides every point's cell.
-  const Vec3 extent_cells = ((hi - lo) * inv_h).array().floor().matrix();
-  const double max_index = extent_cells.maxCoeff();
-
-  const bool fallback = !(max_index < static_cast<double>(1u << kAxisBits));
-  if (!fallback) {
-    // Fast path, O(n), every pass over the points sequential: 63-bit Morton voxel keys
-    // into a hash table of cells (consecutive points of a depth frame mostly share a
-    // voxel: one compare), then the cells sorted by key. Morton order makes the cells
-    // of a range of keys spatially compact, so the hierarchy splits ranges of it.
-    s.cell_of.resize(n);
+  bool fallback = false;
+  if (n > 0) {
+    if (bad(points[0])) throw_bad(0);
+    // Fast path, O(n), one sequential pass over the points: voxel indices on the fixed
+    // grid of multiples of h (the cells of a static scene stay put from frame to frame),
+    // relative to the first point's voxel and packed 21 bits per axis into a key, into an
+    // open-addressing hash table of cells (consecutive points of a depth frame mostly
+    // share a voxel: one compare). Each cell accumulates its points' box.
+    constexpr double kIndexLimit = 4503599627370496.0;  // 2^52: floor through int64 is exact
+    constexpr std::int64_t kReach = std::int64_t{1} << (kAxisBits - 1);  // ±2^20 voxels
+    auto voxel = [&](double x, std::int64_t& v) {
+      const double f = x * inv_h;
+      if (!(std::abs(f) < kIndexLimit)) return false;  // also a NaN or infinite coordinate
+      v = static_cast<std::int64_t>(f);
+      v -= static_cast<double>(v) > f;  // floor
+      return true;
+    };
+    std::int64_t base[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) fallback |= !voxel(points[0][k], base[k]);
+    if (fallback)  // validated here: the pass below does not run
+      for (std::size_t j = 0; j < n; ++j)
+        if (bad(points[j])) throw_bad(j);
     s.cell_key.clear();
     s.cell_lo.clear();
     s.cell_hi.clear();
@@ -193,31 +197,43 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
     table_reset(s, log2_capacity);
     // The current run of points in one voxel accumulates its box locally; the cell's
     // box is updated when the run ends (a depth row crosses a voxel every few points).
-    std::uint64_t last_ix = ~std::uint64_t{0}, last_iy = 0, last_iz = 0;
+    std::uint64_t last_key = kEmpty;
     std::uint32_t id = 0;
     Vec3 run_lo = Vec3::Zero(), run_hi = Vec3::Zero();
     auto flush = [&] {
-      if (last_ix == ~std::uint64_t{0}) return;
+      if (last_key == kEmpty) return;
       s.cell_lo[id] = s.cell_lo[id].cwiseMin(run_lo);
       s.cell_hi[id] = s.cell_hi[id].cwiseMax(run_hi);
     };
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n && !fallback; ++i) {
       const Vec3& p = points[i];
-      // (x − lo)·(1/h) >= 0: truncation is floor, and monotone in x (through int64:
-      // the unsigned conversion is slow on x86-64).
-      const auto ix = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.x() - lo.x()) * inv_h));
-      const auto iy = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.y() - lo.y()) * inv_h));
-      const auto iz = static_cast<std::uint64_t>(static_cast<std::int64_t>((p.z() - lo.z()) * inv_h));
-      if (ix == last_ix && iy == last_iy && iz == last_iz) {
+      if (bad(p)) throw_bad(i);
+      // floor(x/h) − base + 2^20 in [0, 2^21): the same expression for every point,
+      // monotone in p.
+      std::uint64_t key = 0;
+      for (int k = 0; k < 3; ++k) {
+        std::int64_t v = 0;
+        const bool ok = voxel(p[k], v);
+        v -= base[k];
+        if (!ok || v < -kReach || v >= kReach) {
+          fallback = true;  // the cloud spans more than 2^20 voxels from its first point
+          break;
+        }
+        key |= static_cast<std::uint64_t>(v + kReach) << (kAxisBits * k);
+      }
+      if (fallback) {
+        for (std::size_t j = i + 1; j < n; ++j)
+          if (bad(points[j])) throw_bad(j);
+        break;
+      }
+      if (key == last_key) {
         run_lo = run_lo.cwiseMin(p);
         run_hi = run_hi.cwiseMax(p);
-        s.cell_of[i] = id;
         continue;
       }
       flush();
-      last_ix = ix, last_iy = iy, last_iz = iz;
+      last_key = key;
       run_lo = run_hi = p;
-      const std::uint64_t key = spread(ix) | spread(iy) << 1 | spread(iz) << 2;
       const std::size_t mask = (std::size_t{1} << log2_capacity) - 1;
       std::size_t j = slot(key, log2_capacity);
       while (s.table_key[j] != kEmpty && s.table_key[j] != key) j = (j + 1) & mask;
@@ -232,35 +248,55 @@ void ObstacleCloud::rebuild(std::span<const Vec3> points, const CloudBuildOption
         s.table_id[j] = id;
         if (2 * s.cell_key.size() > (std::size_t{1} << log2_capacity)) table_reset(s, ++log2_capacity);
       }
-      s.cell_of[i] = id;
     }
-    flush();
+    if (!fallback) flush();
+  }
+
+  resolution_ = h;
+  point_radius_ = options.point_radius;
+  points_used_ = n;
+  cells_.clear();
+  nodes_.clear();
+  depth_ = 0;
+  if (n == 0) return;
+
+  if (!fallback) {
+    // The cells sorted by the Morton code of their voxel, relative to the lowest voxel
+    // index on each axis (the keys are distinct: the order is unique). Morton order makes
+    // the cells of a range of codes spatially compact, so the hierarchy splits ranges of it.
     const std::size_t n_cells = s.cell_key.size();
-    s.cell_center.resize(n_cells);
-    for (std::size_t c = 0; c < n_cells; ++c) s.cell_center[c] = 0.5 * s.cell_lo[c] + 0.5 * s.cell_hi[c];
-    s.cell_sq.assign(n_cells, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t c = s.cell_of[i];
-      const Vec3 d = points[i] - s.cell_center[c];
-      s.cell_sq[c] = std::max(s.cell_sq[c], d.squaredNorm());
+    constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kAxisBits) - 1;
+    std::uint64_t low[3] = {kAxisMask, kAxisMask, kAxisMask}, high[3] = {0, 0, 0};
+    for (const std::uint64_t key : s.cell_key)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint64_t v = key >> (kAxisBits * k) & kAxisMask;
+        low[k] = std::min(low[k], v);
+        high[k] = std::max(high[k], v);
+      }
+    const std::uint64_t span = std::max({high[0] - low[0], high[1] - low[1], high[2] - low[2]});
+    s.keys.resize(n_cells);
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      const std::uint64_t key = s.cell_key[c];
+      s.keys[c] = spread((key & kAxisMask) - low[0]) | spread((key >> kAxisBits & kAxisMask) - low[1]) << 1 |
+                  spread((key >> (2 * kAxisBits) & kAxisMask) - low[2]) << 2;
     }
-    // Cells in key order (the keys are distinct: the order is unique).
-    s.keys.assign(s.cell_key.begin(), s.cell_key.end());
     s.order.resize(n_cells);
     std::iota(s.order.begin(), s.order.end(), 0u);
     int axis_bits = 0;
-    while (static_cast<double>(std::uint64_t{1} << axis_bits) <= max_index) ++axis_bits;
+    while ((std::uint64_t{1} << axis_bits) <= span) ++axis_bits;
     radix_sort(s, n_cells, 3 * axis_bits);
     cells_.resize(n_cells);
     for (std::size_t j = 0; j < n_cells; ++j) {
       const std::uint32_t c = s.order[j];
-      cells_[j].center = s.cell_center[c];
-      cells_[j].radius = cell_radius(s.cell_sq[c], point_radius_);
+      cells_[j] = box_cell(s.cell_lo[c], s.cell_hi[c], point_radius_);
     }
   } else {
-    // Huge extent for the resolution (> 2^21 voxels on an axis): voxel indices as
-    // doubles, ordered by a coarse Morton key and then the exact indices; a cell is a
-    // run of equal indices.
+    // Huge extent for the resolution: voxel indices (on a grid anchored at the cloud's
+    // lowest corner) as doubles, ordered by a coarse Morton key and then the exact
+    // indices; a cell is a run of equal indices.
+    Vec3 lo = points[0], hi = points[0];
+    for (const Vec3& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double max_index = ((hi - lo) * inv_h).array().floor().maxCoeff();
     s.keys.resize(n);
     s.order.resize(n);
     s.sorted.resize(n);

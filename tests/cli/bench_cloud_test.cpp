@@ -36,7 +36,7 @@ TEST(CliBenchCloud, OneFrameJsonContract) {
   EXPECT_GT(f["points_used"].get<int>(), 1000);
   EXPECT_GT(f["cells"].get<int>(), 100);
   EXPECT_GT(c["decode_ms"]["pcd"]["median"].get<double>(), 0.0);
-  for (const char* key : {"median", "p99", "transform_median", "filter_median", "rebuild_median"})
+  for (const char* key : {"median", "p99", "filter_median", "rebuild_median"})
     EXPECT_GT(c["ingest_ms"][key].get<double>(), 0.0) << key;
   const json& cy = c["cycle"];
   EXPECT_GT(cy["bodies"].get<int>(), 20);  // the robot's bodies; table, shelf and wall do not move

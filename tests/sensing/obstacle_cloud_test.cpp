@@ -256,7 +256,7 @@ TEST(CloudDistance, AdversarialClouds) {
   const Vec3 base(0.40, -0.60, 0.80);  // multiples of h: the voxel is [base, base + h)
   for (int i = 0; i < kDense; ++i) dense.push_back(base + Vec3(0.0012, 0.0012, 0.0012) + uni_vec(rng, 0.0, 0.0176));
   const ObstacleCloud dense_cloud = ObstacleCloud::build(dense, {0.02, 0.005});
-  EXPECT_EQ(dense_cloud.cells().size(), 1u);  // the grid starts at the cloud's minimum
+  EXPECT_EQ(dense_cloud.cells().size(), 1u);  // the grid is the multiples of h
   for (int i = 0; i < kDense; i += 997) {
     bool in = false;
     for (const CellBall& c : dense_cloud.cells()) in |= (dense[i] - c.center).norm() + 0.005 <= c.radius;
@@ -381,6 +381,7 @@ TEST(CloudDistance, ExactWithinGivesALowerBoundWithinTheTolerance) {
   CloudQueryScratch scratch;
   const int kRuns = testing::scaled(800, 160);
   int inexact = 0;
+  long cells_within = 0, cells_exact = 0;
   for (int t = 0; t < kRuns; ++t) {
     const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
     const ObstacleCloud cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
@@ -394,7 +395,10 @@ TEST(CloudDistance, ExactWithinGivesALowerBoundWithinTheTolerance) {
     const CloudDistance d = cloud_distance(body.view(), cloud, w, scratch);
     ASSERT_LE(d.distance, exact.distance);
     ASSERT_GE(d.distance, exact.distance - w.exact_within);
-    ASSERT_LE(d.cells_checked, exact.cells_checked);
+    // Fewer cells on the whole; not in every run: a cell the tolerance skips may be the
+    // one whose slab would have pruned others later.
+    cells_within += d.cells_checked;
+    cells_exact += exact.cells_checked;
     if (d.exact) {
       ASSERT_EQ(d.distance, exact.distance);
     } else {
@@ -410,6 +414,7 @@ TEST(CloudDistance, ExactWithinGivesALowerBoundWithinTheTolerance) {
     }
   }
   EXPECT_GT(inexact, kRuns / 10);
+  EXPECT_LT(cells_within, cells_exact);
 }
 
 TEST(CloudDistance, StopAboveClearsFarBodiesCheaply) {

@@ -136,7 +136,7 @@ class SensorFeed {
   const SensedWorld* world_;
   int sensor_;
   SnapshotBuffer<CloudSnapshot> buffer_;
-  std::vector<Vec3> p_check_, kept_;
+  std::vector<Vec3> kept_;
   std::vector<Ssch> self_bodies_;
 };
 

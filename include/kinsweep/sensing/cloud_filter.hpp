@@ -45,11 +45,20 @@ struct CloudFilterStats {
   std::size_t ground = 0;
   std::size_t self_filtered = 0;
   std::size_t points_used = 0;
+  /// The farthest finite input point from the input frame's origin (rounded up): with
+  /// X_cloud_in the sensor's pose, the range that the sensor's orientation error scales.
+  double input_range = 0.0;
 };
 
 /// Writes the points of `in` that pass every filter to `out` (cleared first; reuses
 /// its capacity), in order. Throws Error for a filter that is not finite or a padding
 /// < 0. O(n + points near the bodies): points are bucketed before the exact test.
 CloudFilterStats filter_cloud(std::span<const Vec3> in, const CloudFilter& filter, std::vector<Vec3>& out);
+
+/// The same for points given in another frame: `out` holds X_cloud_in · p for every kept
+/// p of `in`, transformed in the same pass (one pass over a frame instead of two).
+/// Throws Error for a transform that is not finite.
+CloudFilterStats filter_cloud(std::span<const Vec3> in, const Isometry& X_cloud_in, const CloudFilter& filter,
+                              std::vector<Vec3>& out);
 
 }  // namespace kinsweep
