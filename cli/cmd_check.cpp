@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "common.hpp"
+#include "kinsweep/io/collision_matrix.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
 #ifdef KINSWEEP_CLI_CLOUD
@@ -46,6 +47,9 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
               const CloudOptions* cloud_options) {
   const Model model = load(options);
   const State state = load_state(state_path, model);
+  // A bare URDF checks every non-adjacent pair; overlapping ones would stop every cycle.
+  if (options.srdf.empty() && options.model.ends_with(".urdf"))
+    if (const std::string w = self_overlap_warning(model, state); !w.empty()) std::cerr << "kinsweep: warning: " << w << "\n";
   // The JSON form lists every body's volume in every frame.
   WorkspaceOptions ws_options{.volumes = json ? VolumeSet::Every : VolumeSet::Checked};
 #ifdef KINSWEEP_CLI_CLOUD
