@@ -19,6 +19,7 @@ namespace py = pybind11;
 void bind_model(py::module_& m);
 void bind_monitor(py::module_& m);
 void bind_functions(py::module_& m);
+void bind_srdf(py::module_& m);
 
 /// A Python value (dict, list, tuple, str, int, float, bool, None, numpy arrays and
 /// scalars) as JSON. Throws kinsweep::Error naming `where` for anything else.

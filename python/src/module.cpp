@@ -11,4 +11,5 @@ PYBIND11_MODULE(_kinsweep, m) {
   kinsweep::python::bind_model(m);
   kinsweep::python::bind_monitor(m);
   kinsweep::python::bind_functions(m);
+  kinsweep::python::bind_srdf(m);
 }
