@@ -65,3 +65,14 @@ endif()
 add_executable(kinsweep_separation separation.cpp)
 target_link_libraries(kinsweep_separation PRIVATE kinsweep::kinsweep nlohmann_json::nlohmann_json)
 target_compile_options(kinsweep_separation PRIVATE -Wall -Wextra)
+
+# How often STOP is not needed: seeded states of every bundled robot, the verdict per
+# operation choice against a search of the motion set (bench/false_stops.sh,
+# docs/false-stops.md). The --small run fails on any missed stop.
+add_executable(kinsweep_false_stops false_stops.cpp)
+target_link_libraries(kinsweep_false_stops PRIVATE kinsweep::kinsweep)
+target_compile_options(kinsweep_false_stops PRIVATE -Wall -Wextra)
+if(KINSWEEP_BUILD_TESTS)
+  add_test(NAME false_stops_small COMMAND kinsweep_false_stops --small WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(false_stops_small PROPERTIES TIMEOUT 120)
+endif()
