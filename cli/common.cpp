@@ -78,6 +78,14 @@ void add_cycle_options(CLI::App& app, CycleOptions& cycle) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--refine-below", cycle.refine_below,
                  "Exact distances only for pairs whose lower bound is at most this [m] (default: all)");
+  app.add_option("--subdivide", cycle.subdivision.max_boxes,
+                 "Split the joint intervals of pairs that would stop into at most this many sub-boxes per pair "
+                 "(certified; docs/subdivision.md)")
+      ->default_val(cycle.subdivision.max_boxes)
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--subdivide-cycle", cycle.subdivision.max_boxes_per_cycle,
+                 "Most sub-boxes per cycle over all pairs (-1: no limit)")
+      ->default_val(cycle.subdivision.max_boxes_per_cycle);
 }
 
 }  // namespace kinsweep::cli

@@ -375,17 +375,6 @@ double reduction_flops(const Vec3* points_in, std::size_t count, std::size_t cap
 
 namespace {
 
-// The operation sweep() runs for a volume of `in_count` points: over the cap it switches
-// to the operation's one-point variant when the operation type has one (Circ1 for Circ2).
-template <class Op>
-const JointOperation* swept_operation(const Op& op, std::size_t in_count, std::size_t cap) {
-  if constexpr (requires { op.one_point_variant(); }) {
-    if (cap != 0 && in_count * static_cast<std::size_t>(op.max_points()) > cap)
-      if (const JointOperation* one = op.one_point_variant()) return one;
-  }
-  return &op;
-}
-
 }  // namespace
 
 SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, std::size_t cap,
@@ -442,7 +431,7 @@ SweepFlops count_sweep_flops(const Model& model, const Workspace& motions_ws, st
         out.resize(in.size());
         for (std::size_t k = 0; k < in.size(); ++k) out[k] = joint.X_parent_joint * in[k];
       } else {
-        const JointOperation* op = swept_operation(*joint.op, in.size(), cap);
+        const JointOperation* op = &kinsweep::swept_operation(*joint.op, in.size(), cap);  // as sweep() does
         if (op != joint.op.get()) ++f.one_point_substitutions;
         operate(*op, motions[static_cast<std::size_t>(j)]);
         for (Vec3& p : out) p = joint.X_parent_joint * p;

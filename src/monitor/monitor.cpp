@@ -298,6 +298,44 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     other_stop = !(pr.distance.lower_bound > safety);  // confirmed: the verdict is STOP
   }
 
+  // Pairs that still stop: subdivide their joint intervals, the pair nearest to clearing
+  // first. One pair that cannot be cleared keeps the verdict at STOP, so the rest stops.
+  for (PairResult& pr : results) pr.subdivision_boxes = pr.subdivision_depth = 0;
+  if (options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0) {
+    int stopping = 0;
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (!(results[p].distance.lower_bound > safety)) order[static_cast<std::size_t>(stopping++)] = static_cast<int>(p);
+    std::sort(order.begin(), order.begin() + stopping, [&](int x, int y) {
+      const double bx = results[static_cast<std::size_t>(x)].distance.lower_bound;
+      const double by = results[static_cast<std::size_t>(y)].distance.lower_bound;
+      return bx > by || (bx == by && x < y);
+    });
+    int boxes_left = options.subdivision.max_boxes_per_cycle < 0 ? std::numeric_limits<int>::max()
+                                                                 : options.subdivision.max_boxes_per_cycle;
+    const double deadline = options.budget_us > 0 ? start_us + options.budget_us : std::numeric_limits<double>::infinity();
+    for (int i = 0; i < stopping && boxes_left > 0; ++i) {
+      const int p = order[static_cast<std::size_t>(i)];
+      PairResult& pr = results[static_cast<std::size_t>(p)];
+      const SubdivisionResult sub =
+          subdivide_pair(model, ws, p, safety, options.subdivision, boxes_left, deadline, options.clock_us ? options.clock_us : nullptr);
+      if (sub.boxes == 0) break;
+      boxes_left -= sub.boxes;
+      ++r.pairs_subdivided;
+      r.subdivision_boxes += sub.boxes;
+      pr.subdivision_boxes = sub.boxes;
+      pr.subdivision_depth = sub.depth;
+      if (sub.lower_bound > pr.distance.lower_bound) {  // both certified: keep the larger
+        pr.distance = sub.distance;
+        if (pr.distance.lower_bound < sub.lower_bound) {  // an enclosing box's bound: only a bound
+          pr.distance.lower_bound = pr.distance.distance = sub.lower_bound;
+          pr.distance.status = DistanceStatus::LowerBoundOnly;
+        }
+        pr.in_common_frame = true;
+      }
+      if (!sub.certified) break;
+    }
+  }
+
   bool stop = false;
   double min_d = std::numeric_limits<double>::infinity();
   for (std::size_t p = 0; p < pairs.size(); ++p) {

@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/tree/chain_sweep.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 
@@ -15,9 +16,7 @@ void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, doubl
 }
 
 const JointOperation& Workspace::swept_operation(const JointOperation& op, std::size_t count) const {
-  const JointOperation* one = op.one_point_variant();
-  const std::size_t cap = reducer_.cap();
-  return one && cap != 0 && count * static_cast<std::size_t>(op.max_points()) > cap ? *one : op;
+  return kinsweep::swept_operation(op, count, reducer_.cap());
 }
 
 // Eq. (7): V(r + max_k r_k; [T_{j<-i*} p_k^l]) contains T_{j<-i} V(r; [p_k]), applied

@@ -237,7 +237,31 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   pairs_.assign(pairs.size(), PairResult{});
   pair_order_.assign(pairs.size(), 0);
   pair_lower_.assign(pairs.size(), 0.0);
+
+  chain_ = ChainSweep(largest, cap);
+  if (options.subdivision_boxes < 0) throw Error("subdivision_boxes must be >= 0");
+  if (options.subdivision_boxes > 0) {
+    SubdivisionScratch& d = subdivision_;
+    std::size_t longest = 1;
+    for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());
+    for (std::size_t p = 0; p < pairs.size(); ++p) d.max_joints = std::max(d.max_joints, pair_level_a_[p] + pair_level_b_[p]);
+    d.max_boxes = options.subdivision_boxes;
+    const auto boxes = static_cast<std::size_t>(d.max_boxes);
+    d.q.assign(boxes * static_cast<std::size_t>(std::max(d.max_joints, 1)), Interval{});
+    d.bound.assign(boxes, 0.0);
+    d.depth.assign(boxes, 0);
+    d.split.assign(boxes, -1);
+    d.heap.assign(boxes, 0);
+    d.result.assign(boxes, DistanceResult{});
+    d.motions.assign(joints.size(), JointMotion{});
+    d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
+    d.joint_slot.assign(joints.size(), -1);
+    d.spread_a.assign(longest, 0.0);
+    d.spread_b.assign(longest, 0.0);
+  }
 }
+
+SschView Workspace::shape_volume(int body) const { return slot_view(slot_begin_[body]); }
 
 SschView Workspace::slot_view(int slot) const {
   const Slot& s = slots_[static_cast<std::size_t>(slot)];

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "kinsweep/monitor/state.hpp"
+#include "kinsweep/monitor/subdivision.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 
@@ -23,6 +24,8 @@ struct CycleResult {
   double min_distance = 0.0;     ///< smallest pair distance (infinity when no pair)
   int pairs_converged = 0;       ///< pairs with an exact distance
   int pairs_bounded = 0;         ///< pairs with only a certified lower bound
+  int pairs_subdivided = 0;      ///< stopping pairs refined by subdivision (CycleOptions::subdivision)
+  int subdivision_boxes = 0;     ///< sub-boxes swept for them
 };
 
 /// How step 3 (pair distances) spends its time. Every pair first gets a cheap certified
@@ -44,6 +47,10 @@ struct CycleOptions {
   /// The clock the budget is read from [µs, any origin]; null: std::chrono::steady_clock.
   /// Tests substitute a scripted clock to check where refinement stops.
   double (*clock_us)() = nullptr;
+  /// Where pairs still stop the robot after refinement: split their joint intervals
+  /// into sub-boxes (monitor/subdivision.hpp), nearest-to-clear pair first, within the
+  /// same budget. Off when max_boxes is 0.
+  SubdivisionOptions subdivision = {};
 };
 
 /// Human-readable description of a cycle error, naming the input.

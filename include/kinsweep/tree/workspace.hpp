@@ -13,6 +13,7 @@
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
 #include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/tree/chain_sweep.hpp"
 
 namespace kinsweep {
 
@@ -24,9 +25,14 @@ struct PairResult {
   DistanceCache cache;  ///< warm start kept across cycles (last separating direction)
   /// A lifted pair (WorkspaceOptions::lift_fixed_bodies) whose lifted distance would stop
   /// the robot is checked again in its common frame, and keeps the larger bound: then
-  /// true, and `distance` and its witnesses are in the common frame.
+  /// true, and `distance` and its witnesses are in the common frame (so too after a
+  /// subdivision, which works in the common frame).
   bool in_common_frame = false;
   DistanceCache common_cache;  ///< warm start of that check
+  /// Sub-boxes this cycle's subdivision swept for the pair (0: not subdivided) and their
+  /// deepest halving; `distance` is then the subdivision's, in the common frame.
+  int subdivision_boxes = 0;
+  int subdivision_depth = 0;
 };
 
 /// A sphere containing a whole swept volume (broadphase).
@@ -68,6 +74,9 @@ struct WorkspaceOptions {
   /// (docs/sensed-world.md). Through the same schedule, so each joint is still planned
   /// once per cycle. Throws Error in the constructor for an index out of range.
   std::vector<int> extra_frames = {};
+  /// Most sub-boxes one stopping pair may be split into by CycleOptions::subdivision
+  /// (docs/subdivision.md): sizes its buffers. 0: none.
+  int subdivision_boxes = 256;
 };
 
 class Workspace {
@@ -115,6 +124,12 @@ class Workspace {
   int pair_level_b(int pair) const { return pair_level_b_[pair]; }
 
   std::size_t point_capacity() const { return pool_.size(); }
+
+  /// Level 0 of a body: its shape, reduced to the cap once at set-up.
+  SschView shape_volume(int body) const;
+  /// Single-body sweeps under other motions, and the boxes of the subdivision of a pair.
+  ChainSweep& chain_sweep() { return chain_; }
+  SubdivisionScratch& subdivision() { return subdivision_; }
 
   /// Lifted volumes: a fixed body's volume carried from a pair's common frame up
   /// through joints (parent to child), step by step, after the downward sweep.
@@ -184,6 +199,9 @@ class Workspace {
 
   std::vector<LiftStep> lift_steps_;
   std::vector<Vec3> lift_input_;  // a lifted volume's points in the joint frame
+
+  ChainSweep chain_;
+  SubdivisionScratch subdivision_;
 };
 
 /// The sphere around an SSCH: centre of the points' bounding box, radius reaching

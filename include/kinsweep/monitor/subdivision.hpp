@@ -1,0 +1,50 @@
+// Certified refinement of a stopping pair by subdivision of its joint intervals: the
+// motion box of the joints on the pair's two chains is split into sub-boxes, each swept
+// alone; the pair's distance is the minimum over the sub-boxes. Conservative by
+// construction (the sub-boxes cover the box), and as the boxes shrink it approaches the
+// distance of the exact swept sets. Proof and figures: docs/subdivision.md.
+#pragma once
+
+#include "kinsweep/tree/model.hpp"
+#include "kinsweep/tree/workspace.hpp"
+
+namespace kinsweep {
+
+struct SubdivisionOptions {
+  /// Most sub-boxes one pair is split into (at most WorkspaceOptions::subdivision_boxes);
+  /// 0: no subdivision.
+  int max_boxes = 0;
+  /// Most sub-boxes swept over all pairs of one cycle: a deterministic bound on the
+  /// extra cost of a stopping cycle. -1: no limit but max_boxes per pair.
+  int max_boxes_per_cycle = 64;
+  /// Most halvings of one box (a joint interval halves per level).
+  int max_depth = 24;
+  /// Revolute [rad] and prismatic [m] intervals narrower than this are not split.
+  double min_width = 1e-6;
+};
+
+/// What the subdivision of one pair found.
+struct SubdivisionResult {
+  /// Certified lower bound of the pair's distance over the whole box: the minimum over
+  /// the sub-boxes of each one's bound (at least its enclosing boxes' bounds, which hold
+  /// for it too), so it never decreases as boxes are split.
+  double lower_bound = 0.0;
+  DistanceResult distance;  ///< of the sub-box that attains it, in the common frame (its
+                            ///< lower_bound may be below `lower_bound`: an enclosing box's is larger)
+  int boxes = 0;            ///< sub-boxes swept (the unsplit box counts as one)
+  int depth = 0;            ///< most halvings of a sub-box
+  bool certified = false;   ///< every sub-box is farther than the safety distance
+};
+
+/// Splits pair `pair`'s motion box (from ws.motions(), after sweep()) into at most
+/// `box_limit` sub-boxes, smallest bound first, splitting each box's joint that moves its
+/// volume most (interval width × reach), until every sub-box is farther than `safety`
+/// (certified), a box cannot be split (max_depth, min_width, no moving 1-DOF joint), the
+/// limit is reached, or clock_us() passes deadline_us (read before each split; null:
+/// steady_clock). Location, orientation and vehicle joints are swept whole. Never
+/// allocates, never throws.
+SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
+                                 const SubdivisionOptions& options, int box_limit, double deadline_us,
+                                 double (*clock_us)());
+
+}  // namespace kinsweep

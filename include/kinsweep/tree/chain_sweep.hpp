@@ -1,0 +1,62 @@
+// One body's swept volume down its path under motions other than the cycle's: the
+// volumes of a sub-box of the joint intervals (monitor/subdivision.hpp). The same
+// composition as sweep() (eq. (7)), one body at a time, into preallocated buffers.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/geometry/ssch.hpp"
+#include "kinsweep/joints/joint_motion.hpp"
+#include "kinsweep/joints/joint_operation.hpp"
+
+namespace kinsweep {
+
+class Model;
+class Workspace;
+
+/// What a sweep applies to `count` points under a cap of `cap` points (0: none): over
+/// the cap, the operation's one-point variant (Circ1 for Circ2), which costs less
+/// tightness than dropping points after.
+const JointOperation& swept_operation(const JointOperation& op, std::size_t count, std::size_t cap);
+
+class ChainSweep {
+ public:
+  ChainSweep() = default;
+  /// Buffers for volumes of up to `capacity` points (before reduction), reduced to `cap`.
+  ChainSweep(std::size_t capacity, std::size_t cap);
+
+  /// Body `body`'s volume at `level` of its path (its frame is path[level]), swept from
+  /// its level-0 volume in `ws` under `motions` (one per joint of the model), into buffer
+  /// `which` (0 or 1: the two sides of a pair). With `spread`, spread[l] receives how far
+  /// the joint between levels l and l+1 moves the volume: interval width × farthest
+  /// point from the axis for a revolute joint, the width for a prismatic one, 0 for the
+  /// others. The view is valid until the next sweep into the same buffer. Never allocates.
+  SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
+                 int which, double* spread = nullptr);
+
+ private:
+  std::size_t cap_ = 0;
+  std::vector<Vec3> buffer_[2][2];  // per side, ping-pong
+  PointReducer reducer_{0, 0};
+};
+
+/// Preallocated boxes for subdividing one pair's joint intervals (monitor/subdivision.hpp):
+/// sized by the Workspace for WorkspaceOptions::subdivision_boxes.
+struct SubdivisionScratch {
+  int max_boxes = 0;   ///< sub-boxes one pair may be split into
+  int max_joints = 0;  ///< joints on a pair's two chains, at most
+  std::vector<Interval> q;             ///< box b's interval of candidate k: q[b·max_joints + k]
+  std::vector<double> bound;           ///< per box: certified lower bound of the pair's distance
+  std::vector<int> depth, split, heap;  ///< per box: halvings, candidate to split next (-1: none); open boxes
+  std::vector<DistanceResult> result;  ///< per box
+  std::vector<JointMotion> motions;    ///< the cycle's motions with one box's intervals
+  std::vector<int> joints;             ///< the pair's candidates (joint indices)
+  std::vector<int> joint_slot;         ///< per joint of the model: its candidate index, -1
+  std::vector<double> spread_a, spread_b;  ///< per level of the two chains
+};
+
+}  // namespace kinsweep

@@ -1,0 +1,153 @@
+#include "kinsweep/monitor/subdivision.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace kinsweep {
+namespace {
+
+double steady_now_us() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Min-heap of open boxes by bound (ties by box index: deterministic).
+struct OpenBoxes {
+  int* data;
+  int size = 0;
+  const double* bound;
+  bool before(int x, int y) const { return bound[x] < bound[y] || (bound[x] == bound[y] && x < y); }
+  void push(int box) {
+    int i = size++;
+    data[i] = box;
+    while (i > 0 && before(data[i], data[(i - 1) / 2])) std::swap(data[i], data[(i - 1) / 2]), i = (i - 1) / 2;
+  }
+  int pop() {
+    const int top = data[0];
+    data[0] = data[--size];
+    for (int i = 0;;) {
+      const int l = 2 * i + 1, r = l + 1;
+      int m = i;
+      if (l < size && before(data[l], data[m])) m = l;
+      if (r < size && before(data[r], data[m])) m = r;
+      if (m == i) break;
+      std::swap(data[i], data[m]);
+      i = m;
+    }
+    return top;
+  }
+};
+
+}  // namespace
+
+SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
+                                 const SubdivisionOptions& options, int box_limit, double deadline_us,
+                                 double (*clock_us)()) {
+  SubdivisionResult out;
+  SubdivisionScratch& d = ws.subdivision();
+  box_limit = std::min({box_limit, options.max_boxes, d.max_boxes});
+  if (box_limit < 1) return out;
+  const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
+  const int la = ws.pair_level_a(pair), lb = ws.pair_level_b(pair);
+  const auto joints = model.joints();
+  const auto frames = model.frames();
+  const auto motions = ws.motions();
+  const auto joint_below = [&](int body, int level) {
+    return frames[static_cast<std::size_t>(model.body_path(body)[static_cast<std::size_t>(level)])].parent_joint;
+  };
+
+  // The candidates: the moving 1-DOF joints of the two chains (disjoint below the
+  // lowest common frame). Their motions are copied; a box sets their intervals.
+  int n = 0;
+  for (int side = 0; side < 2; ++side) {
+    const int body = side == 0 ? bp.a : bp.b;
+    for (int l = 0; l < (side == 0 ? la : lb); ++l) {
+      const int j = joint_below(body, l);
+      d.motions[static_cast<std::size_t>(j)] = motions[static_cast<std::size_t>(j)];
+      const JointKind k = joints[static_cast<std::size_t>(j)].kind;
+      if ((k == JointKind::Revolute || k == JointKind::Prismatic) && joints[static_cast<std::size_t>(j)].op &&
+          d.joint_slot[static_cast<std::size_t>(j)] < 0) {
+        d.joint_slot[static_cast<std::size_t>(j)] = n;
+        d.joints[static_cast<std::size_t>(n++)] = j;
+      }
+    }
+  }
+  const auto mj = static_cast<std::size_t>(std::max(d.max_joints, 1));
+  auto q = [&](int box, int k) -> Interval& { return d.q[static_cast<std::size_t>(box) * mj + static_cast<std::size_t>(k)]; };
+
+  ChainSweep& chain = ws.chain_sweep();
+  // Sweeps box `box`, records its bound and the candidate that moves its volumes most.
+  // A sub-box lies in its parent's box, so the parent's bound holds for it too: the
+  // larger of the two is kept, and splitting never lowers the pair's bound.
+  const auto evaluate = [&](int box, double inherited) {
+    for (int k = 0; k < n; ++k) d.motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].q = q(box, k);
+    const SschView va = chain.sweep(model, ws, bp.a, la, d.motions, 0, d.spread_a.data());
+    const SschView vb = chain.sweep(model, ws, bp.b, lb, d.motions, 1, d.spread_b.data());
+    d.result[static_cast<std::size_t>(box)] = ssch_distance(va, vb, DistanceOptions{}, nullptr);
+    const double lbd = d.result[static_cast<std::size_t>(box)].lower_bound;
+    d.bound[static_cast<std::size_t>(box)] = std::max(lbd >= 0.0 ? lbd : 0.0, inherited);  // NaN becomes 0: it stops
+    int best = -1;
+    double best_spread = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      const int body = side == 0 ? bp.a : bp.b;
+      const double* spread = side == 0 ? d.spread_a.data() : d.spread_b.data();
+      for (int l = 0; l < (side == 0 ? la : lb); ++l) {
+        const int k = d.joint_slot[static_cast<std::size_t>(joint_below(body, l))];
+        if (k < 0) continue;
+        const Interval& w = q(box, k);
+        if (!(w.hi - w.lo > options.min_width) || !(spread[l] > best_spread)) continue;
+        best = k;
+        best_spread = spread[l];
+      }
+    }
+    d.split[static_cast<std::size_t>(box)] = best;
+  };
+
+  for (int k = 0; k < n; ++k) q(0, k) = motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].q;
+  d.depth[0] = 0;
+  evaluate(0, 0.0);
+  int used = 1;
+  OpenBoxes open{d.heap.data(), 0, d.bound.data()};
+  int closed_min = -1;  // the nearest box farther than the safety distance
+  const auto close_or_open = [&](int box) {
+    if (d.bound[static_cast<std::size_t>(box)] > safety) {
+      if (closed_min < 0 || d.bound[static_cast<std::size_t>(box)] < d.bound[static_cast<std::size_t>(closed_min)]) closed_min = box;
+    } else {
+      open.push(box);
+    }
+  };
+  close_or_open(0);
+  double (*const now)() = clock_us ? clock_us : steady_now_us;
+  while (open.size > 0) {
+    const int top = open.data[0];
+    if (d.split[static_cast<std::size_t>(top)] < 0 || d.depth[static_cast<std::size_t>(top)] >= options.max_depth) break;
+    if (used + 2 > box_limit || now() >= deadline_us) break;
+    open.pop();
+    const int k = d.split[static_cast<std::size_t>(top)];
+    const Interval w = q(top, k);
+    const double mid = w.lo + 0.5 * (w.hi - w.lo);  // in [lo, hi]: the halves cover w
+    for (int c = 0; c < 2; ++c) {
+      const int box = used++;
+      for (int i = 0; i < n; ++i) q(box, i) = q(top, i);
+      q(box, k) = c == 0 ? Interval{w.lo, mid} : Interval{mid, w.hi};
+      d.depth[static_cast<std::size_t>(box)] = d.depth[static_cast<std::size_t>(top)] + 1;
+      out.depth = std::max(out.depth, d.depth[static_cast<std::size_t>(box)]);
+      evaluate(box, d.bound[static_cast<std::size_t>(top)]);
+      close_or_open(box);
+    }
+  }
+
+  // The leaves: the open boxes and the closed ones; the nearest is the pair's bound.
+  int nearest = open.size > 0 ? open.data[0] : closed_min;
+  if (open.size > 0 && closed_min >= 0 && d.bound[static_cast<std::size_t>(closed_min)] < d.bound[static_cast<std::size_t>(nearest)])
+    nearest = closed_min;
+  out.boxes = used;
+  out.certified = open.size == 0;
+  out.distance = d.result[static_cast<std::size_t>(nearest)];
+  out.lower_bound = d.bound[static_cast<std::size_t>(nearest)];
+  for (int k = 0; k < n; ++k) d.joint_slot[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])] = -1;
+  return out;
+}
+
+}  // namespace kinsweep

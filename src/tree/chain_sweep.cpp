@@ -1,0 +1,64 @@
+#include "kinsweep/tree/chain_sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinsweep/tree/model.hpp"
+#include "kinsweep/tree/workspace.hpp"
+
+namespace kinsweep {
+
+const JointOperation& swept_operation(const JointOperation& op, std::size_t count, std::size_t cap) {
+  const JointOperation* one = op.one_point_variant();
+  return one && cap != 0 && count * static_cast<std::size_t>(op.max_points()) > cap ? *one : op;
+}
+
+ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap) : cap_(cap), reducer_(cap, capacity) {
+  for (auto& side : buffer_)
+    for (auto& b : side) b.assign(capacity, Vec3::Zero());
+}
+
+SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, int level,
+                           std::span<const JointMotion> motions, int which, double* spread) {
+  const SschView shape = ws.shape_volume(body);
+  auto& bufs = buffer_[which];
+  int cur = 0;
+  std::copy(shape.points.begin(), shape.points.end(), bufs[cur].begin());
+  std::size_t count = shape.points.size();
+  double radius = shape.radius;
+  const auto path = model.body_path(body);
+  const auto frames = model.frames();
+  const auto joints = model.joints();
+  for (int l = 0; l < level; ++l) {
+    const int j = frames[static_cast<std::size_t>(path[static_cast<std::size_t>(l)])].parent_joint;
+    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    const JointMotion& m = motions[static_cast<std::size_t>(j)];
+    const Vec3* in = bufs[cur].data();
+    Vec3* out = bufs[1 - cur].data();
+    double s = 0.0;
+    PointSweep r{static_cast<int>(count), 0.0};
+    if (joint.op) {
+      if (joint.kind == JointKind::Revolute) {
+        // Points in the child frame, the axis through its origin.
+        double far = 0.0;
+        for (std::size_t k = 0; k < count; ++k) far = std::max(far, (in[k] - in[k].dot(joint.axis) * joint.axis).squaredNorm());
+        s = (m.q.hi - m.q.lo) * std::sqrt(far);
+      } else if (joint.kind == JointKind::Prismatic) {
+        s = m.q.hi - m.q.lo;
+      }
+      SweepTask task{std::span<const Vec3>(in, count), out, {}};
+      swept_operation(*joint.op, count, cap_).apply_batch_in_parent(m, joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      r = task.result;
+    } else {
+      for (std::size_t k = 0; k < count; ++k) out[k] = joint.X_parent_joint * in[k];
+    }
+    if (spread) spread[l] = s;
+    double growth = 0.0;
+    count = reducer_.reduce(out, static_cast<std::size_t>(r.count), &growth);
+    radius = radius + r.radius + growth;  // summed as sweep() does: bit-identical volumes
+    cur = 1 - cur;
+  }
+  return SschView{std::span<const Vec3>(bufs[cur].data(), count), radius};
+}
+
+}  // namespace kinsweep
