@@ -301,8 +301,8 @@ std::string self_overlap_warning(const Model& model, const State& state, std::si
     names += (i ? ", " : "") + overlaps[i].link1 + "/" + overlaps[i].link2;
   if (overlaps.size() > max_named) names += ", ...";
   return std::to_string(overlaps.size()) + " checked link pair(s) overlap at this posture (" + names +
-         "), so every cycle stops; without an SRDF every link pair is checked: disable the pairs that cannot collide "
-         "with `kinsweep srdf ROBOT.urdf --out ROBOT.srdf` and pass --srdf ROBOT.srdf";
+         "), so every cycle stops; without an SRDF every link pair not joined by a joint is checked: disable the "
+         "pairs that cannot collide with `kinsweep srdf ROBOT.urdf --out ROBOT.srdf` and pass --srdf ROBOT.srdf";
 }
 
 }  // namespace kinsweep
