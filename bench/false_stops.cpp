@@ -58,11 +58,11 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Every CycleOptions of the benchmark. `refined`: the monitor's refinement mode, whose
-// option is set here once the monitor has it; until then both modes run the one-shot cycle.
+// Every CycleOptions of the benchmark. `refined`: stopping pairs are subdivided
+// (CycleOptions::subdivision, its defaults); one-shot: subdivision off.
 CycleOptions cycle_options(bool refined) {
   CycleOptions options;
-  (void)refined;
+  options.subdivision.max_boxes = refined ? SubdivisionOptions::kDefaultBoxes : 0;
   return options;
 }
 

@@ -26,9 +26,11 @@ try:
         Monitor,
         braking_interval,
         fit_ssch,
+        generate_collision_matrix,
         load_model,
         ssch_distance,
         vehicle_braking_intervals,
+        write_srdf,
     )
 except ImportError as e:  # pragma: no cover - only without a build
     raise ImportError(

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module kinsweep._kinsweep (re-exported by kinsweep)."""
 
 from os import PathLike
-from typing import Any, Optional, Sequence, Tuple, TypedDict, Union
+from typing import Any, Callable, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -24,6 +24,8 @@ class PairEntry(TypedDict):
     direction: _Vec3
     status: str
     lower_bound_only: bool
+    subdivision_boxes: int
+    subdivision_depth: int
 
 class BodyShape(TypedDict):
     name: str
@@ -82,6 +84,10 @@ class CycleResult:
     @property
     def pairs_bounded(self) -> int: ...
     @property
+    def pairs_subdivided(self) -> int: ...
+    @property
+    def subdivision_boxes(self) -> int: ...
+    @property
     def pairs(self) -> list[PairEntry]: ...
     @property
     def distances(self) -> npt.NDArray[np.float64]: ...
@@ -119,6 +125,8 @@ class Monitor:
         budget_us: float = 0.0,
         max_refinements: int = -1,
         refine_below: float = ...,
+        subdivide: int = 0,
+        subdivide_cycle: int = 64,
         now: Optional[float] = None,
     ) -> CycleResult: ...
     def set_point_cloud(
@@ -176,3 +184,7 @@ def fit_ssch(vertices: _ArrayLike, max_points: int = 12, method: str = "greedy")
 def ssch_distance(
     points_a: _ArrayLike, radius_a: float, points_b: _ArrayLike, radius_b: float
 ) -> DistanceDict: ...
+def generate_collision_matrix(
+    model: Model, samples: int = 10000, seed: int = 1, progress: Optional[Callable[[int, int], None]] = None
+) -> dict[str, Any]: ...
+def write_srdf(path: _Path, robot_name: str, disabled: list[tuple[str, str, str]]) -> None: ...

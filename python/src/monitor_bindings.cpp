@@ -39,6 +39,7 @@ struct CycleOutcome {
   std::string error;                     ///< empty when the state was valid
   std::vector<DistanceResult> distances;  ///< per model pair; empty on error
   std::vector<int> frames;                ///< per model pair: the frame it was checked in
+  std::vector<std::pair<int, int>> subdivision;  ///< per model pair: sub-boxes and depth (0, 0: none)
   std::vector<SensedPair> cloud;           ///< per (sensor, checked body); empty without a cloud
   double cloud_min_distance = std::numeric_limits<double>::infinity();
 
@@ -68,6 +69,8 @@ struct CycleOutcome {
     out["direction"] = vec3_array(d.direction);
     out["status"] = status_name(d.status);
     out["lower_bound_only"] = !is_exact(d.status);
+    out["subdivision_boxes"] = subdivision[p].first;
+    out["subdivision_depth"] = subdivision[p].second;
     return out;
   }
 };
@@ -108,7 +111,9 @@ class Monitor {
   CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options, std::optional<double> now) {
     if (state) set_state(*state);
     CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size()),
-                     std::vector<int>(model_->pairs().size()), {}, std::numeric_limits<double>::infinity()};
+                     std::vector<int>(model_->pairs().size()),
+                     std::vector<std::pair<int, int>>(model_->pairs().size()), {},
+                     std::numeric_limits<double>::infinity()};
     {
       // The GIL is released first and re-taken only after the lock is dropped, so no
       // thread ever waits for the GIL while holding the lock.
@@ -134,6 +139,7 @@ class Monitor {
         for (std::size_t p = 0; p < out.distances.size(); ++p) {
           out.distances[p] = ws_.pairs()[p].distance;
           out.frames[p] = ws_.distance_frame(static_cast<int>(p));
+          out.subdivision[p] = {ws_.pairs()[p].subdivision_boxes, ws_.pairs()[p].subdivision_depth};
         }
         if (world_) {
           out.cloud.assign(sws_->pairs().begin(), sws_->pairs().end());
@@ -406,6 +412,12 @@ holds the message naming the joint, and `pairs` is empty.
           "pairs_bounded", [](const CycleOutcome& c) { return c.result.pairs_bounded; },
           "Number of pairs whose distance is only a certified lower bound.")
       .def_property_readonly(
+          "pairs_subdivided", [](const CycleOutcome& c) { return c.result.pairs_subdivided; },
+          "Number of stopping pairs refined by subdivision (cycle(subdivide=...)).")
+      .def_property_readonly(
+          "subdivision_boxes", [](const CycleOutcome& c) { return c.result.subdivision_boxes; },
+          "Sub-boxes swept by the subdivision this cycle.")
+      .def_property_readonly(
           "pairs",
           [](const CycleOutcome& c) {
             py::list out;
@@ -419,7 +431,9 @@ or the frame below a mobile base for a lifted pair, docs/realtime.md), distance 
 points, numpy (3,), in `frame`), direction (unit, from a towards b; zero on overlap),
 status ('converged', 'overlap'; or, when distance is only a certified lower bound:
 'iteration_limit', or 'lower_bound_only' for a pair not refined this cycle, whose
-witnesses are then from an earlier cycle) and lower_bound_only.
+witnesses are then from an earlier cycle), lower_bound_only, and subdivision_boxes,
+subdivision_depth (the sub-boxes and deepest halving of cycle(subdivide=...); 0: not
+subdivided; the distance is then the subdivision's, in the common frame).
 Built on each access.)doc")
       .def_property_readonly(
           "distances",
@@ -504,13 +518,16 @@ The values themselves are checked by cycle() (see the class documentation).
       .def(
           "cycle",
           [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
-             double refine_below, std::optional<double> now) {
-            return self.cycle(state, CycleOptions{.budget_us = budget_us,
-                                                             .max_refinements = max_refinements,
-                                                             .refine_below = refine_below}, now);
+             double refine_below, int subdivide, int subdivide_cycle, std::optional<double> now) {
+            CycleOptions o{.budget_us = budget_us, .max_refinements = max_refinements, .refine_below = refine_below};
+            o.subdivision.max_boxes = subdivide;
+            o.subdivision.max_boxes_per_cycle = subdivide_cycle;
+            return self.cycle(state, o, now);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("budget_us") = 0.0, py::arg("max_refinements") = -1,
-          py::arg("refine_below") = std::numeric_limits<double>::infinity(), py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
+          py::arg("refine_below") = std::numeric_limits<double>::infinity(),
+          py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
+          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
 dict is given): braking intervals, swept volumes, pair distances, verdict.
 The GIL is released while the cycle runs. Returns a kinsweep.CycleResult.
 
@@ -521,6 +538,9 @@ exact distance in order of increasing lower bound, until one of these limits
     budget_us: wall-clock budget for the refinement [µs]; 0: none.
     max_refinements: most pairs refined; -1: all.
     refine_below: pairs whose lower bound exceeds this [m] are not refined.
+    subdivide: pairs that would still stop have their joint intervals split into at
+        most this many sub-boxes each (certified; docs/subdivision.md); 0: off.
+    subdivide_cycle: most sub-boxes per cycle over all pairs (-1: no limit).
     now: the current time [s] on the clock of set_point_cloud's capture_time (default:
         the age given there, or time.monotonic()).
 With a point cloud set, every checked body is also checked against it

@@ -247,3 +247,18 @@ def test_cycle_releases_the_gil():
         thread.join()
         sys.setswitchinterval(interval)
     assert advanced > 0
+
+
+def test_subdivision_raises_stopping_pairs_and_reports_them(monitor):
+    # Fast enough to stop at the ready pose in one shot; subdivision of the stopping pairs'
+    # joint intervals may clear them, never lowers a bound, and says what it did.
+    state = panda_state(velocity=6.0)
+    one = monitor.cycle(state)
+    sub = monitor.cycle(state, subdivide=64, subdivide_cycle=-1)
+    assert one.pairs_subdivided == 0 and one.subdivision_boxes == 0
+    assert all(p["subdivision_boxes"] == 0 for p in one.pairs)
+    if one.stop:
+        assert sub.pairs_subdivided >= 1 and sub.subdivision_boxes >= sub.pairs_subdivided
+    assert sum(p["subdivision_boxes"] for p in sub.pairs) == sub.subdivision_boxes
+    assert np.all(sub.distances >= one.distances - 1e-12)
+    assert sub.min_distance >= one.min_distance

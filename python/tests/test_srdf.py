@@ -6,7 +6,7 @@ import kinsweep
 from conftest import DATA
 
 # Until kinsweep/__init__.py re-exports them, the functions live in the compiled module.
-from kinsweep._kinsweep import generate_collision_matrix, write_srdf
+from kinsweep import generate_collision_matrix, write_srdf
 
 PRIMITIVES = DATA / "panda" / "panda_primitives.urdf"
 

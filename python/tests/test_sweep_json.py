@@ -12,7 +12,7 @@ from conftest import PANDA_SRDF, PANDA_URDF, panda_state
 
 
 def check_contract(doc, model):
-    assert set(doc) == {"root", "safety_distance", "bodies", "pairs", "stop"}
+    assert set(doc) == {"root", "safety_distance", "bodies", "pairs", "stop", "pairs_subdivided", "subdivision_boxes"}
     assert doc["root"] == model.root and doc["safety_distance"] == model.safety_distance
     assert [b["name"] for b in doc["bodies"]] == model.bodies
     assert [(p["a"], p["b"], p["frame"]) for p in doc["pairs"]] == model.pairs

@@ -31,6 +31,8 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
                   {"frame", frames[ws.distance_frame(static_cast<int>(p))].name},
                   {"distance", d.distance}};
     if (!is_exact(d.status)) entry["lower_bound_only"] = true;
+    if (const PairResult& pr = ws.pairs()[p]; pr.subdivision_boxes > 0)
+      entry["subdivision"] = {{"boxes", pr.subdivision_boxes}, {"depth", pr.subdivision_depth}};
     if (const int lifted = ws.pair_lifted_body(static_cast<int>(p)); lifted >= 0 && !ws.pairs()[p].in_common_frame) {
       // The fixed body swept up into `frame` (docs/realtime.md#lifted-pairs): the volume
       // this pair was checked with in place of that body's own.
@@ -47,7 +49,9 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
               {"safety_distance", model.safety_distance()},
               {"bodies", std::move(bodies)},
               {"pairs", std::move(pairs)},
-              {"stop", result.verdict == Verdict::Stop}};
+              {"stop", result.verdict == Verdict::Stop},
+              {"pairs_subdivided", result.pairs_subdivided},
+              {"subdivision_boxes", result.subdivision_boxes}};
 }
 
 nlohmann::json environment_to_json(const Model& model, const SensedWorld& world, const SensedWorkspace& sws,

@@ -11,6 +11,7 @@
 namespace kinsweep {
 
 struct SubdivisionOptions {
+  static constexpr int kDefaultBoxes = 64;
   /// Most sub-boxes one pair is split into (at most WorkspaceOptions::subdivision_boxes);
   /// 0: no subdivision.
   int max_boxes = 0;
