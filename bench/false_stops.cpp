@@ -3,12 +3,14 @@
 // for a configuration at or below the safety distance (docs/false-stops.md).
 //
 //   kinsweep_false_stops [--small] [--states N] [--seed S] [--json FILE] [--refined] [--robot NAME]
-//                        [--search-scale K]
+//                        [--search-scale K] [--boxes N] [--cycle-boxes M]
 //
 // --small: 8 states per robot (the ctest run); default 300. --refined: every variant also
 // in the monitor's refinement mode (cycle_options(true)), in columns of its own. --robot:
 // one robot only. --search-scale: K times the samples, corners and optimiser steps of the
 // truth search (a larger K finding contact in a "false" stop shows the search missed it).
+// --boxes, --cycle-boxes: the refined mode's sub-boxes per pair and per cycle
+// (SubdivisionOptions; default 64 and 32).
 //
 // A state is a collision-free posture at rest plus random velocities; the braking model
 // (monitor/braking.hpp) turns them into the motion set: a box of input intervals, and for
@@ -58,11 +60,16 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The refined mode's sub-boxes per pair and per cycle (--boxes, --cycle-boxes).
+int refined_boxes = SubdivisionOptions::kDefaultBoxes;
+int refined_cycle_boxes = SubdivisionOptions{}.max_boxes_per_cycle;
+
 // Every CycleOptions of the benchmark. `refined`: stopping pairs are subdivided
-// (CycleOptions::subdivision, its defaults); one-shot: subdivision off.
+// (CycleOptions::subdivision); one-shot: subdivision off.
 CycleOptions cycle_options(bool refined) {
   CycleOptions options;
-  options.subdivision.max_boxes = refined ? SubdivisionOptions::kDefaultBoxes : 0;
+  options.subdivision.max_boxes = refined ? refined_boxes : 0;
+  options.subdivision.max_boxes_per_cycle = refined_cycle_boxes;
   return options;
 }
 
@@ -598,6 +605,7 @@ struct ModeStats {
   int stops = 0, missed = 0, false_stops = 0, pair_misses = 0;
   std::vector<double> clearances = {};  ///< least distance found, per false stop [m]
   double cycle_us = 0.0;           ///< median over the states
+  double stop_cycle_us = 0.0;      ///< median over the states the one-shot cycle stops
 };
 
 struct Row {
@@ -657,11 +665,11 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
   struct Run {
     std::size_t variant, mode;
     Workspace ws;
-    std::vector<double> cycle_us;
+    std::vector<double> cycle_us, stop_cycle_us;
   };
   std::vector<Run> runs;
   for (std::size_t v = 0; v < variants.size(); ++v)
-    for (std::size_t m = 0; m < modes.size(); ++m) runs.push_back({v, m, Workspace(variants[v].model), {}});
+    for (std::size_t m = 0; m < modes.size(); ++m) runs.push_back({v, m, Workspace(variants[v].model), {}, {}});
   out.rows.resize(variants.size());
   for (std::size_t v = 0; v < variants.size(); ++v) {
     out.rows[v].revolute_op = variants[v].revolute_op;
@@ -691,6 +699,8 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
       const auto t0 = Clock::now();
       for (int i = 0; i < kRepeat; ++i) run_cycle(m, state, run.ws, options);
       run.cycle_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / kRepeat);
+      // The one-shot run of this variant comes first: its verdict is known here.
+      if (verdicts[k - run.mode].stop) run.stop_cycle_us.push_back(run.cycle_us.back());
     }
     const auto t0 = Clock::now();
     // The search draws from a stream of its own, so the states do not depend on its size.
@@ -729,7 +739,10 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
   }
   out.states = states;
   out.truth_ms = median(truth_ms);
-  for (const Run& run : runs) out.rows[run.variant].modes[run.mode].cycle_us = median(run.cycle_us);
+  for (const Run& run : runs) {
+    out.rows[run.variant].modes[run.mode].cycle_us = median(run.cycle_us);
+    out.rows[run.variant].modes[run.mode].stop_cycle_us = median(run.stop_cycle_us);
+  }
   return out;
 }
 
@@ -757,21 +770,22 @@ void print_table(const std::vector<RobotResult>& results) {
   const std::size_t modes = results.front().rows.front().modes.size();
   std::printf("%-20s %-26s %6s", "robot", "operations", "states");
   for (std::size_t m = 0; m < modes; ++m)
-    std::printf(" | %-8s %5s %6s %5s %6s %7s %7s %7s %8s", mode_name(m == 1), "stops", "missed", "false", "false%",
-                "clr_min", "clr_med", "clr_max", "cycle_us");
+    std::printf(" | %-8s %5s %6s %5s %6s %7s %7s %7s %8s %8s", mode_name(m == 1), "stops", "missed", "false", "false%",
+                "clr_min", "clr_med", "clr_max", "cycle_us", "stop_us");
   std::printf("\n");
   for (const RobotResult& r : results)
     for (const Row& row : r.rows) {
       std::printf("%-20s %-26s %6d", r.robot.name.c_str(), variant_label(row).c_str(), row.states);
       for (const ModeStats& m : row.modes) {
         const Spread c = spread(m.clearances);
-        std::printf(" | %-8s %5d %6d %5d %5.1f%% %7.1f %7.1f %7.1f %8.1f", "", m.stops, m.missed + m.pair_misses,
-                    m.false_stops, 100.0 * rate(m), 1e3 * c.min, 1e3 * c.median, 1e3 * c.max, m.cycle_us);
+        std::printf(" | %-8s %5d %6d %5d %5.1f%% %7.1f %7.1f %7.1f %8.1f %8.1f", "", m.stops, m.missed + m.pair_misses,
+                    m.false_stops, 100.0 * rate(m), 1e3 * c.min, 1e3 * c.median, 1e3 * c.max, m.cycle_us, m.stop_cycle_us);
       }
       std::printf("\n");
     }
   std::printf("(false%%: false stops / stops; clr: least distance the search found in a falsely stopping state's motion\n"
-              " set, over the pairs that stopped it [mm]; cycle_us: median run_cycle wall time over the states)\n\n");
+              " set, over the pairs that stopped it [mm]; cycle_us: median run_cycle wall time over the states;\n"
+              " stop_us: the same over the states the one-shot cycle stops)\n\n");
   std::printf("%-20s %6s %6s %8s %6s %8s %7s %8s %10s %10s\n", "robot", "inputs", "pairs", "touching", "safety",
               "attempts", "contact", "truth_ms", "rest_dev", "rest_pairs");
   for (const RobotResult& r : results)
@@ -827,10 +841,10 @@ void write_json(const char* path, const std::vector<RobotResult>& results, unsig
         std::fprintf(out,
                      "%s{\"mode\": \"%s\", \"stops\": %d, \"missed\": %d, \"pair_misses\": %d, \"false_stops\": %d, "
                      "\"false_rate\": %s, \"clearance_min\": %s, \"clearance_median\": %s, \"clearance_max\": %s, "
-                     "\"cycle_us_median\": %s, \"clearances\": [%s]}",
+                     "\"cycle_us_median\": %s, \"stop_cycle_us_median\": %s, \"clearances\": [%s]}",
                      m ? ", " : "", mode_name(st.refined), st.stops, st.missed, st.pair_misses, st.false_stops,
                      number(rate(st)).c_str(), number(c.min).c_str(), number(c.median).c_str(), number(c.max).c_str(),
-                     number(st.cycle_us).c_str(), list.c_str());
+                     number(st.cycle_us).c_str(), number(st.stop_cycle_us).c_str(), list.c_str());
       }
       std::fprintf(out, "]}%s\n", k + 1 < r.rows.size() ? "," : "");
     }
@@ -863,9 +877,13 @@ int main(int argc, char** argv) {
       search_scale = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--robot") && i + 1 < argc) {
       only = argv[++i];
+    } else if (!std::strcmp(argv[i], "--boxes") && i + 1 < argc) {
+      refined_boxes = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--cycle-boxes") && i + 1 < argc) {
+      refined_cycle_boxes = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr, "usage: %s [--small] [--states N] [--seed S] [--json FILE] [--refined] [--robot NAME] "
-                   "[--search-scale K]\n",
+                   "[--search-scale K] [--boxes N] [--cycle-boxes M]\n",
                    argv[0]);
       return 2;
     }

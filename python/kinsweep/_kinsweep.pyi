@@ -126,7 +126,7 @@ class Monitor:
         max_refinements: int = -1,
         refine_below: float = ...,
         subdivide: int = 0,
-        subdivide_cycle: int = 64,
+        subdivide_cycle: int = 32,
         now: Optional[float] = None,
     ) -> CycleResult: ...
     def set_point_cloud(

@@ -17,7 +17,7 @@ struct SubdivisionOptions {
   int max_boxes = 0;
   /// Most sub-boxes swept over all pairs of one cycle: a deterministic bound on the
   /// extra cost of a stopping cycle. -1: no limit but max_boxes per pair.
-  int max_boxes_per_cycle = 64;
+  int max_boxes_per_cycle = 32;
   /// Most halvings of one box (a joint interval halves per level).
   int max_depth = 24;
   /// Revolute [rad] and prismatic [m] intervals narrower than this are not split.
