@@ -31,6 +31,11 @@ py::object from_json(const nlohmann::json& value);
 /// Points as a new (n, 3) float64 array.
 py::array_t<double> points_array(std::span<const Vec3> points);
 
+/// Points of an (n, 3) array (n >= 1) or a single point (3,); Error naming `where` for
+/// other shapes and for NaN or infinite values.
+std::vector<Vec3> points_arg(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                             const std::string& where);
+
 /// A new (3,) float64 array.
 py::array_t<double> vec3_array(const Vec3& v);
 

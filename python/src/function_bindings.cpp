@@ -13,6 +13,23 @@
 #include "kinsweep/monitor/braking.hpp"
 
 namespace kinsweep::python {
+
+// (n, 3) or a single point (3,).
+std::vector<Vec3> points_arg(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const std::string& where) {
+  const bool single = a.ndim() == 1 && a.shape(0) == 3;
+  require(single || (a.ndim() == 2 && a.shape(1) == 3 && a.shape(0) >= 1),
+          where + ": expected an array of shape (n, 3) with n >= 1");
+  const py::ssize_t n = single ? 1 : a.shape(0);
+  std::vector<Vec3> points(static_cast<std::size_t>(n));
+  const double* data = a.data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    points[static_cast<std::size_t>(i)] = Vec3(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
+    require(points[static_cast<std::size_t>(i)].allFinite(),
+            where + "[" + std::to_string(i) + "]: NaN or infinite value");
+  }
+  return points;
+}
+
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
@@ -29,21 +46,6 @@ std::optional<Interval> interval_arg(py::handle value, const std::string& where)
   return Interval{v[0], v[1]};
 }
 
-// (n, 3) or a single point (3,).
-std::vector<Vec3> points_arg(const Array& a, const std::string& where) {
-  const bool single = a.ndim() == 1 && a.shape(0) == 3;
-  require(single || (a.ndim() == 2 && a.shape(1) == 3 && a.shape(0) >= 1),
-          where + ": expected an array of shape (n, 3) with n >= 1");
-  const py::ssize_t n = single ? 1 : a.shape(0);
-  std::vector<Vec3> points(static_cast<std::size_t>(n));
-  const double* data = a.data();
-  for (py::ssize_t i = 0; i < n; ++i) {
-    points[static_cast<std::size_t>(i)] = Vec3(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
-    require(points[static_cast<std::size_t>(i)].allFinite(),
-            where + "[" + std::to_string(i) + "]: NaN or infinite value");
-  }
-  return points;
-}
 
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "kinsweep/io/sweep_json.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
+#include "kinsweep/monitor/tracked_world.hpp"
 
 namespace kinsweep::python {
 namespace {
@@ -42,6 +43,20 @@ struct CycleOutcome {
   std::vector<std::pair<int, int>> subdivision;  ///< per model pair: sub-boxes and depth (0, 0: none)
   std::vector<SensedPair> cloud;           ///< per (sensor, checked body); empty without a cloud
   double cloud_min_distance = std::numeric_limits<double>::infinity();
+  std::vector<TrackedPair> tracked;        ///< per (object, checked body); empty without tracked objects
+  std::vector<std::string> tracked_names;  ///< the objects' names
+  double tracked_min_distance = std::numeric_limits<double>::infinity();
+
+  py::dict tracked_pair(std::size_t k) const {
+    const TrackedPair& p = tracked[k];
+    py::dict out;
+    out["object"] = tracked_names[static_cast<std::size_t>(p.object)];
+    out["body"] = model->bodies()[static_cast<std::size_t>(p.body)].name;
+    out["frame"] = model->frames()[0].name;
+    out["distance"] = p.distance.distance;
+    out["lower_bound_only"] = !is_exact(p.distance.status);
+    return out;
+  }
 
   py::dict cloud_pair(std::size_t k) const {
     const SensedPair& p = cloud[k];
@@ -108,6 +123,19 @@ class Monitor {
     commit(std::move(next), error);
   }
 
+  static std::string tracked_error(const TrackedResult& r) {
+    switch (r.error) {
+      case SensedError::None: return "";
+      case SensedError::NoSnapshot: return "tracked objects: no list published yet";
+      case SensedError::Stale: return "tracked objects: the list is older than its max_age";
+      case SensedError::FromFuture: return "tracked objects: captured after now (the clocks disagree)";
+      case SensedError::NoStopTime:
+        return "tracked objects: a moving object needs a stop time, and a joint is given without a velocity: pass horizon";
+      case SensedError::NonFinite: return "tracked objects: the time, stop time or growth is not finite";
+    }
+    return "tracked objects: unusable";
+  }
+
   CycleOutcome cycle(const std::optional<py::dict>& state, const CycleOptions& options, std::optional<double> now) {
     if (state) set_state(*state);
     CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size()),
@@ -132,6 +160,16 @@ class Monitor {
         out.result = run_cycle(*model_, state_, ws_, options);
         if (out.result.error != StateError::None) out.error = describe_error(*model_, out.result);
       }
+      if (tracked_ && out.result.error == StateError::None) {
+        SensedOptions t = tracked_options_;
+        if (now) t.now = *now;
+        const TrackedResult& tr = update_tracked(*model_, state_, ws_, *tracked_, *tws_, t);
+        if (tr.verdict == Verdict::Stop) out.result.verdict = Verdict::Stop;
+        if (tr.error != SensedError::None && cloud_error.empty()) cloud_error = tracked_error(tr);
+        out.tracked.assign(tws_->pairs().begin(), tws_->pairs().end());
+        out.tracked_names = tracked_names_;
+        out.tracked_min_distance = tr.min_distance;
+      }
       last_ = out.result;
       last_error_ = out.error;
       has_cycle_ = true;
@@ -144,11 +182,11 @@ class Monitor {
         if (world_) {
           out.cloud.assign(sws_->pairs().begin(), sws_->pairs().end());
           out.cloud_min_distance = sws_->result().min_distance;
-          out.error = cloud_error;  // the cloud could not be used: the verdict is Stop
         }
+        out.error = cloud_error;  // the cloud or the tracked list could not be used: the verdict is Stop
       }
     }
-    if (!out.error.empty() && out.cloud.empty()) out.distances.clear();
+    if (!out.error.empty() && out.cloud.empty() && out.tracked.empty()) out.distances.clear();
     return out;
   }
 
@@ -203,6 +241,61 @@ class Monitor {
     sws_ = std::move(sws);
     world_ = std::move(world);
     sensed_ = sensed;
+  }
+
+  // objects: a list of dicts {points (n, 3), radius, velocity (3,), velocity_error, name}.
+  void set_tracked_objects(const py::list& objects, std::optional<double> capture_time, std::optional<double> age,
+                           std::optional<double> horizon, double max_age) {
+    const std::string where = "set_tracked_objects";
+    require(!(capture_time && age), where + ": give capture_time or age, not both");
+    std::vector<TrackedObject> list;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const std::string at = where + ": objects[" + std::to_string(i) + "]";
+      require(py::isinstance<py::dict>(objects[i]), at + ": expected a dict");
+      const py::dict d = objects[i].cast<py::dict>();
+      require(d.contains("points"), at + ": 'points' is missing");
+      for (const auto& item : d) {
+        const std::string key = py::str(item.first);
+        require(key == "points" || key == "radius" || key == "velocity" || key == "velocity_error" || key == "name",
+                at + ": unknown key '" + key + "'");
+      }
+      TrackedObject o;
+      o.name = d.contains("name") ? py::str(d["name"]).cast<std::string>() : "object" + std::to_string(i);
+      o.shape.points = points_arg(d["points"].cast<Array>(), at + ".points");
+      o.shape.radius = d.contains("radius") ? d["radius"].cast<double>() : 0.0;
+      if (d.contains("velocity")) {
+        const std::vector<Vec3> v = points_arg(d["velocity"].cast<Array>(), at + ".velocity");
+        require(v.size() == 1, at + ".velocity: expected 3 values");
+        o.velocity = v[0];
+      }
+      o.velocity_error = d.contains("velocity_error") ? d["velocity_error"].cast<double>() : 0.0;
+      names.push_back(o.name);
+      list.push_back(std::move(o));
+    }
+    TrackerSpec spec;
+    spec.name = where;
+    spec.max_objects = std::max<std::size_t>(1, list.size());
+    for (const TrackedObject& o : list) spec.max_points = std::max(spec.max_points, o.shape.points.size());
+    spec.max_age = max_age;
+    auto tracked = std::make_unique<TrackedWorld>(*model_, spec);  // throws naming the field
+    tracked->publish(list, capture_time ? *capture_time : 0.0);     // validates every object, naming it
+    auto tws = std::make_unique<TrackedWorkspace>(*tracked, ws_);
+    SensedOptions options;
+    options.horizon = horizon ? *horizon : std::numeric_limits<double>::quiet_NaN();
+    if (!capture_time) options.now = age ? *age : 0.0;  // captured at 0, seen `age` later
+    std::lock_guard<std::mutex> lock(mutex_);
+    tws_ = std::move(tws);
+    tracked_ = std::move(tracked);
+    tracked_names_ = std::move(names);
+    tracked_options_ = options;
+  }
+
+  void clear_tracked_objects() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tws_.reset();
+    tracked_.reset();
+    tracked_names_.clear();
   }
 
   void clear_point_cloud() {
@@ -367,6 +460,10 @@ class Monitor {
   std::unique_ptr<SensedWorld> world_;  // set_point_cloud; the workspace sweeps every frame already
   std::unique_ptr<SensedWorkspace> sws_;
   SensedOptions sensed_;
+  std::unique_ptr<TrackedWorld> tracked_;  // set_tracked_objects
+  std::unique_ptr<TrackedWorkspace> tws_;
+  std::vector<std::string> tracked_names_;
+  SensedOptions tracked_options_;
   std::mutex mutex_;  // guards everything above against concurrent calls on one monitor
 };
 
@@ -460,6 +557,20 @@ lower_bound_only, witness_body, witness_cloud (numpy (3,), in `frame`), inflatio
       .def_property_readonly(
           "cloud_min_distance", [](const CycleOutcome& c) { return c.cloud_min_distance; },
           "Smallest cloud distance [m] (inf without a cloud or obstacle).")
+      .def_property_readonly(
+          "tracked_pairs",
+          [](const CycleOutcome& c) {
+            py::list out;
+            for (std::size_t k = 0; k < c.tracked.size(); ++k) out.append(c.tracked_pair(k));
+            return out;
+          },
+          R"doc(Every (tracked object, moving body) pair of set_tracked_objects, as a dict: object,
+body (names), frame (the root), distance [m] between the body's swept volume and
+everything the object can reach until standstill, lower_bound_only. Empty without
+tracked objects.)doc")
+      .def_property_readonly(
+          "tracked_min_distance", [](const CycleOutcome& c) { return c.tracked_min_distance; },
+          "Smallest tracked-object distance [m] (inf without tracked objects).")
       .def("__repr__", [](const CycleOutcome& c) {
         std::string s = "<kinsweep.CycleResult ";
         s += c.result.verdict == Verdict::Stop ? "stop" : "safe";
@@ -576,6 +687,26 @@ Args:
 Raises kinsweep.Error naming the field: unknown frame, NaN pose, bad shapes or dtypes.
 )doc")
       .def("clear_point_cloud", &Monitor::clear_point_cloud, "Removes the point cloud: cycles check the pairs only.")
+      .def("set_tracked_objects", &Monitor::set_tracked_objects, py::arg("objects"), py::kw_only(),
+           py::arg("capture_time") = py::none(), py::arg("age") = py::none(), py::arg("horizon") = py::none(),
+           py::arg("max_age") = std::numeric_limits<double>::infinity(),
+           R"doc(Sets the tracked obstacles (people, carts) every later cycle checks the moving bodies
+against, in the root frame (docs/sensed-world.md#tracked-objects). Each object, at
+capture, is swept over [age, age + T_stop] with its velocity estimate and error bound.
+
+Args:
+    objects: a list of dicts: points ((n, 3) or (3,) [m], in the root frame), radius [m]
+        (default 0), velocity ((3,) estimate [m/s], default 0), velocity_error (bound on
+        |v - velocity| [m/s], default 0; a speed bound alone is velocity 0 with
+        velocity_error = v_max, ISO 13855: 1.6 walking), name (default 'objectI').
+    capture_time: capture time [s] on time.monotonic()'s clock; or
+    age: the list's fixed age at every later cycle [s] (default 0).
+    horizon: time to standstill [s] of joints given as intervals (needed for moving
+        objects when the state has intervals).
+    max_age: a list older than this [s] gives 'stop'.
+Raises kinsweep.Error naming the object and field: bad shapes, NaN, negative radius.
+)doc")
+      .def("clear_tracked_objects", &Monitor::clear_tracked_objects, "Removes the tracked objects.")
       .def("point_cloud_info", &Monitor::point_cloud_info,
            "{'frame', 'check_frame', 'checked_bodies'} of the point cloud set. Raises kinsweep.Error without one.")
       .def("volumes", &Monitor::volumes, py::arg("body"), R"doc(The swept volumes of one body (name or index) after the last cycle, from its own

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import kinsweep
+from conftest import panda_state
 
 SOURCE = Path(__file__).resolve().parents[2]
 JUSTIN = SOURCE / "models" / "justin_like" / "justin_like.yaml"
@@ -96,3 +97,37 @@ def test_stale_cloud_stops(justin_monitor):
     assert justin_monitor.cycle(now=10.05).verdict == "safe"
     r = justin_monitor.cycle(now=10.5)
     assert r.verdict == "stop" and "older" in r.error
+
+
+def test_tracked_objects_take_part_in_the_verdict(panda, monitor):
+    monitor.set_state(panda_state())
+    assert monitor.cycle().verdict == "safe"
+    far = {"name": "person", "points": [[3.0, 0.0, 0.0], [3.0, 0.0, 1.7]], "radius": 0.25}
+    monitor.set_tracked_objects([far], age=0.0)
+    r = monitor.cycle()
+    assert r.verdict == "safe" and r.error is None
+    assert {p["object"] for p in r.tracked_pairs} == {"person"}
+    assert r.tracked_min_distance == pytest.approx(min(p["distance"] for p in r.tracked_pairs))
+    assert r.tracked_min_distance > 1.0
+    # Walking towards the robot at 1.6 m/s, seen 1.5 s ago: it may be at the robot now.
+    # The fingers are given as an interval: a moving object needs their stop time.
+    monitor.set_tracked_objects([dict(far, velocity=[-1.6, 0.0, 0.0])], age=1.5)
+    r = monitor.cycle()
+    assert r.verdict == "stop" and "horizon" in r.error
+    monitor.set_tracked_objects([dict(far, velocity=[-1.6, 0.0, 0.0])], age=1.5, horizon=0.1)
+    r = monitor.cycle()
+    assert r.verdict == "stop" and r.error is None and r.tracked_min_distance <= panda.safety_distance
+    monitor.clear_tracked_objects()
+    assert monitor.cycle().verdict == "safe" and monitor.cycle().tracked_pairs == []
+
+
+def test_tracked_object_errors_name_the_field(monitor):
+    monitor.set_state(panda_state())
+    with pytest.raises(kinsweep.Error, match=r"objects\[0\].points"):
+        monitor.set_tracked_objects([{"points": [[np.nan, 0, 0]]}])
+    with pytest.raises(kinsweep.Error, match="unknown key 'speed'"):
+        monitor.set_tracked_objects([{"points": [[1, 0, 0]], "speed": 1.0}])
+    with pytest.raises(kinsweep.Error, match="objects\\[1\\]: 'points' is missing"):
+        monitor.set_tracked_objects([{"points": [[1, 0, 0]]}, {"radius": 0.1}])
+    with pytest.raises(kinsweep.Error, match="radius"):
+        monitor.set_tracked_objects([{"points": [[1, 0, 0]], "radius": -1.0}])
