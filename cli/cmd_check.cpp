@@ -145,6 +145,9 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
     print_pair_table(model, ws, -1);
     std::printf("\n%zu pairs (%d exact, %d lower bounds only), safety distance %.4f m, cycle %.1f us\n",
                 model.pairs().size(), result.pairs_converged, result.pairs_bounded, model.safety_distance(), us);
+    if (result.pairs_subdivided > 0)
+      std::printf("%d stopping pairs subdivided into %d sub-boxes (--subdivide)\n", result.pairs_subdivided,
+                  result.subdivision_boxes);
 #ifdef KINSWEEP_CLI_CLOUD
     if (cloud) {
       const SensedWorld& w = *cloud->world;

@@ -64,11 +64,16 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit) {
     const std::size_t p = order[r];
     const DistanceResult& d = ws.pairs()[p].distance;
     const double dist = value(p);
-    std::printf("%4zu  %-22s %-22s %-16s %12.6f  %s\n", r + 1, model.bodies()[pairs[p].a].name.c_str(),
+    const PairResult& pr = ws.pairs()[p];
+    const std::string subdivided = pr.subdivision_boxes > 0 ? "  (subdivided: " + std::to_string(pr.subdivision_boxes) +
+                                                                 " boxes, depth " + std::to_string(pr.subdivision_depth) + ")"
+                                                           : "";
+    std::printf("%4zu  %-22s %-22s %-16s %12.6f  %s%s\n", r + 1, model.bodies()[pairs[p].a].name.c_str(),
                 model.bodies()[pairs[p].b].name.c_str(), model.frames()[ws.distance_frame(static_cast<int>(p))].name.c_str(), dist,
                 !is_exact(d.status) ? "(lower bound)"
                 : dist <= model.safety_distance()      ? "<= safety distance"
-                                                       : "");
+                                                       : "",
+                subdivided.c_str());
   }
 }
 

@@ -115,9 +115,7 @@ class Reader {
     if (n["xyz"]) X.translation() = vec3(n["xyz"], join(key, "xyz"));
     if (n["rpy"]) {
       const Vec3 rpy = vec3(n["rpy"], join(key, "rpy"));
-      X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                    Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                       .toRotationMatrix();
+      X.linear() = rotation_rpy(rpy);
     }
     return X;
   }

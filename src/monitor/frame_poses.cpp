@@ -6,15 +6,6 @@
 #include "kinsweep/core/error.hpp"
 
 namespace kinsweep {
-namespace {
-
-Mat3 rotation_rpy(const Vec3& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
-
-}  // namespace
 
 std::vector<Isometry> frame_poses(const Model& model, const State& state) {
   const auto inputs = model.inputs();

@@ -21,12 +21,6 @@ namespace {
 bool finite(double x) { return std::isfinite(x); }
 bool valid(const Interval& i) { return finite(i.lo) && finite(i.hi) && i.lo <= i.hi; }
 
-Mat3 rotation_rpy(const Vec3& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
-
 // Checks one input's state; the error kind, or None.
 StateError validate(const Input& input, const InputState& s) {
   using M = InputState::Mode;

@@ -19,12 +19,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Mat3 rotation_rpy(const Vec3& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-      .toRotationMatrix();
-}
-
 // X(a, q) of one joint at the state's nominal configuration (frame_poses' rule), without
 // allocating: vehicle joints at the braking start, intervals at their midpoint.
 Isometry nominal_joint(const Model& model, const State& state, const Joint& joint) {

@@ -20,4 +20,12 @@ struct Interval {
   bool contains(double x) const { return lo <= x && x <= hi; }
 };
 
+/// The rotation of roll, pitch, yaw (x, y, z) as URDF and STATE.json give it: fixed-axis
+/// x, then y, then z, i.e. R = Rz(yaw)·Ry(pitch)·Rx(roll).
+inline Mat3 rotation_rpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
 }  // namespace kinsweep
