@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
@@ -22,6 +23,8 @@ SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, in
                            std::span<const JointMotion> motions, int which, double* spread) {
   const SschView shape = ws.shape_volume(body);
   auto& bufs = buffer_[which];
+  // Without buffers (a workspace without subdivision): an unbounded volume, which stops.
+  if (bufs[0].size() < shape.points.size()) return SschView{{}, std::numeric_limits<double>::infinity()};
   int cur = 0;
   std::copy(shape.points.begin(), shape.points.end(), bufs[cur].begin());
   std::size_t count = shape.points.size();

@@ -238,9 +238,11 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   pair_order_.assign(pairs.size(), 0);
   pair_lower_.assign(pairs.size(), 0.0);
 
-  chain_ = ChainSweep(largest, cap);
   if (options.subdivision_boxes < 0) throw Error("subdivision_boxes must be >= 0");
-  if (options.subdivision_boxes > 0) {
+  // Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
+  // its buffers would be as large as the largest uncapped volume.
+  if (options.subdivision_boxes > 0 && cap != 0) {
+    chain_ = ChainSweep(largest, cap);
     SubdivisionScratch& d = subdivision_;
     std::size_t longest = 1;
     for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());

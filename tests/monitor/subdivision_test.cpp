@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "kinsweep/core/error.hpp"
@@ -217,6 +218,23 @@ TEST(Subdivision, PerCycleBoxLimitBoundsTheWork) {
   bad.subdivision_boxes = -1;
   const Model panda = panda_primitives();
   EXPECT_THROW((void)Workspace(panda, bad), Error);
+}
+
+// Without the point cap a sub-box's sweep has no bounded cost: no buffers, no
+// subdivision, and a direct chain sweep is an unbounded volume (contact), never garbage.
+TEST(Subdivision, IsOffWithoutThePointCap) {
+  Rng rng(76);
+  for (int trial = 0; trial < 10; ++trial) {
+    RandomTree t = make_tree(rng, 3 + trial % 3);
+    Workspace ws(t.model, WorkspaceOptions{.max_points_per_volume = 0});
+    EXPECT_EQ(ws.subdivision().max_boxes, 0);
+    const CycleResult r = run_cycle(t.model, t.state, ws, subdivided(64));
+    EXPECT_EQ(r.pairs_subdivided, 0);
+    EXPECT_EQ(r.subdivision_boxes, 0);
+    const SschView v = ws.chain_sweep().sweep(t.model, ws, 0, 0, ws.motions(), 0);
+    EXPECT_TRUE(v.points.empty());
+    EXPECT_EQ(v.radius, std::numeric_limits<double>::infinity());
+  }
 }
 
 }  // namespace

@@ -35,6 +35,8 @@ class ChainSweep {
   /// the joint between levels l and l+1 moves the volume: interval width × farthest
   /// point from the axis for a revolute joint, the width for a prismatic one, 0 for the
   /// others. The view is valid until the next sweep into the same buffer. Never allocates.
+  /// A ChainSweep without buffers (default-constructed: a Workspace without subdivision)
+  /// returns an empty view of infinite radius, which any distance query reads as contact.
   SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
                  int which, double* spread = nullptr);
 

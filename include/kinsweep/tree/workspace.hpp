@@ -75,7 +75,8 @@ struct WorkspaceOptions {
   /// once per cycle. Throws Error in the constructor for an index out of range.
   std::vector<int> extra_frames = {};
   /// Most sub-boxes one stopping pair may be split into by CycleOptions::subdivision
-  /// (docs/subdivision.md): sizes its buffers. 0: none.
+  /// (docs/subdivision.md): sizes its buffers. 0, or no point cap
+  /// (max_points_per_volume = 0): none, and no subdivision.
   int subdivision_boxes = 256;
 };
 
