@@ -311,7 +311,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
       const int p = order[static_cast<std::size_t>(i)];
       PairResult& pr = results[static_cast<std::size_t>(p)];
       const SubdivisionResult sub =
-          subdivide_pair(model, ws, p, safety, options.subdivision, boxes_left, deadline, options.clock_us ? options.clock_us : nullptr);
+          subdivide_pair(model, ws, p, safety, options.subdivision, boxes_left, deadline, options.clock_us);
       if (sub.boxes == 0) break;
       boxes_left -= sub.boxes;
       ++r.pairs_subdivided;

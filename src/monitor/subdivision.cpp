@@ -12,31 +12,19 @@ double steady_now_us() {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Min-heap of open boxes by bound (ties by box index: deterministic).
+// Open boxes as a min-heap by bound (std heap algorithms on the preallocated array; ties
+// by box index: deterministic).
 struct OpenBoxes {
   int* data;
   int size = 0;
   const double* bound;
-  bool before(int x, int y) const { return bound[x] < bound[y] || (bound[x] == bound[y] && x < y); }
+  // std's heaps keep the largest first: "after" orders the nearest box first.
+  bool after(int x, int y) const { return bound[x] > bound[y] || (bound[x] == bound[y] && x > y); }
   void push(int box) {
-    int i = size++;
-    data[i] = box;
-    while (i > 0 && before(data[i], data[(i - 1) / 2])) std::swap(data[i], data[(i - 1) / 2]), i = (i - 1) / 2;
+    data[size++] = box;
+    std::push_heap(data, data + size, [this](int x, int y) { return after(x, y); });
   }
-  int pop() {
-    const int top = data[0];
-    data[0] = data[--size];
-    for (int i = 0;;) {
-      const int l = 2 * i + 1, r = l + 1;
-      int m = i;
-      if (l < size && before(data[l], data[m])) m = l;
-      if (r < size && before(data[r], data[m])) m = r;
-      if (m == i) break;
-      std::swap(data[i], data[m]);
-      i = m;
-    }
-    return top;
-  }
+  void pop() { std::pop_heap(data, data + size--, [this](int x, int y) { return after(x, y); }); }
 };
 
 }  // namespace
