@@ -11,6 +11,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/mesh_hull.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
+#include "support/scratch.hpp"
 
 namespace kinsweep {
 namespace {
@@ -21,6 +22,7 @@ double excess(const Ssch& s, const Vec3& x) {
 }
 
 namespace fs = std::filesystem;
+using testing::TempDir;
 
 double worst_excess(const Ssch& s, const std::vector<Vec3>& points) {
   double worst = -1e300;
@@ -94,19 +96,6 @@ TEST(MeshHull, DegenerateSetsAreCoveredByTheirRadius) {
   EXPECT_THROW(hull_ssch(std::vector<Vec3>{Vec3(NAN, 0, 0)}), Error);
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() : path(fs::temp_directory_path() / "kinsweep_geometry_mesh") {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-};
-
 // A unit cube's 8 corners in three formats.
 const char* kObj =
     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
@@ -138,7 +127,7 @@ Eigen::AlignedBox3d box_of(const std::vector<Vec3>& pts) {
 }
 
 TEST(MeshHull, LoadsObjAndHonoursScaleAndMirroring) {
-  TempDir dir;
+  const TempDir dir("mesh_obj");
   const std::string obj = dir.write("cube.obj", kObj);
   const std::vector<Vec3> v = load_mesh_vertices(obj);
   EXPECT_GE(v.size(), 8u);
@@ -153,7 +142,7 @@ TEST(MeshHull, LoadsObjAndHonoursScaleAndMirroring) {
 }
 
 TEST(MeshHull, ColladaUnitsAndNodeTransformsApplyButUpAxisDoesNot) {
-  TempDir dir;
+  const TempDir dir("mesh_collada");
   const char* identity = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
   // Millimetres: vertices scaled by 1e-3. Y_UP is ignored (ROS: z is up).
   const auto mm = box_of(load_mesh_vertices(dir.write("mm.dae", collada("0.001", "Y_UP", identity))));
@@ -168,7 +157,7 @@ TEST(MeshHull, ColladaUnitsAndNodeTransformsApplyButUpAxisDoesNot) {
 }
 
 TEST(MeshHull, MissingOrUnreadableFilesAreErrors) {
-  TempDir dir;
+  const TempDir dir("mesh_missing");
   const std::string missing = (dir.path / "nope.stl").string();
   try {
     load_mesh_vertices(missing);

@@ -7,15 +7,20 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "kinsweep/core/error.hpp"
 
 namespace kinsweep::testing {
 
-/// A scratch folder for one test, removed at the end.
+/// A scratch folder for one test, removed at the end. The process id keeps it
+/// apart from the same test's folder in another build's run, and from tests of
+/// the same file that ctest runs side by side.
 struct TempDir {
   std::filesystem::path path;
   explicit TempDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / ("kinsweep_test_" + name)) {
+      : path(std::filesystem::temp_directory_path() /
+             ("kinsweep_test_" + name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }
