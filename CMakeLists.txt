@@ -47,7 +47,7 @@ find_package(assimp REQUIRED)
 # The core library: what a control loop links. Visualisation (src/viz) is apart, so the
 # real-time core never depends on OpenCV.
 file(GLOB_RECURSE KINSWEEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/(viz|sensor_io)/")
+list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/(viz|sensor_io|ompl)/")
 add_library(kinsweep ${KINSWEEP_SOURCES})
 add_library(kinsweep::kinsweep ALIAS kinsweep)
 target_include_directories(kinsweep PUBLIC
@@ -82,6 +82,27 @@ target_compile_options(kinsweep_sensor_io PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(kinsweep_sensor_io PUBLIC kinsweep
   PRIVATE liblzf::liblzf ${OCTOMAP_LIBRARIES} opencv_core opencv_imgcodecs opencv_calib3d)
 target_include_directories(kinsweep_sensor_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# Certified motion validation for OMPL planners (docs/ompl.md): only when OMPL is found;
+# the core never depends on it.
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  file(GLOB_RECURSE KINSWEEP_OMPL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ompl/*.cpp)
+  add_library(kinsweep_ompl ${KINSWEEP_OMPL_SOURCES})
+  add_library(kinsweep::ompl ALIAS kinsweep_ompl)
+  target_compile_options(kinsweep_ompl PRIVATE -Wall -Wextra -Wpedantic)
+  target_include_directories(kinsweep_ompl SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+  # Debian's omplConfig lists the Boost development libraries, which libompl-dev does not
+  # install; libompl.so names its Boost runtime libraries itself, so missing ones are left out.
+  set(KINSWEEP_OMPL_LIBRARIES "")
+  foreach(lib IN LISTS OMPL_LIBRARIES)
+    if(NOT IS_ABSOLUTE "${lib}" OR EXISTS "${lib}")
+      list(APPEND KINSWEEP_OMPL_LIBRARIES "${lib}")
+    endif()
+  endforeach()
+  target_link_libraries(kinsweep_ompl PUBLIC kinsweep ${KINSWEEP_OMPL_LIBRARIES})
+endif()
+message(STATUS "kinsweep OMPL integration: ${OMPL_FOUND} ${OMPL_VERSION}")
 
 if(KINSWEEP_BUILD_CLI)
   add_subdirectory(bench)
