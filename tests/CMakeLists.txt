@@ -42,4 +42,11 @@ if(TARGET test_cli AND TARGET kinsweep_cli)
   add_dependencies(test_cli kinsweep_cli)
   target_link_libraries(test_cli PRIVATE kinsweep::viz)  # reads the images `overlay` and `render` write
 endif()
+# The OMPL layer (docs/ompl.md): only when OMPL is found.
+if(TARGET kinsweep_ompl)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ompl/*.cpp)
+  add_executable(test_ompl ${sources})
+  target_link_libraries(test_ompl PRIVATE kinsweep_test_support kinsweep::ompl GTest::gtest_main)
+  gtest_discover_tests(test_ompl DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
 add_subdirectory(web)  # browser test of `kinsweep serve` (node + chromium, not gtest)

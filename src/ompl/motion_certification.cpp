@@ -74,10 +74,25 @@ MotionCertification certify_motion(BatchChecker& checker, std::span<const double
   CycleOptions cycle;
   cycle.refine_below = options.margin;
 
+  // The goal first: a planner's extension most often fails there, and one static cycle
+  // is cheaper than a swept one.
+  std::vector<double> q_end(q_to.begin(), q_to.end());
+  const CycleResult end = check_configuration(checker, q_end, options.margin);
+  ++r.static_cycles;
+  if (end.error != StateError::None) {
+    r.error = describe_error(model, end);
+    return r;
+  }
+  double contact = end.min_distance <= options.margin ? 1.0 : INFINITY;  // earliest t found in contact
+  if (contact == 1.0 && !want_last_valid) {
+    r.outcome = MotionCertification::Outcome::Contact;
+    r.contact_time = 1.0;
+    return r;
+  }
+
   std::vector<Piece> pending{{0.0, 1.0}}, certified, open;
   std::vector<State> states;
   std::vector<double> ts;
-  double contact = INFINITY;  // earliest t found in contact
   double stuck = INFINITY;    // start of the earliest unresolved piece
   double min_distance = INFINITY;
   auto invalid = [&](const CycleResult& c) {
@@ -85,7 +100,6 @@ MotionCertification certify_motion(BatchChecker& checker, std::span<const double
     r.error = describe_error(model, c);
     return r;
   };
-  bool first_round = true;
   while (!pending.empty()) {
     states.clear();
     for (const Piece& p : pending) states.push_back(segment_state(model, at(p.a), at(p.b)));
@@ -104,13 +118,10 @@ MotionCertification certify_motion(BatchChecker& checker, std::span<const double
     pending.clear();
     if (open.empty()) break;
 
-    // Contact is sought where certification failed: the midpoints, and the goal first
-    // (a planner's extension most often fails there).
+    // Contact is sought where certification failed: at the midpoints.
     states.clear();
     ts.clear();
-    if (first_round) ts.push_back(1.0);
     for (const Piece& p : open) ts.push_back(0.5 * (p.a + p.b));
-    first_round = false;
     for (double t : ts) states.push_back(configuration_state(model, at(t)));
     const std::vector<CycleResult> fixed = checker.check(states, cycle);
     r.static_cycles += static_cast<int>(states.size());

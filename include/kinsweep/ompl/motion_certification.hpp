@@ -45,10 +45,10 @@ struct MotionCertification {
   bool certified() const { return outcome == Outcome::Certified; }
 };
 
-/// Certifies q(t) = (1 - t) q_from + t q_to, t in [0, 1]. Rounds of pieces go to
-/// `checker` in one batch each (so its threads share a round); uncertified pieces get a
-/// static check at their midpoint (and round one at t = 1), then are halved, pieces past
-/// the earliest contact dropped. With want_last_valid false the first contact or
+/// Certifies q(t) = (1 - t) q_from + t q_to, t in [0, 1]. A static check of q_to comes
+/// first; then rounds of pieces go to `checker` in one batch each (so its threads share a
+/// round); uncertified pieces get a static check at their midpoint, then are halved,
+/// pieces past the earliest contact dropped. With want_last_valid false the first contact or
 /// unresolved piece ends the search. Sizes as configuration_size; throws Error on a
 /// wrong size, never on values (non-finite ones give Invalid).
 MotionCertification certify_motion(BatchChecker& checker, std::span<const double> q_from,
