@@ -76,3 +76,16 @@ if(KINSWEEP_BUILD_TESTS)
   add_test(NAME false_stops_small COMMAND kinsweep_false_stops --small WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(false_stops_small PROPERTIES TIMEOUT 60)
 endif()
+
+# Certified against sampled motion validation in OMPL planning (bench/ompl_motions.sh,
+# docs/ompl.md); only when OMPL is found. The --small run fails on a colliding motion
+# kinsweep accepted.
+if(TARGET kinsweep_ompl)
+  add_executable(kinsweep_ompl_motions ompl_motions.cpp)
+  target_link_libraries(kinsweep_ompl_motions PRIVATE kinsweep::ompl)
+  target_compile_options(kinsweep_ompl_motions PRIVATE -Wall -Wextra)
+  if(KINSWEEP_BUILD_TESTS)
+    add_test(NAME ompl_motions_small COMMAND kinsweep_ompl_motions --small WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(ompl_motions_small PROPERTIES TIMEOUT 120)
+  endif()
+endif()
