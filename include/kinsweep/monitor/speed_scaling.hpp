@@ -1,0 +1,83 @@
+// Speed scaling: the largest fraction λ ∈ [0, 1] of the commanded velocity from which
+// braking is certified safe, for a controller that slows down instead of stopping
+// (speed and separation monitoring). Each λ is judged by a full cycle (run_cycle) on
+// the state with every velocity scaled by λ. Proof, worst-case cost and use:
+// docs/speed-scaling.md.
+#pragma once
+
+#include "kinsweep/monitor/monitor.hpp"
+#include "kinsweep/monitor/state.hpp"
+#include "kinsweep/tree/model.hpp"
+#include "kinsweep/tree/workspace.hpp"
+
+namespace kinsweep {
+
+struct SpeedScalingOptions {
+  /// Most cycles evaluated by one query (values below 1 count as 1). The default is the
+  /// cold worst case of the default tolerance: λ = 1, six halvings, and λ = 0.
+  int max_cycles = 8;
+  /// The search stops once the certified λ and the smallest uncertified λ above it are
+  /// at most this far apart. NaN or <= 0: halve until max_cycles.
+  double tolerance = 1.0 / 64.0;
+  /// Wall-clock budget of the whole query [µs]; 0: none. Read before each cycle after
+  /// the first, so a query overruns it by at most one cycle. Which λ is returned then
+  /// depends on timing (it stays certified); use max_cycles for deterministic work.
+  double budget_us = 0.0;
+  /// The clock the budget is read from [µs, any origin]; null: std::chrono::steady_clock.
+  double (*clock_us)() = nullptr;
+  /// Options of every cycle evaluated (budget, refinement, subdivision).
+  CycleOptions cycle = {};
+};
+
+struct SpeedScalingResult {
+  /// Safe: `scale` was certified by a cycle. Stop: no λ evaluated was certified, or the
+  /// state is invalid (`error`); scale is then 0.
+  Verdict verdict = Verdict::Stop;
+  double scale = 0.0;               ///< λ: command λ·q̇ (every joint and vehicle velocity)
+  int cycles = 0;                   ///< cycles evaluated by this query
+  StateError error = StateError::None;
+  int error_input = -1;             ///< input index the error refers to
+  bool out_of_budget = false;       ///< max_cycles or budget_us ended the search early
+  /// The cycle at `scale` when Safe; when Stop, the cycle at the smallest λ evaluated
+  /// (describe_error(model, cycle) names a bad input).
+  CycleResult cycle;
+  /// The λ of the last cycle evaluated: the volumes and pair table `ws` holds now.
+  double workspace_scale = 1.0;
+};
+
+/// The scratch state of the query and its warm start, sized for one model.
+class SpeedScalingWorkspace {
+ public:
+  explicit SpeedScalingWorkspace(const Model& model);
+  /// The λ the last query returned (0 after a Stop): the next query tries it second.
+  double warm_scale() const { return warm_scale_; }
+  /// Forget the warm start: the next query searches cold.
+  void reset() { warm_scale_ = 1.0; }
+
+ private:
+  friend SpeedScalingResult speed_scale(const Model&, const State&, Workspace&, SpeedScalingWorkspace&,
+                                        const SpeedScalingOptions&);
+  State scaled_;
+  double warm_scale_ = 1.0;
+};
+
+/// `state` with every velocity scaled by `scale`: the velocity of each 1-DOF input in
+/// Mode::PositionVelocity, and (v, ω) of each planar input given from_velocity. Positions,
+/// intervals and explicit vehicle intervals are copied as they are; the braking models'
+/// uncertainties and latency are the model's, unscaled. `out` is resized to the state
+/// (no allocation when it already has that size). NaN stays NaN.
+void scale_state(const State& state, double scale, State& out);
+
+/// The largest λ found in [0, 1] whose scaled state (scale_state) a cycle certifies
+/// SAFE, by bisection: λ = 1 first (one cycle when the full cycle is safe); then the
+/// warm start (the last query's λ) and a neighbour 2·tolerance from it; then halving
+/// of the interval between the largest certified λ and the smallest uncertified one
+/// above it; λ = 0 last when nothing else was certified. Monotonicity in λ is not
+/// assumed: a larger safe λ may be missed, but the λ returned was itself evaluated and
+/// certified. An invalid state ends the search: Stop with the cycle's error. A state
+/// with no nonzero velocity is judged by its one cycle. At most max_cycles cycles (each
+/// bounded by options.cycle). Never throws, never allocates. `ws` holds the last cycle.
+SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace& ws, SpeedScalingWorkspace& sws,
+                               const SpeedScalingOptions& options = {});
+
+}  // namespace kinsweep

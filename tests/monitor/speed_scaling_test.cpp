@@ -1,0 +1,284 @@
+// Speed scaling: every returned λ is certified by its own cycle, λ = 1 when the full
+// cycle is safe, STOP when nothing is, warm start, budgets, bad inputs, no allocation,
+// determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/monitor/speed_scaling.hpp"
+#include "support/allocation_count.hpp"
+
+namespace kinsweep {
+namespace {
+
+Ssch cube_at(const Vec3& c, double h) {
+  Ssch s;
+  for (int i = 0; i < 8; ++i) s.points.push_back(c + Vec3(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h));
+  return s;
+}
+
+// One revolute arm about z with a 10 cm cube at 1 m, and a post of the same size on the
+// circle it sweeps, `post_angle` [rad] ahead of q = 0. Braking: 10 ms latency, 2 rad/s².
+Model arm_and_post(double post_angle, double velocity_uncertainty = 0.01) {
+  ModelBuilder b("world", "arm_and_post");
+  const Interval limits{-3, 3};
+  b.add_joint({"j1", JointKind::Revolute, "world", "link1", Isometry::Identity(), Vec3::UnitZ(), limits,
+               make_operation(OperationSpec{"circ2"}, Vec3::UnitZ(), limits)});
+  b.add_joint({"to_post", JointKind::Fixed, "world", "post",
+               Isometry(Eigen::Translation3d(std::cos(post_angle), std::sin(post_angle), 0.0))});
+  JointBraking braking;
+  braking.latency = 0.01;
+  braking.deceleration = 2.0;
+  braking.position_uncertainty = 0.001;
+  braking.velocity_uncertainty = velocity_uncertainty;
+  b.add_input("j1", InputKind::OneDof, {{"j1"}}, limits, braking);
+  b.add_body("arm", "link1", cube_at(Vec3(1, 0, 0), 0.05));
+  b.add_body("post", "post", cube_at(Vec3::Zero(), 0.05));
+  b.set_safety_distance(0.01);
+  return b.build();
+}
+
+State moving(const Model& model, double q, double v) {
+  State s = State::null(model);
+  s.inputs[0].mode = InputState::Mode::PositionVelocity;
+  s.inputs[0].position = q;
+  s.inputs[0].velocity = v;
+  return s;
+}
+
+// The verdict of one cycle on `state` scaled by λ, in a fresh workspace.
+Verdict verdict_at(const Model& model, const State& state, double scale) {
+  State scaled;
+  scale_state(state, scale, scaled);
+  Workspace ws(model);
+  return run_cycle(model, scaled, ws).verdict;
+}
+
+TEST(SpeedScaling, FullCycleSafeGivesOneInOneCycle) {
+  const Model model = arm_and_post(1.5);
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const State state = moving(model, 0.0, 1.0);
+  ASSERT_EQ(run_cycle(model, state, ws).verdict, Verdict::Safe);
+  const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+  EXPECT_EQ(r.verdict, Verdict::Safe);
+  EXPECT_EQ(r.scale, 1.0);
+  EXPECT_EQ(r.cycles, 1);
+  EXPECT_FALSE(r.out_of_budget);
+  EXPECT_EQ(r.workspace_scale, 1.0);
+}
+
+TEST(SpeedScaling, ReturnedScaleIsCertifiedAndNearTheEdge) {
+  const Model model = arm_and_post(0.2);
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const State state = moving(model, 0.0, 1.0);
+  ASSERT_EQ(run_cycle(model, state, ws).verdict, Verdict::Stop);
+  const SpeedScalingOptions options;
+  const SpeedScalingResult r = speed_scale(model, state, ws, sws, options);
+  ASSERT_EQ(r.verdict, Verdict::Safe);
+  EXPECT_GT(r.scale, 0.0);
+  EXPECT_LT(r.scale, 1.0);
+  EXPECT_EQ(verdict_at(model, state, r.scale), Verdict::Safe);
+  // Here the verdict is monotone: the search ends within the tolerance of the edge.
+  EXPECT_EQ(verdict_at(model, state, r.scale + options.tolerance), Verdict::Stop);
+  EXPECT_FALSE(r.out_of_budget);
+  EXPECT_LE(r.cycles, options.max_cycles);
+  EXPECT_EQ(r.cycle.verdict, Verdict::Safe);
+}
+
+// Seeded states around the edge: each returned λ is re-checked by a cycle of its own.
+// The hit-rate guard keeps the test from passing on states where λ is trivially 0 or 1.
+TEST(SpeedScaling, RandomStatesReturnOnlyCertifiedScales) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(0.08, 0.6), q(-0.05, 0.05), v(-0.5, 2.0);
+  int partial = 0, stops = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Model model = arm_and_post(angle(rng));
+    Workspace ws(model);
+    SpeedScalingWorkspace sws(model);
+    const State state = moving(model, q(rng), v(rng));
+    const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+    ASSERT_EQ(r.error, StateError::None);
+    if (r.verdict == Verdict::Stop) {
+      EXPECT_EQ(r.scale, 0.0);
+      EXPECT_EQ(verdict_at(model, state, 0.0), Verdict::Stop);
+      ++stops;
+      continue;
+    }
+    EXPECT_EQ(verdict_at(model, state, r.scale), Verdict::Safe) << "k " << k << " scale " << r.scale;
+    if (r.scale > 0.0 && r.scale < 1.0) ++partial;
+  }
+  EXPECT_GE(partial, 8);
+  EXPECT_GE(stops, 1);
+}
+
+TEST(SpeedScaling, NothingSafeStopsWithScaleZero) {
+  const Model model = arm_and_post(0.05);  // the cubes overlap at rest
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const SpeedScalingResult r = speed_scale(model, moving(model, 0.0, 1.0), ws, sws);
+  EXPECT_EQ(r.verdict, Verdict::Stop);
+  EXPECT_EQ(r.scale, 0.0);
+  EXPECT_EQ(r.error, StateError::None);
+  EXPECT_EQ(r.cycles, SpeedScalingOptions{}.max_cycles);  // λ = 1, six halvings, λ = 0
+  EXPECT_EQ(r.workspace_scale, 0.0);
+  EXPECT_FALSE(r.out_of_budget);
+  EXPECT_EQ(r.cycle.verdict, Verdict::Stop);
+  EXPECT_EQ(sws.warm_scale(), 0.0);
+}
+
+// λ = 0 is not the smallest motion set: with velocity uncertainty and latency the arm may
+// drift back into a post behind it, which full speed away from it rules out. The search
+// neither assumes nor needs monotonicity.
+TEST(SpeedScaling, ZeroCanStopWhereFullSpeedIsSafe) {
+  const Model model = arm_and_post(-0.14, 0.5);
+  const State state = moving(model, 0.0, 0.6);
+  ASSERT_EQ(verdict_at(model, state, 0.0), Verdict::Stop);
+  ASSERT_EQ(verdict_at(model, state, 1.0), Verdict::Safe);
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+  EXPECT_EQ(r.verdict, Verdict::Safe);
+  EXPECT_EQ(r.scale, 1.0);
+}
+
+TEST(SpeedScaling, WarmStartTakesFewerCycles) {
+  const Model model = arm_and_post(0.3);
+  Workspace cold_ws(model), warm_ws(model);
+  SpeedScalingWorkspace cold(model), warm(model);
+  int cold_cycles = 0, warm_cycles = 0;
+  for (int k = 0; k < 20; ++k) {
+    const State state = moving(model, 0.002 * k, 1.5);  // creeping towards the post
+    cold.reset();
+    const SpeedScalingResult c = speed_scale(model, state, cold_ws, cold);
+    const SpeedScalingResult w = speed_scale(model, state, warm_ws, warm);
+    ASSERT_EQ(c.verdict, Verdict::Safe);
+    ASSERT_EQ(w.verdict, Verdict::Safe);
+    ASSERT_GT(w.scale, 0.0);
+    ASSERT_LT(w.scale, 1.0);
+    EXPECT_EQ(verdict_at(model, state, w.scale), Verdict::Safe);
+    EXPECT_NEAR(w.scale, c.scale, 2.0 * SpeedScalingOptions{}.tolerance);
+    EXPECT_EQ(warm.warm_scale(), w.scale);
+    cold_cycles += c.cycles;
+    if (k > 0) warm_cycles += w.cycles;
+    else cold_cycles -= c.cycles;  // the first warm query is cold too
+  }
+  EXPECT_LT(warm_cycles, cold_cycles * 3 / 4) << "warm " << warm_cycles << " cold " << cold_cycles;
+}
+
+TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
+  const Model model = arm_and_post(0.2);
+  Workspace ws(model);
+  const State state = moving(model, 0.0, 1.0);
+  for (int max_cycles = -1; max_cycles <= 8; ++max_cycles) {
+    SpeedScalingWorkspace sws(model);
+    SpeedScalingOptions o;
+    o.max_cycles = max_cycles;
+    o.tolerance = 0.0;  // halve until the budget ends it
+    const SpeedScalingResult r = speed_scale(model, state, ws, sws, o);
+    EXPECT_EQ(r.cycles, std::max(1, max_cycles));
+    EXPECT_TRUE(r.out_of_budget);
+    if (r.verdict == Verdict::Safe) EXPECT_EQ(verdict_at(model, state, r.scale), Verdict::Safe);
+    if (max_cycles <= 1) EXPECT_EQ(r.verdict, Verdict::Stop);  // only λ = 1 was evaluated
+  }
+  // A scripted clock advancing 10 µs per read: a 35 µs budget allows the first cycle and
+  // three more (read at 10, 20, 30 µs after the start), not a fifth (40 µs).
+  static double t = 0.0;
+  SpeedScalingOptions o;
+  o.max_cycles = 100;
+  o.tolerance = 0.0;
+  o.budget_us = 35.0;
+  o.clock_us = [] { return t += 10.0; };
+  SpeedScalingWorkspace sws(model);
+  const SpeedScalingResult r = speed_scale(model, state, ws, sws, o);
+  EXPECT_EQ(r.cycles, 4);
+  EXPECT_TRUE(r.out_of_budget);
+}
+
+TEST(SpeedScaling, BadInputsStopNamingTheInput) {
+  const Model model = arm_and_post(1.5);
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const auto& [q, v] : {std::pair{0.0, nan}, std::pair{nan, 1.0}, std::pair{0.0, inf}}) {
+    const SpeedScalingResult r = speed_scale(model, moving(model, q, v), ws, sws);
+    EXPECT_EQ(r.verdict, Verdict::Stop);
+    EXPECT_EQ(r.scale, 0.0);
+    EXPECT_EQ(r.error, StateError::NonFinite);
+    EXPECT_EQ(r.error_input, 0);
+    EXPECT_EQ(r.cycles, 1);
+    EXPECT_NE(describe_error(model, r.cycle).find("'j1'"), std::string::npos) << describe_error(model, r.cycle);
+  }
+  const SpeedScalingResult wrong = speed_scale(model, State{}, ws, sws);
+  EXPECT_EQ(wrong.verdict, Verdict::Stop);
+  EXPECT_EQ(wrong.error, StateError::WrongSize);
+}
+
+TEST(SpeedScaling, ScalesJointAndVehicleVelocitiesOnly) {
+  State s;
+  s.inputs.resize(3);
+  s.inputs[0].mode = InputState::Mode::PositionVelocity;
+  s.inputs[0].position = 0.4;
+  s.inputs[0].velocity = 2.0;
+  s.inputs[1].mode = InputState::Mode::Interval;
+  s.inputs[1].interval = {0.1, 0.3};
+  s.inputs[2].mode = InputState::Mode::Pose;
+  s.inputs[2].from_velocity = true;
+  s.inputs[2].xyz = Vec3(1, 2, 0);
+  s.inputs[2].linear_velocity = 1.0;
+  s.inputs[2].angular_velocity = -0.5;
+  State out;
+  scale_state(s, 0.25, out);
+  EXPECT_EQ(out.inputs[0].position, 0.4);
+  EXPECT_EQ(out.inputs[0].velocity, 0.5);
+  EXPECT_EQ(out.inputs[1].interval.lo, 0.1);
+  EXPECT_EQ(out.inputs[1].interval.hi, 0.3);
+  EXPECT_EQ(out.inputs[2].xyz, Vec3(1, 2, 0));
+  EXPECT_EQ(out.inputs[2].linear_velocity, 0.25);
+  EXPECT_EQ(out.inputs[2].angular_velocity, -0.125);
+}
+
+TEST(SpeedScaling, AllocatesNothing) {
+  const Model model = arm_and_post(0.2);
+  Workspace ws(model);
+  SpeedScalingWorkspace sws(model);
+  const State partial = moving(model, 0.0, 1.0), safe = moving(model, 0.0, -1.0), bad = moving(model, 0.0, std::nan(""));
+  const Model overlap_model = arm_and_post(0.05);
+  Workspace overlap_ws(overlap_model);
+  SpeedScalingWorkspace overlap_sws(overlap_model);
+  const State overlap = moving(overlap_model, 0.0, 1.0);
+  speed_scale(model, partial, ws, sws);  // warm-up
+  speed_scale(overlap_model, overlap, overlap_ws, overlap_sws);
+  SpeedScalingOptions budgeted;
+  budgeted.budget_us = 1e6;
+  const long before = testing::allocations.load();
+  for (int i = 0; i < 50; ++i) {
+    speed_scale(model, partial, ws, sws);
+    speed_scale(model, safe, ws, sws, budgeted);
+    speed_scale(model, bad, ws, sws);
+    speed_scale(overlap_model, overlap, overlap_ws, overlap_sws);
+  }
+  EXPECT_EQ(testing::allocations.load() - before, 0);
+}
+
+TEST(SpeedScaling, DeterministicBitIdentical) {
+  const Model model = arm_and_post(0.25);
+  Workspace ws_a(model), ws_b(model);
+  SpeedScalingWorkspace a(model), b(model);
+  for (int k = 0; k < 15; ++k) {
+    const State state = moving(model, 0.003 * k, 1.0 + 0.05 * k);
+    const SpeedScalingResult ra = speed_scale(model, state, ws_a, a), rb = speed_scale(model, state, ws_b, b);
+    EXPECT_EQ(std::memcmp(&ra.scale, &rb.scale, sizeof(double)), 0);
+    EXPECT_EQ(ra.cycles, rb.cycles);
+    EXPECT_EQ(ra.verdict, rb.verdict);
+    EXPECT_EQ(std::memcmp(&ra.cycle.min_distance, &rb.cycle.min_distance, sizeof(double)), 0);
+  }
+}
+
+}  // namespace
+}  // namespace kinsweep
