@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "common.hpp"
+#include "kinsweep/core/error.hpp"
 #include "kinsweep/io/collision_matrix.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
@@ -43,8 +44,20 @@ void print_cloud_table(const Model& model, const SensedWorkspace& sws, std::size
 
 }  // namespace
 
+void add_speed_scale_options(CLI::App& app, bool& enabled, SpeedScalingOptions& options) {
+  app.add_flag("--speed-scale", enabled,
+               "Also find the largest certified fraction of the state's velocities (docs/speed-scaling.md)");
+  app.add_option("--speed-scale-cycles", options.max_cycles, "Most cycles the speed-scale search evaluates")
+      ->default_val(options.max_cycles)
+      ->check(CLI::PositiveNumber);
+  app.add_option("--speed-scale-tolerance", options.tolerance, "The speed-scale search stops within this of the edge")
+      ->default_val(options.tolerance);
+  app.add_option("--speed-scale-budget-us", options.budget_us, "Wall-clock budget of the speed-scale search [us]; 0: none")
+      ->check(CLI::NonNegativeNumber);
+}
+
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle,
-              const CloudOptions* cloud_options) {
+              const CloudOptions* cloud_options, const SpeedScalingOptions* scaling) {
   const Model model = load(options);
   const State state = load_state(state_path, model);
   // A bare URDF checks every non-adjacent pair; overlapping ones would stop every cycle.
@@ -94,6 +107,22 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
 #else
   const auto cycle_once = [&] { return run_cycle(model, state, ws, cycle); };
 #endif
+  // The speed-scaling query first: the cycles below then leave the full cycle's volumes in ws.
+  std::optional<SpeedScalingResult> scaled;
+  double scaled_us = 0.0;
+  if (scaling) {
+#ifdef KINSWEEP_CLI_CLOUD
+    if (cloud || tracked) throw Error("--speed-scale checks the model's own pairs; not with --cloud, --depth or --tracked");
+#endif
+    SpeedScalingOptions o = *scaling;
+    o.cycle = cycle;
+    SpeedScalingWorkspace sws(model);
+    speed_scale(model, state, ws, sws, o);  // warms caches, as for the cycle below
+    sws.reset();                            // the reported query searches cold
+    const auto t0 = std::chrono::steady_clock::now();
+    scaled = speed_scale(model, state, ws, sws, o);
+    scaled_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  }
   cycle_once();  // warms caches; the timed cycle below is the reported one
   const auto t0 = std::chrono::steady_clock::now();
   const CycleResult result = cycle_once();
@@ -140,6 +169,12 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
                         {"pairs", pairs}};
     }
 #endif
+    if (scaled)
+      doc["speed_scale"] = {{"scale", scaled->scale},
+                            {"stop", scaled->verdict == Verdict::Stop},
+                            {"cycles", scaled->cycles},
+                            {"out_of_budget", scaled->out_of_budget},
+                            {"us", scaled_us}};
     std::cout << doc.dump() << "\n";
   } else {
     print_pair_table(model, ws, -1);
@@ -175,6 +210,12 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       std::printf("%zu tracked pairs (%d exact, %d lower bounds only)\n", tws->pairs().size(), t.exact, t.bounded);
     }
 #endif
+    if (scaled && scaled->verdict == Verdict::Safe)
+      std::printf("speed scale: %.4f of the velocities certified SAFE (%d cycles%s, %.1f us)\n", scaled->scale,
+                  scaled->cycles, scaled->out_of_budget ? ", out of budget" : "", scaled_us);
+    else if (scaled)
+      std::printf("speed scale: STOP, no fraction of the velocities certified (%d cycles%s, %.1f us)\n", scaled->cycles,
+                  scaled->out_of_budget ? ", out of budget" : "", scaled_us);
     std::printf("verdict: %s\n", result.verdict == Verdict::Stop ? "STOP" : "SAFE");
   }
   return result.verdict == Verdict::Stop ? kStop : kSafe;

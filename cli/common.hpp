@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "kinsweep/monitor/monitor.hpp"
+#include "kinsweep/monitor/speed_scaling.hpp"
 
 namespace kinsweep::cli {
 
@@ -36,9 +37,12 @@ int run_demo(const ModelOptions& options, int steps, int every);
 /// Adds --budget-us and --refine-below (CycleOptions) to a subcommand.
 void add_cycle_options(CLI::App& app, CycleOptions& cycle);
 struct CloudOptions;  // cloud_options.hpp
-/// check (json false) and sweep (json true); with a sensed cloud when `cloud` gives one.
+/// Adds --speed-scale and its limits (SpeedScalingOptions) to check or sweep.
+void add_speed_scale_options(CLI::App& app, bool& enabled, SpeedScalingOptions& options);
+/// check (json false) and sweep (json true); with a sensed cloud when `cloud` gives one,
+/// and the speed-scaling query (docs/speed-scaling.md) when `scaling` is given.
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle = {},
-              const CloudOptions* cloud = nullptr);
+              const CloudOptions* cloud = nullptr, const SpeedScalingOptions* scaling = nullptr);
 
 struct FitCommand {
   int points = 12;             ///< most points per fitted body

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   check->add_option("--state", check_state, "STATE.json")->required();
   kinsweep::CycleOptions check_cycle;
   add_cycle_options(*check, check_cycle);
+  bool check_speed = false;
+  kinsweep::SpeedScalingOptions check_speed_options;
+  add_speed_scale_options(*check, check_speed, check_speed_options);
 #ifdef KINSWEEP_CLI_CLOUD
   CloudOptions check_cloud;
   add_cloud_options(*check, check_cloud);
@@ -42,6 +45,9 @@ int main(int argc, char** argv) {
   sweep->add_flag("--json", sweep_json, "Print the JSON contract (docs/cli.md)");
   kinsweep::CycleOptions sweep_cycle;
   add_cycle_options(*sweep, sweep_cycle);
+  bool sweep_speed = false;
+  kinsweep::SpeedScalingOptions sweep_speed_options;
+  add_speed_scale_options(*sweep, sweep_speed, sweep_speed_options);
 #ifdef KINSWEEP_CLI_CLOUD
   CloudOptions sweep_cloud;
   add_cloud_options(*sweep, sweep_cloud);
@@ -94,11 +100,18 @@ int main(int argc, char** argv) {
       return run_demo(demo_options, demo_steps, demo_every);
     }
 #ifdef KINSWEEP_CLI_CLOUD
-    if (*check) return run_check(check_options, check_state, false, check_cycle, &check_cloud);
-    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle, &sweep_cloud);
+    if (*check)
+      return run_check(check_options, check_state, false, check_cycle, &check_cloud,
+                       check_speed ? &check_speed_options : nullptr);
+    if (*sweep)
+      return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle, &sweep_cloud,
+                       sweep_speed ? &sweep_speed_options : nullptr);
 #else
-    if (*check) return run_check(check_options, check_state, false, check_cycle);
-    if (*sweep) return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle);
+    if (*check)
+      return run_check(check_options, check_state, false, check_cycle, nullptr, check_speed ? &check_speed_options : nullptr);
+    if (*sweep)
+      return run_check(sweep_options, sweep_state, sweep_json, sweep_cycle, nullptr,
+                       sweep_speed ? &sweep_speed_options : nullptr);
 #endif
     if (*fit) return run_fit(fit_options, fit_command);
     for (const auto& [sub, runner] : registered)
