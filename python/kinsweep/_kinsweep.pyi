@@ -133,6 +133,20 @@ class Monitor:
         subdivide_cycle: int = 32,
         now: Optional[float] = None,
     ) -> CycleResult: ...
+    def speed_scale(
+        self,
+        state: Optional[dict[str, Any]] = None,
+        *,
+        max_cycles: int = 8,
+        tolerance: float = 0.015625,
+        budget_us: float = 0.0,
+        cycle_budget_us: float = 0.0,
+        max_refinements: int = -1,
+        refine_below: float = ...,
+        subdivide: int = 0,
+        subdivide_cycle: int = 32,
+    ) -> dict[str, Any]: ...
+    def reset_speed_scale(self) -> None: ...
     def set_point_cloud(
         self,
         points: npt.NDArray[np.float64],

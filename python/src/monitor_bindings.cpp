@@ -16,6 +16,7 @@
 #include "kinsweep/io/sweep_json.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
+#include "kinsweep/monitor/speed_scaling.hpp"
 #include "kinsweep/monitor/tracked_world.hpp"
 
 namespace kinsweep::python {
@@ -96,7 +97,8 @@ class Monitor {
       : model_(std::move(model)),
         // Every frame: volumes() reads any of them.
         ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume, .volumes = VolumeSet::Every}),
-        state_(State::null(*model_)) {}
+        state_(State::null(*model_)),
+        scaler_(*model_) {}
 
   std::shared_ptr<Model> model() const { return model_; }
 
@@ -188,6 +190,43 @@ class Monitor {
     }
     if (!out.error.empty() && out.cloud.empty() && out.tracked.empty()) out.distances.clear();
     return out;
+  }
+
+  // The speed-scaling query on the current state, warm-started from the last call.
+  py::dict speed_scale(const std::optional<py::dict>& state, const SpeedScalingOptions& options) {
+    if (state) set_state(*state);
+    SpeedScalingResult r;
+    std::string error;
+    bool sensed = false;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (world_ || tracked_) {
+        sensed = true;
+      } else if (!state_error_.empty()) {
+        error = state_error_;  // SpeedScalingResult{} is already Stop
+      } else {
+        r = kinsweep::speed_scale(*model_, state_, ws_, scaler_, options);
+        if (r.error != StateError::None) error = describe_error(*model_, r.cycle);
+      }
+      if (!sensed) has_cycle_ = false;  // the workspace holds the search's last cycle, not a cycle()'s
+    }
+    require(!sensed, "Monitor.speed_scale: checks the model's own pairs; call clear_point_cloud() and "
+                     "clear_tracked_objects() first");
+    py::dict out;
+    out["scale"] = r.scale;
+    out["verdict"] = r.verdict == Verdict::Stop ? "stop" : "safe";
+    out["stop"] = r.verdict == Verdict::Stop;
+    out["cycles"] = r.cycles;
+    out["out_of_budget"] = r.out_of_budget;
+    out["min_distance"] = r.cycle.min_distance;
+    out["error"] = error.empty() ? py::object(py::none()) : py::str(error);
+    return out;
+  }
+
+  void reset_speed_scale() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scaler_.reset();
   }
 
   // Points: (N, 3) float64, C-contiguous, read in place (no copy) while the GIL is released.
@@ -453,6 +492,7 @@ class Monitor {
   std::shared_ptr<Model> model_;
   Workspace ws_;
   State state_;
+  SpeedScalingWorkspace scaler_;  // speed_scale's scratch state and warm start
   std::string state_error_;  // non-empty: the last set_state/set_arrays failed
   CycleResult last_;
   std::string last_error_;
@@ -466,6 +506,15 @@ class Monitor {
   SensedOptions tracked_options_;
   std::mutex mutex_;  // guards everything above against concurrent calls on one monitor
 };
+
+// The cycle keywords of cycle() and speed_scale() as CycleOptions.
+CycleOptions cycle_options(double budget_us, int max_refinements, double refine_below, int subdivide,
+                           int subdivide_cycle) {
+  CycleOptions o{.budget_us = budget_us, .max_refinements = max_refinements, .refine_below = refine_below};
+  o.subdivision.max_boxes = subdivide;
+  o.subdivision.max_boxes_per_cycle = subdivide_cycle;
+  return o;
+}
 
 }  // namespace
 
@@ -630,10 +679,8 @@ The values themselves are checked by cycle() (see the class documentation).
           "cycle",
           [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
              double refine_below, int subdivide, int subdivide_cycle, std::optional<double> now) {
-            CycleOptions o{.budget_us = budget_us, .max_refinements = max_refinements, .refine_below = refine_below};
-            o.subdivision.max_boxes = subdivide;
-            o.subdivision.max_boxes_per_cycle = subdivide_cycle;
-            return self.cycle(state, o, now);
+            return self.cycle(state, cycle_options(budget_us, max_refinements, refine_below, subdivide, subdivide_cycle),
+                              now);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("budget_us") = 0.0, py::arg("max_refinements") = -1,
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
@@ -658,6 +705,44 @@ With a point cloud set, every checked body is also checked against it
 (CycleResult.cloud_pairs); a cloud that cannot be used (too old, no stop time) gives
 'stop' with CycleResult.error saying why.
 )doc")
+      .def(
+          "speed_scale",
+          [](Monitor& self, const std::optional<py::dict>& state, int max_cycles, double tolerance, double budget_us,
+             double cycle_budget_us, int max_refinements, double refine_below, int subdivide, int subdivide_cycle) {
+            SpeedScalingOptions o;
+            o.max_cycles = max_cycles;
+            o.tolerance = tolerance;
+            o.budget_us = budget_us;
+            o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle);
+            return self.speed_scale(state, o);
+          },
+          py::arg("state") = py::none(), py::kw_only(), py::arg("max_cycles") = SpeedScalingOptions{}.max_cycles,
+          py::arg("tolerance") = SpeedScalingOptions{}.tolerance, py::arg("budget_us") = 0.0,
+          py::arg("cycle_budget_us") = 0.0, py::arg("max_refinements") = -1,
+          py::arg("refine_below") = std::numeric_limits<double>::infinity(),
+          py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
+          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle,
+          R"doc(The largest fraction λ in [0, 1] of the state's velocities (every joint and the
+vehicle's (v, omega), scaled together) from which braking is certified safe, found by
+bisection over full cycles (docs/speed-scaling.md). First set_state(state) when a state
+dict is given. The GIL is released while it runs.
+
+Returns a dict: scale (λ; certified by a cycle that said SAFE; 0 on 'stop'), verdict
+('safe', or 'stop' when no λ evaluated was certified, not even 0, or the state is
+invalid), stop, cycles (cycles evaluated), out_of_budget (a limit ended the search
+early; scale is still certified), min_distance (of the cycle at scale), error (None,
+or the message naming the joint).
+    max_cycles: most cycles evaluated (default 8: λ = 1, six halvings, λ = 0).
+    tolerance: stop once the certified λ is this close to an uncertified one above it.
+    budget_us: wall-clock budget of the search [µs]; 0: none.
+    cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle: every
+        cycle's options, as budget_us, ... of cycle().
+The monitor keeps the last λ as the next call's warm start (reset_speed_scale()
+forgets it). Afterwards call cycle() before volumes() or sweep_json(). Raises
+kinsweep.Error with a point cloud or tracked objects set (it checks the model's pairs).
+)doc")
+      .def("reset_speed_scale", &Monitor::reset_speed_scale,
+           "Forgets speed_scale()'s warm start: the next call searches from scratch.")
       .def("set_point_cloud", &Monitor::set_point_cloud, py::arg("points"), py::kw_only(), py::arg("frame") = py::none(),
            py::arg("pose") = py::none(), py::arg("point_radius") = 0.01, py::arg("speed") = 0.0,
            py::arg("resolution") = 0.02, py::arg("capture_time") = py::none(), py::arg("age") = py::none(),
