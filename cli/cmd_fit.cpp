@@ -19,7 +19,10 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-// FNV-1a over the body's points and the fit settings: the cache key.
+// Bumped whenever fit_ssch's results change, so that no stale fit is served.
+constexpr int kFitAlgorithmVersion = 2;  // 2: volume descent over points anywhere
+
+// FNV-1a over the body's points, the fit settings and the algorithm version: the cache key.
 std::string content_hash(const Ssch& shape, const FitOptions& options) {
   std::uint64_t h = 1469598103934665603ull;
   const auto mix = [&h](const void* data, std::size_t n) {
@@ -32,6 +35,8 @@ std::string content_hash(const Ssch& shape, const FitOptions& options) {
   const int method = static_cast<int>(options.method);
   mix(&method, sizeof(int));
   mix(&options.improvement_passes, sizeof(int));
+  const int version = kFitAlgorithmVersion;
+  mix(&version, sizeof(int));
   char text[32];
   std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(h));
   return text;
@@ -101,7 +106,12 @@ int run_fit(const ModelOptions& options, const FitCommand& command) {
         }
       }
       if (!row.cached) {
-        const FitResult r = fit_ssch(body.shape.points, fit);
+        FitResult r;
+        try {
+          r = fit_ssch(body.shape.points, fit);
+        } catch (const Error& e) {
+          throw Error("fit: body '" + body.name + "': " + e.what());
+        }
         json pts = json::array();
         for (const Vec3& p : r.ssch.points) pts.push_back({p.x(), p.y(), p.z()});
         // The body's own radius (spheres, padding) adds to the fitted one.

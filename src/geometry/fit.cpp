@@ -2,24 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <memory>
-#include <numbers>
 #include <queue>
 #include <random>
 #include <string>
 #include <vector>
 
-extern "C" {
-#include <libqhull_r/qhull_ra.h>
-}
-
+#include "fit_descent.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/geometry/mesh_hull.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/geometry/ssch_volume.hpp"
 
 namespace kinsweep {
 
@@ -61,38 +56,12 @@ double required_radius(std::span<const Vec3> points, std::span<const Vec3> check
   return r;
 }
 
-/// Area and volume of conv(points) by qhull ("FA" totals them). Returns false, with
-/// both 0, when qhull fails (flat or degenerate sets).
-bool hull_measures(std::span<const Vec3> points, double* area, double* volume) {
-  *area = *volume = 0.0;
-  if (points.size() < 4) return false;
-  std::vector<double> coords;
-  coords.reserve(points.size() * 3);
-  for (const Vec3& p : points) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-  qhT qh_qh;
-  qhT* qh = &qh_qh;
-  qh_zero(qh, stderr);
-  std::unique_ptr<FILE, int (*)(FILE*)> errfile(std::tmpfile(), &std::fclose);
-  char command[] = "qhull FA";
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, command, nullptr,
-                                errfile.get());
-  if (code == 0) {
-    qh_getarea(qh, qh->facet_list);
-    *area = qh->totarea;
-    *volume = qh->totvol;
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
-  return code == 0;
-}
-
-/// Volume estimate of V(r; points) for ranking moves: Steiner's formula without the
-/// mean-curvature term, vol + area·r + 4/3·π·r³ (a lower bound of the true volume).
+/// Volume estimate of V(r; points) for ranking moves of the radius-only improvement:
+/// Steiner's formula without the mean-curvature term, vol + area·r + 4/3·π·r³.
 double volume_score(std::span<const Vec3> points, double r) {
-  double area = 0.0, volume = 0.0;
-  hull_measures(points, &area, &volume);
-  return volume + area * r + 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  HullMeasures h = hull_measures(points);
+  h.mean = 0.0;
+  return ssch_volume(h, r);
 }
 
 /// Lazy greedy removal on the hull vertices H. Removing a point only shrinks the hull,
@@ -222,8 +191,11 @@ FitResult fit_ssch(std::span<const Vec3> vertices, const FitOptions& options) {
   require(options.improvement_passes >= 0 && options.volume_samples >= 0,
           "fit_ssch: improvement_passes and volume_samples must be >= 0");
   Vec3 lo = vertices[0], hi = vertices[0];
-  for (const Vec3& v : vertices) {
-    require(v.allFinite(), "fit_ssch: non-finite vertex coordinate");
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const Vec3& v = vertices[i];
+    require(v.allFinite(), "fit_ssch: vertex " + std::to_string(i) + " of " + std::to_string(vertices.size()) +
+                               " is not finite (" + std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " +
+                               std::to_string(v.z()) + ")");
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
@@ -250,6 +222,12 @@ FitResult fit_ssch(std::span<const Vec3> vertices, const FitOptions& options) {
     points.resize(reduce_points(points.data(), points.size(), dirs, flags.data(), &growth));
     result.iterations = 1;
     r_fit = required_radius(points, check, std::numeric_limits<double>::infinity());
+  } else if (options.descend_volume) {
+    std::vector<std::vector<Vec3>> seeds;
+    seeds.push_back(greedy_set(check, greedy_order(check, n, &result.iterations), n));
+    const detail::DescentResult d = detail::descend_volume(check, n, seeds, &result.iterations);
+    points = d.points;
+    r_fit = d.radius;
   } else {
     // F(m) = improve(greedy set of m points) depends on the input and m only; returning
     // the best F(m) over m <= N makes the radius non-increasing in N, which local
@@ -275,8 +253,8 @@ FitResult fit_ssch(std::span<const Vec3> vertices, const FitOptions& options) {
   result.ssch.points = std::move(points);
   result.ssch.radius = std::max(r_fit, r_meas) + 1e-9 * scale;
 
-  double hull_area = 0.0;
-  hull_measures(check, &hull_area, &result.hull_volume);
+  result.hull_volume = check.size() >= 4 ? hull_measures(check).volume : 0.0;
+  result.ssch_volume = ssch_volume(result.ssch.points, result.ssch.radius);
   if (options.volume_samples > 0) {
     Vec3 blo = result.ssch.points[0], bhi = result.ssch.points[0];
     for (const Vec3& p : result.ssch.points) {

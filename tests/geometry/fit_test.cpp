@@ -15,8 +15,10 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/fit.hpp"
 #include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/geometry/ssch_volume.hpp"
 #include "kinsweep/io/urdf_import.hpp"
 #include "support/containment.hpp"
+#include "support/sampling.hpp"
 
 namespace kinsweep {
 namespace {
@@ -109,7 +111,7 @@ TEST(Fit, RandomCloudsAreContainedWithAtMostNPoints) {
   std::printf("%d fits of random clouds, worst certified excess %.3g\n", fits, worst);
 }
 
-TEST(Fit, RadiusDoesNotGrowWithN) {
+TEST(Fit, RadiusDoesNotGrowWithNWithoutVolumeDescent) {
   std::mt19937_64 rng(5);
   for (int kind = 0; kind < 4; ++kind) {
     const std::vector<Vec3> cloud = random_cloud(kind, 300, rng);
@@ -118,6 +120,7 @@ TEST(Fit, RadiusDoesNotGrowWithN) {
       for (int n = 2; n <= 20; n += 2) {
         FitOptions o;
         o.max_points = n;
+        o.descend_volume = false;
         o.improvement_passes = passes;
         o.volume_samples = 0;
         const double r = fit_ssch(cloud, o).ssch.radius;
@@ -126,6 +129,153 @@ TEST(Fit, RadiusDoesNotGrowWithN) {
       }
     }
   }
+}
+
+/// Every box and cylinder collision element of the bundled robots, in its link frame
+/// (turned and offset as the URDF places it), one per distinct shape and pose.
+std::vector<MeshCase> primitive_cases() {
+  std::vector<MeshCase> out;
+  for (const char* urdf : {"justin_like/justin_like.urdf", "panda/panda.urdf", "panda/panda_primitives.urdf",
+                           "ur5/ur5.urdf", "stretch/stretch_re2.urdf", "talos/talos.urdf"}) {
+    for (const UrdfCollision& c : read_urdf_collisions(std::string(KINSWEEP_TEST_DATA) + "/" + urdf)) {
+      if (c.shape != UrdfCollision::Shape::Box && c.shape != UrdfCollision::Shape::Cylinder) continue;
+      MeshCase m{std::string(c.shape == UrdfCollision::Shape::Box ? "box " : "cylinder ") + c.body,
+                 collision_ssch(c).points};
+      const bool seen = std::any_of(out.begin(), out.end(), [&](const MeshCase& o) { return o.vertices == m.vertices; });
+      if (!seen) out.push_back(std::move(m));
+    }
+  }
+  return out;
+}
+
+/// Samples of conv(vertices): a third the vertices themselves, a third near the hull's
+/// surface (convex combinations of the three most extreme vertices along a random
+/// direction), a third inside (random convex combinations).
+std::vector<Vec3> hull_samples(const std::vector<Vec3>& vertices, int count, testing::Rng& rng) {
+  std::vector<Vec3> out;
+  std::vector<std::size_t> order(vertices.size());
+  for (int s = 0; s < count; ++s) {
+    Ssch part;
+    if (s % 3 == 0) {
+      part.points = {vertices[rng() % vertices.size()]};
+    } else if (s % 3 == 1) {
+      const Vec3 u = testing::random_unit(rng);
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      const std::size_t k = std::min<std::size_t>(3, vertices.size());
+      std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                        [&](std::size_t a, std::size_t b) { return u.dot(vertices[a]) > u.dot(vertices[b]); });
+      for (std::size_t i = 0; i < k; ++i) part.points.push_back(vertices[order[i]]);
+    } else {
+      part.points = vertices;
+    }
+    Ssch inner = part;
+    if (s % 3 == 2) {  // a random convex combination of all, not only near a vertex
+      std::vector<double> w(inner.points.size());
+      double sum = 0.0;
+      for (double& x : w) sum += (x = -std::log(testing::uniform(rng, 1e-12, 1.0)));
+      Vec3 p = Vec3::Zero();
+      for (std::size_t i = 0; i < w.size(); ++i) p += (w[i] / sum) * inner.points[i];
+      out.push_back(p);
+    } else {
+      out.push_back(testing::sample_body_point(rng, inner));
+    }
+  }
+  return out;
+}
+
+/// Certified containment of the samples; returns the largest excess relative to the
+/// shape's size (<= 0 inside; near 0 when the samples reach the SSCH's boundary).
+double sampled_excess(const FitResult& fit, const std::vector<Vec3>& samples, double size, int* near_boundary) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const Vec3& x : samples) {
+    const double e = testing::ssch_excess(fit.ssch.view(), x);
+    EXPECT_LE(e, 0.0);
+    worst = std::max(worst, e / size);
+    if (e > -0.01 * size) ++*near_boundary;
+  }
+  return worst;
+}
+
+/// Volume targets: at N = 4 a box or cylinder is within 2 times its hull, except boxes
+/// whose shortest side is more than half the longest: four points can only make a
+/// rounded slab or a tetrahedron, and for a cube the best found is 2.44 (2.5 asserted).
+/// At N = 8, within 1.3.
+TEST(Fit, PrimitivesMeetTheVolumeTargets) {
+  const std::vector<MeshCase> cases = primitive_cases();
+  ASSERT_GE(cases.size(), 20u);
+  testing::Rng rng(21);
+  int near = 0, samples = 0;
+  double worst = -1e300;
+  for (const MeshCase& m : cases) {
+    Vec3 lo = m.vertices[0], hi = m.vertices[0];
+    for (const Vec3& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const double size = (hi - lo).norm();
+    const std::vector<Vec3> x = hull_samples(m.vertices, 600, rng);
+    const Vec3 side = hi - lo;
+    const bool chunky_box = m.name.starts_with("box") && side.minCoeff() > 0.5 * side.maxCoeff();
+    for (const auto& [n, target] : {std::pair{4, chunky_box ? 2.5 : 2.0}, std::pair{8, 1.3}}) {
+      FitOptions o;
+      o.max_points = n;
+      o.volume_samples = 0;
+      const FitResult fit = fit_ssch(m.vertices, o);
+      EXPECT_LE(fit.ssch.points.size(), std::size_t(n)) << m.name;
+      const double ratio = fit.ssch_volume / fit.hull_volume;
+      EXPECT_LE(ratio, target) << m.name << " N " << n;
+      EXPECT_NEAR(fit.ssch_volume, ssch_volume(fit.ssch.points, fit.ssch.radius), 1e-12);
+      worst = std::max(worst, sampled_excess(fit, x, size, &near));
+      samples += static_cast<int>(x.size());
+    }
+  }
+  // Non-vacuous: samples reach the boundary (the SSCHs are tight at some vertex).
+  EXPECT_GT(worst, -1e-6);
+  EXPECT_GT(near, samples / 50);
+  std::printf("%zu primitives, %d samples, %d within 1%% of the boundary, worst excess %.3g of the size\n",
+              cases.size(), samples, near, worst);
+}
+
+TEST(Fit, VolumeDescentContainsSampledMeshPoints) {
+  const std::vector<MeshCase> meshes = test_meshes();
+  testing::Rng rng(8);
+  int near = 0, samples = 0;
+  double worst = -1e300;
+  for (const MeshCase& m : meshes) {
+    const std::vector<Vec3> hull = hull_ssch(m.vertices).points;
+    Vec3 lo = hull[0], hi = hull[0];
+    for (const Vec3& v : hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const std::vector<Vec3> x = hull_samples(hull, 900, rng);
+    FitOptions o;
+    o.max_points = 4;
+    o.volume_samples = 0;
+    const FitResult fit = fit_ssch(m.vertices, o);
+    for (const Vec3& v : m.vertices) EXPECT_LE(point_hull_distance(fit.ssch.points, v), fit.ssch.radius) << m.name;
+    worst = std::max(worst, sampled_excess(fit, x, (hi - lo).norm(), &near));
+    samples += static_cast<int>(x.size());
+  }
+  EXPECT_GT(worst, -1e-6);
+  EXPECT_GT(near, samples / 50);
+  std::printf("%zu meshes at N = 4, %d samples, %d within 1%% of the boundary, worst excess %.3g of the size\n",
+              meshes.size(), samples, near, worst);
+}
+
+/// The descent stops in local optima that differ with N, so the volume is not monotone
+/// in N; on these clouds it grows by at most 3% (10% asserted) from one N to the next.
+TEST(Fit, VolumeDoesNotGrowMuchWithN) {
+  std::mt19937_64 rng(5);
+  double worst = 0.0;
+  for (int kind = 0; kind < 4; ++kind) {
+    const std::vector<Vec3> cloud = random_cloud(kind, 300, rng);
+    double previous = std::numeric_limits<double>::infinity();
+    for (int n = 2; n <= 12; n += 2) {
+      FitOptions o;
+      o.max_points = n;
+      o.volume_samples = 0;
+      const double v = fit_ssch(cloud, o).ssch_volume;
+      EXPECT_LE(v, 1.10 * previous) << "kind " << kind << " N " << n;
+      if (std::isfinite(previous)) worst = std::max(worst, v / previous - 1.0);
+      previous = std::min(previous, v);
+    }
+  }
+  std::printf("largest growth of the volume with N: %.1f%%\n", 100.0 * worst);
 }
 
 TEST(Fit, RealMeshesAreContained) {
@@ -140,8 +290,8 @@ TEST(Fit, RealMeshesAreContained) {
       const FitResult fit = fit_ssch(m.vertices, o);
       EXPECT_LE(fit.ssch.points.size(), std::size_t(n)) << m.name;
       const double worst = check_contains(fit, m.vertices, 300);
-      EXPECT_LE(fit.ssch.radius, previous) << m.name << " N " << n;
-      previous = fit.ssch.radius;
+      EXPECT_LE(fit.ssch_volume, 1.10 * previous) << m.name << " N " << n;
+      previous = std::min(previous, fit.ssch_volume);
       std::printf("%-16s N=%2d  %6zu vertices  r = %.4f m  worst certified excess %.3g m\n", m.name.c_str(), n,
                   m.vertices.size(), fit.ssch.radius, worst);
     }
@@ -195,26 +345,33 @@ TEST(Fit, InputErrorsThrow) {
   EXPECT_THROW(fit_ssch(std::vector<Vec3>{}), Error);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(fit_ssch(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(nan, 0, 0)}), Error);
+  try {  // the message names the vertex
+    fit_ssch(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, nan, 0)});
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 2 of 3"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(fit_ssch(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(0, std::numeric_limits<double>::infinity(), 0)}),
                Error);
   EXPECT_THROW(fit_ssch(std::vector<Vec3>{Vec3(0, 0, 0)}, FitOptions{.max_points = 0}), Error);
 }
 
-/// The figures of docs/fitting.md: radius, volume ratio and time for both methods.
+/// The figures of docs/fitting.md: radius, volume ratio and time for the volume descent,
+/// the radius-only greedy fit and the directions.
 TEST(Fit, FiguresTable) {
   const std::vector<MeshCase> meshes = test_meshes();
-  std::printf("| mesh | hull pts | N | greedy r [mm] | vol ratio | ms | greedy, no improvement r [mm] | vol ratio | ms "
+  std::printf("| mesh | hull pts | N | volume descent r [mm] | vol ratio | ms | greedy radius r [mm] | vol ratio | ms "
               "| directions r [mm] | vol ratio | ms |\n");
   double worst_excess = -1e300;
   for (const MeshCase& m : meshes) {
     const std::size_t hull_points = hull_ssch(m.vertices).points.size();
-    for (int n : {8, 12, 16}) {
+    for (int n : {4, 8, 12, 16}) {
       double r[3], ratio[3], ms[3];
       for (int k = 0; k < 3; ++k) {
         FitOptions o;
         o.max_points = n;
         o.method = k < 2 ? FitOptions::Method::Greedy : FitOptions::Method::Directions;
-        if (k == 1) o.improvement_passes = 0;
+        o.descend_volume = k == 0;
         o.volume_samples = 0;
         const auto t0 = std::chrono::steady_clock::now();
         const FitResult timed = fit_ssch(m.vertices, o);

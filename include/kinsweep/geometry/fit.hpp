@@ -16,8 +16,12 @@ struct FitOptions {
   int max_points = 12;
 
   enum class Method {
-    /// Start from the hull vertices, drop the point whose removal raises the required
-    /// radius least until max_points remain (lazy greedy), then local improvement.
+    /// The tightest. With descend_volume: the least volume found from shape families
+    /// (sphere, capsule, rounded slab, rounded box, polygons and prisms in the hull's
+    /// principal frame), from the greedy subset of hull vertices, and by compass
+    /// search over the points. Without: the greedy subset (drop the point whose
+    /// removal raises the required radius least until max_points remain), then local
+    /// improvement of the radius.
     Greedy,
     /// Keep the extreme hull vertices along max_points fixed directions
     /// (reduction_directions), radius by the same exact check.
@@ -25,7 +29,12 @@ struct FitOptions {
   };
   Method method = Method::Greedy;
 
-  /// Passes of local improvement after the greedy stage (Greedy only): each kept point
+  /// Greedy only: minimise the SSCH's volume over points anywhere (docs/fitting.md,
+  /// "Volume descent"); false keeps to hull vertices and minimises the radius.
+  bool descend_volume = true;
+
+  /// Passes of local improvement after the greedy stage (Greedy without
+  /// descend_volume only): each kept point
   /// is moved along a few directions and a move is kept when the required radius drops.
   int improvement_passes = 3;
 
@@ -40,18 +49,21 @@ struct FitResult {
   Ssch ssch;
   /// Volume of conv(vertices) (qhull; 0 for flat sets).
   double hull_volume = 0.0;
+  /// vol(conv ssch.points ⊕ B_ssch.radius), exact by Steiner's formula (ssch_volume.hpp).
+  double ssch_volume = 0.0;
   /// Monte-Carlo estimate of the SSCH's volume (0 when volume_samples = 0).
   double ssch_volume_estimate = 0.0;
   /// max over input vertices of d(v, conv(points)) − r_fit, where r_fit is the radius
   /// the fit found on the hull vertices; <= 0 when that radius already covered all.
   double max_excess_before_growth = 0.0;
-  /// Greedy: distance evaluations of candidate removals plus improvement moves tried;
-  /// Directions: 1.
+  /// Greedy: distance evaluations of candidate removals plus improvement moves tried, or
+  /// candidates measured by the volume descent; Directions: 1.
   int iterations = 0;
 };
 
 /// Fits an SSCH of at most options.max_points points around `vertices`.
-/// Throws Error for an empty set, non-finite coordinates or max_points < 1.
+/// Throws Error for an empty set, a non-finite coordinate (naming the vertex) or
+/// max_points < 1.
 FitResult fit_ssch(std::span<const Vec3> vertices, const FitOptions& options = {});
 
 /// d(x, conv(points)), exact up to ~1e-12 relative: ssch_distance's GJK, falling back
