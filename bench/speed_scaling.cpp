@@ -131,6 +131,23 @@ int main(int argc, char** argv) {
                     cold.median_us, cold.max_us, "", warm.scale, warm.cycles, warm.median_us, warm.max_us);
       }
     }
+    // The worst case in cycles: nothing certified, not even λ = 0 (a safety distance of 1 m
+    // stops every posture of the room), so the search runs to max_cycles.
+    LoadOptions far;
+    far.safety_distance = 1.0;
+    std::vector<std::string> warnings;  // rigid pairs within 1 m: expected, not printed
+    far.warnings = &warnings;
+    const Model stop_model = load_model("models/justin_like/justin_like.yaml", far);
+    Workspace stop_ws(stop_model);
+    const State state = fig8_state(stop_model, doc, 1.0);
+    for (const bool verdict_cycle : {false, true}) {
+      SpeedScalingOptions o;
+      if (verdict_cycle) o.cycle.refine_below = stop_model.safety_distance();
+      const Figures cold = measure(stop_model, state, stop_ws, o, false, reps);
+      std::printf("%5s %-8s %6s | %-7s %7.4f %6d %10.1f %10.1f |  (safety distance 1 m: nothing certified)\n", "1",
+                  verdict_cycle ? "verdict" : "exact", "STOP", "", cold.scale, cold.max_cycles_seen, cold.median_us,
+                  cold.max_us);
+    }
   } catch (const Error& e) {
     std::fprintf(stderr, "kinsweep_speed_scaling: %s\n", e.what());
     return 2;

@@ -50,6 +50,18 @@ State moving(const Model& model, double q, double v) {
   return s;
 }
 
+// A model with the workspaces of the cycle and of the query.
+struct Scene {
+  explicit Scene(double post_angle, double velocity_uncertainty = 0.01)
+      : model(arm_and_post(post_angle, velocity_uncertainty)), ws(model), sws(model) {}
+  SpeedScalingResult scale(const State& state, const SpeedScalingOptions& options = {}) {
+    return speed_scale(model, state, ws, sws, options);
+  }
+  Model model;
+  Workspace ws;
+  SpeedScalingWorkspace sws;
+};
+
 // The verdict of one cycle on `state` scaled by λ, in a fresh workspace.
 Verdict verdict_at(const Model& model, const State& state, double scale) {
   State scaled;
@@ -59,12 +71,11 @@ Verdict verdict_at(const Model& model, const State& state, double scale) {
 }
 
 TEST(SpeedScaling, FullCycleSafeGivesOneInOneCycle) {
-  const Model model = arm_and_post(1.5);
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
+  Scene scene(1.5);
+  const Model& model = scene.model;
   const State state = moving(model, 0.0, 1.0);
-  ASSERT_EQ(run_cycle(model, state, ws).verdict, Verdict::Safe);
-  const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+  ASSERT_EQ(run_cycle(model, state, scene.ws).verdict, Verdict::Safe);
+  const SpeedScalingResult r = scene.scale(state);
   EXPECT_EQ(r.verdict, Verdict::Safe);
   EXPECT_EQ(r.scale, 1.0);
   EXPECT_EQ(r.cycles, 1);
@@ -73,13 +84,12 @@ TEST(SpeedScaling, FullCycleSafeGivesOneInOneCycle) {
 }
 
 TEST(SpeedScaling, ReturnedScaleIsCertifiedAndNearTheEdge) {
-  const Model model = arm_and_post(0.2);
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
+  Scene scene(0.2);
+  const Model& model = scene.model;
   const State state = moving(model, 0.0, 1.0);
-  ASSERT_EQ(run_cycle(model, state, ws).verdict, Verdict::Stop);
+  ASSERT_EQ(run_cycle(model, state, scene.ws).verdict, Verdict::Stop);
   const SpeedScalingOptions options;
-  const SpeedScalingResult r = speed_scale(model, state, ws, sws, options);
+  const SpeedScalingResult r = scene.scale(state, options);
   ASSERT_EQ(r.verdict, Verdict::Safe);
   EXPECT_GT(r.scale, 0.0);
   EXPECT_LT(r.scale, 1.0);
@@ -98,11 +108,10 @@ TEST(SpeedScaling, RandomStatesReturnOnlyCertifiedScales) {
   std::uniform_real_distribution<double> angle(0.08, 0.6), q(-0.05, 0.05), v(-0.5, 2.0);
   int partial = 0, stops = 0;
   for (int k = 0; k < 40; ++k) {
-    const Model model = arm_and_post(angle(rng));
-    Workspace ws(model);
-    SpeedScalingWorkspace sws(model);
+    Scene scene(angle(rng));
+    const Model& model = scene.model;
     const State state = moving(model, q(rng), v(rng));
-    const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+    const SpeedScalingResult r = scene.scale(state);
     ASSERT_EQ(r.error, StateError::None);
     if (r.verdict == Verdict::Stop) {
       EXPECT_EQ(r.scale, 0.0);
@@ -118,10 +127,8 @@ TEST(SpeedScaling, RandomStatesReturnOnlyCertifiedScales) {
 }
 
 TEST(SpeedScaling, NothingSafeStopsWithScaleZero) {
-  const Model model = arm_and_post(0.05);  // the cubes overlap at rest
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
-  const SpeedScalingResult r = speed_scale(model, moving(model, 0.0, 1.0), ws, sws);
+  Scene scene(0.05);  // the cubes overlap at rest
+  const SpeedScalingResult r = scene.scale(moving(scene.model, 0.0, 1.0));
   EXPECT_EQ(r.verdict, Verdict::Stop);
   EXPECT_EQ(r.scale, 0.0);
   EXPECT_EQ(r.error, StateError::None);
@@ -129,7 +136,7 @@ TEST(SpeedScaling, NothingSafeStopsWithScaleZero) {
   EXPECT_EQ(r.workspace_scale, 0.0);
   EXPECT_FALSE(r.out_of_budget);
   EXPECT_EQ(r.cycle.verdict, Verdict::Stop);
-  EXPECT_EQ(sws.warm_scale(), 0.0);
+  EXPECT_EQ(scene.sws.warm_scale(), 0.0);
 }
 
 // λ = 0 is not the smallest motion set: with velocity uncertainty and latency the arm may
@@ -140,9 +147,8 @@ TEST(SpeedScaling, ZeroCanStopWhereFullSpeedIsSafe) {
   const State state = moving(model, 0.0, 0.6);
   ASSERT_EQ(verdict_at(model, state, 0.0), Verdict::Stop);
   ASSERT_EQ(verdict_at(model, state, 1.0), Verdict::Safe);
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
-  const SpeedScalingResult r = speed_scale(model, state, ws, sws);
+  Scene scene(-0.14, 0.5);
+  const SpeedScalingResult r = scene.scale(state);
   EXPECT_EQ(r.verdict, Verdict::Safe);
   EXPECT_EQ(r.scale, 1.0);
 }
@@ -201,12 +207,11 @@ TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
 }
 
 TEST(SpeedScaling, BadInputsStopNamingTheInput) {
-  const Model model = arm_and_post(1.5);
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
+  Scene scene(1.5);
+  const Model& model = scene.model;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (const auto& [q, v] : {std::pair{0.0, nan}, std::pair{nan, 1.0}, std::pair{0.0, inf}}) {
-    const SpeedScalingResult r = speed_scale(model, moving(model, q, v), ws, sws);
+    const SpeedScalingResult r = scene.scale(moving(model, q, v));
     EXPECT_EQ(r.verdict, Verdict::Stop);
     EXPECT_EQ(r.scale, 0.0);
     EXPECT_EQ(r.error, StateError::NonFinite);
@@ -214,7 +219,7 @@ TEST(SpeedScaling, BadInputsStopNamingTheInput) {
     EXPECT_EQ(r.cycles, 1);
     EXPECT_NE(describe_error(model, r.cycle).find("'j1'"), std::string::npos) << describe_error(model, r.cycle);
   }
-  const SpeedScalingResult wrong = speed_scale(model, State{}, ws, sws);
+  const SpeedScalingResult wrong = scene.scale(State{});
   EXPECT_EQ(wrong.verdict, Verdict::Stop);
   EXPECT_EQ(wrong.error, StateError::WrongSize);
 }
@@ -244,24 +249,21 @@ TEST(SpeedScaling, ScalesJointAndVehicleVelocitiesOnly) {
 }
 
 TEST(SpeedScaling, AllocatesNothing) {
-  const Model model = arm_and_post(0.2);
-  Workspace ws(model);
-  SpeedScalingWorkspace sws(model);
+  Scene scene(0.2);
+  const Model& model = scene.model;
   const State partial = moving(model, 0.0, 1.0), safe = moving(model, 0.0, -1.0), bad = moving(model, 0.0, std::nan(""));
-  const Model overlap_model = arm_and_post(0.05);
-  Workspace overlap_ws(overlap_model);
-  SpeedScalingWorkspace overlap_sws(overlap_model);
-  const State overlap = moving(overlap_model, 0.0, 1.0);
-  speed_scale(model, partial, ws, sws);  // warm-up
-  speed_scale(overlap_model, overlap, overlap_ws, overlap_sws);
+  Scene overlap_scene(0.05);
+  const State overlap = moving(overlap_scene.model, 0.0, 1.0);
+  scene.scale(partial);  // warm-up
+  overlap_scene.scale(overlap);
   SpeedScalingOptions budgeted;
   budgeted.budget_us = 1e6;
   const long before = testing::allocations.load();
   for (int i = 0; i < 50; ++i) {
-    speed_scale(model, partial, ws, sws);
-    speed_scale(model, safe, ws, sws, budgeted);
-    speed_scale(model, bad, ws, sws);
-    speed_scale(overlap_model, overlap, overlap_ws, overlap_sws);
+    scene.scale(partial);
+    scene.scale(safe, budgeted);
+    scene.scale(bad);
+    overlap_scene.scale(overlap);
   }
   EXPECT_EQ(testing::allocations.load() - before, 0);
 }
