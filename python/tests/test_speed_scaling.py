@@ -1,11 +1,14 @@
 """Monitor.speed_scale: the certified fraction of the velocities (docs/speed-scaling.md)."""
 
+import json
 import math
+import os
+import subprocess
 
 import pytest
 
 import kinsweep
-from conftest import panda_state
+from conftest import PANDA_SRDF, PANDA_URDF, panda_state
 
 
 def scaled(state, scale):
@@ -70,3 +73,22 @@ def test_volumes_need_a_cycle_after_the_search(monitor):
         monitor.volumes("panda_link3")
     monitor.cycle()
     assert monitor.volumes("panda_link3")
+
+
+@pytest.mark.skipif(not os.environ.get("KINSWEEP_CLI"), reason="KINSWEEP_CLI (path of the kinsweep binary) not set")
+def test_cli_reports_the_same_scale(monitor, tmp_path):
+    state = panda_state(4.0)
+    state_file = tmp_path / "state.json"
+    state_file.write_text(json.dumps(state))
+    common = [str(PANDA_URDF), "--srdf", str(PANDA_SRDF), "--state", str(state_file), "--speed-scale"]
+    ours = monitor.speed_scale(state)
+    run = subprocess.run([os.environ["KINSWEEP_CLI"], "sweep", *common, "--json"], capture_output=True, text=True,
+                         timeout=60)
+    assert run.returncode == 3, run.stderr  # the full cycle stops
+    doc = json.loads(run.stdout)
+    assert doc["stop"] is True
+    assert doc["speed_scale"]["scale"] == ours["scale"] and doc["speed_scale"]["cycles"] == ours["cycles"]
+    assert doc["speed_scale"]["stop"] is False and doc["speed_scale"]["out_of_budget"] is False
+    run = subprocess.run([os.environ["KINSWEEP_CLI"], "check", *common], capture_output=True, text=True, timeout=60)
+    assert f"speed scale: {ours['scale']:.4f} of the velocities certified SAFE ({ours['cycles']} cycles" in run.stdout
+    assert run.stdout.rstrip().endswith("verdict: STOP")
