@@ -223,11 +223,33 @@ FitResult fit_ssch(std::span<const Vec3> vertices, const FitOptions& options) {
     result.iterations = 1;
     r_fit = required_radius(points, check, std::numeric_limits<double>::infinity());
   } else if (options.descend_volume) {
-    std::vector<std::vector<Vec3>> seeds;
-    seeds.push_back(greedy_set(check, greedy_order(check, n, &result.iterations), n));
-    const detail::DescentResult d = detail::descend_volume(check, n, seeds, &result.iterations);
-    points = d.points;
-    r_fit = d.radius;
+    // Constraint generation: descend on a working set of hull vertices (the extremes
+    // along 48 directions), then add the vertices the result leaves farthest outside and
+    // descend again. Meshes have up to ~1000 hull vertices, and every candidate costs
+    // one distance per vertex of the working set.
+    std::vector<Vec3> work = check;
+    if (work.size() > 64) {
+      const std::vector<Vec3> dirs = reduction_directions(48);
+      std::vector<unsigned char> flags(work.size());
+      double growth = 0.0;
+      work.resize(reduce_points(work.data(), work.size(), dirs, flags.data(), &growth));
+    }
+    for (int round = 0;; ++round) {
+      std::vector<std::vector<Vec3>> seeds;
+      if (work.size() > n) seeds.push_back(greedy_set(work, greedy_order(work, n, &result.iterations), n));
+      const detail::DescentResult d = detail::descend_volume(work, n, seeds, &result.iterations);
+      points = d.points;
+      std::vector<std::pair<double, std::size_t>> outside;
+      r_fit = 0.0;
+      for (std::size_t i = 0; i < check.size(); ++i) {
+        const double dist = point_hull_distance(points, check[i]);
+        r_fit = std::max(r_fit, dist);
+        if (dist > d.radius) outside.emplace_back(-dist, i);
+      }
+      if (outside.empty() || round == 3) break;
+      std::sort(outside.begin(), outside.end());
+      for (std::size_t k = 0; k < std::min<std::size_t>(16, outside.size()); ++k) work.push_back(check[outside[k].second]);
+    }
   } else {
     // F(m) = improve(greedy set of m points) depends on the input and m only; returning
     // the best F(m) over m <= N makes the radius non-increasing in N, which local

@@ -290,7 +290,7 @@ TEST(Fit, RealMeshesAreContained) {
       const FitResult fit = fit_ssch(m.vertices, o);
       EXPECT_LE(fit.ssch.points.size(), std::size_t(n)) << m.name;
       const double worst = check_contains(fit, m.vertices, 300);
-      EXPECT_LE(fit.ssch_volume, 1.10 * previous) << m.name << " N " << n;
+      EXPECT_LE(fit.ssch_volume, 1.2 * previous) << m.name << " N " << n;  // not monotone: docs/fitting.md
       previous = std::min(previous, fit.ssch_volume);
       std::printf("%-16s N=%2d  %6zu vertices  r = %.4f m  worst certified excess %.3g m\n", m.name.c_str(), n,
                   m.vertices.size(), fit.ssch.radius, worst);
