@@ -84,9 +84,10 @@ target_link_libraries(kinsweep_sensor_io PUBLIC kinsweep
 target_include_directories(kinsweep_sensor_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # Certified motion validation for OMPL planners (docs/ompl.md): only when OMPL is found;
-# the core never depends on it.
+# the core never depends on it. The sanitizer trees (scripts/hardening) leave it out:
+# OMPL and Boost are not instrumented, and its tests and example plan for seconds.
 find_package(ompl QUIET)
-if(OMPL_FOUND)
+if(OMPL_FOUND AND NOT KINSWEEP_SANITIZE)
   file(GLOB_RECURSE KINSWEEP_OMPL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ompl/*.cpp)
   add_library(kinsweep_ompl ${KINSWEEP_OMPL_SOURCES})
   add_library(kinsweep::ompl ALIAS kinsweep_ompl)
@@ -102,7 +103,11 @@ if(OMPL_FOUND)
   endforeach()
   target_link_libraries(kinsweep_ompl PUBLIC kinsweep ${KINSWEEP_OMPL_LIBRARIES})
 endif()
-message(STATUS "kinsweep OMPL integration: ${OMPL_FOUND} ${OMPL_VERSION}")
+if(TARGET kinsweep_ompl)
+  message(STATUS "kinsweep OMPL integration: on (OMPL ${OMPL_VERSION})")
+else()
+  message(STATUS "kinsweep OMPL integration: off (OMPL found: ${OMPL_FOUND}; sanitizers: '${KINSWEEP_SANITIZE}')")
+endif()
 
 if(KINSWEEP_BUILD_CLI)
   add_subdirectory(bench)

@@ -271,19 +271,15 @@ std::vector<Query> make_queries(const PlanningSpace& space, const Robot& r, cons
   const int tool = model.find_frame(r.tool_frame);
   require(tool >= 0, "no frame '" + r.tool_frame + "'");
   std::mt19937 rng(seed);
+  // Planned coordinates go into q through an OMPL state of the space.
+  ob::ScopedState<ob::RealVectorStateSpace> st(space.make_state_space());
   auto sample = [&](bool in_goal) {
     std::vector<double> q = space.fixed_configuration();
-    const std::vector<double> q_fixed = q;
     for (long attempt = 0; attempt < 20000000; ++attempt) {
-      std::vector<double> x(space.dimension());
-      for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t i = 0; i < space.dimension(); ++i) {
         const Interval& range = *model.inputs()[static_cast<std::size_t>(space.input(i))].limits;
-        x[i] = std::uniform_real_distribution<double>(range.lo, range.hi)(rng);
+        st[static_cast<unsigned>(i)] = std::uniform_real_distribution<double>(range.lo, range.hi)(rng);
       }
-      // Planned coordinates in q: through an OMPL state of the space.
-      auto ompl_space = space.make_state_space();
-      ob::ScopedState<ob::RealVectorStateSpace> st(ompl_space);
-      for (std::size_t i = 0; i < x.size(); ++i) st[static_cast<unsigned>(i)] = x[i];
       space.configuration(st.get(), q);
       if (in_goal &&
           !s.goal.contains(frame_poses(model, configuration_state(model, q))[static_cast<std::size_t>(tool)].translation()))

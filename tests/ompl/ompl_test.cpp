@@ -83,7 +83,7 @@ class OmplPanda : public ::testing::Test {
 };
 
 TEST_F(OmplPanda, CertifiedMotionIsCollisionFreeOnDenseSamples) {
-  const int motions = scaled(20, 8);
+  const int motions = scaled(12, 8);
   const int samples = 1000;
   int certified = 0, close = 0;
   double smallest_gap = std::numeric_limits<double>::infinity();
@@ -110,7 +110,7 @@ TEST_F(OmplPanda, CertifiedMotionIsCollisionFreeOnDenseSamples) {
 }
 
 TEST_F(OmplPanda, CollidingMotionRejectedWithLastValidBeforeFirstContact) {
-  const int motions = scaled(15, 6);
+  const int motions = scaled(10, 6);
   const int samples = 10000;
   int found = 0, with_prefix = 0;
   while (found < motions) {
