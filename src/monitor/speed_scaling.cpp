@@ -91,10 +91,11 @@ SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace
   if (!invalid && !found && scalable) {
     // One cycle stays kept for λ = 0 while nothing is certified.
     const auto room = [&] { return found ? r.cycles < max_cycles : r.cycles < max_cycles - 1; };
-    // Warm start: the last query's λ, then its neighbour above (it held) or below.
+    // Warm start: the last query's λ (λ = 1 was just evaluated), then its neighbour above
+    // (it held) or below.
     const double warm = sws.warm_scale_, step = 2.0 * std::max(options.tolerance, 0.0);
-    if (warm > 0.0 && warm < 1.0 && room()) {
-      evaluate(warm);
+    if (warm > 0.0 && warm <= 1.0 && room()) {
+      if (warm < 1.0) evaluate(warm);
       const double next = found ? warm + step : warm - step;
       if (!invalid && next > lo && next < hi && !bracketed() && room()) evaluate(next);
     }

@@ -177,6 +177,23 @@ TEST(SpeedScaling, WarmStartTakesFewerCycles) {
   EXPECT_LT(warm_cycles, cold_cycles * 3 / 4) << "warm " << warm_cycles << " cold " << cold_cycles;
 }
 
+// The edge just crossing λ = 1 (the robot nears the post): after a query that kept full
+// speed, λ = 1, 1 - 2·tol and one halving bracket it.
+TEST(SpeedScaling, WarmStartFromFullSpeed) {
+  Scene scene(0.2);
+  const double edge = scene.scale(moving(scene.model, 0.0, 1.0)).scale;  // of velocity 1
+  scene.sws.reset();
+  ASSERT_EQ(scene.scale(moving(scene.model, 0.0, 0.99 * edge)).scale, 1.0);
+  ASSERT_EQ(scene.sws.warm_scale(), 1.0);
+  const State state = moving(scene.model, 0.0, 1.01 * edge);
+  const SpeedScalingResult r = scene.scale(state);
+  EXPECT_EQ(r.verdict, Verdict::Safe);
+  EXPECT_EQ(verdict_at(scene.model, state, r.scale), Verdict::Safe);
+  EXPECT_GT(r.scale, 0.95);
+  EXPECT_LE(r.cycles, 3);
+  EXPECT_FALSE(r.out_of_budget);
+}
+
 TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
   const Model model = arm_and_post(0.2);
   Workspace ws(model);

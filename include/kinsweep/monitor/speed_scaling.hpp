@@ -49,16 +49,17 @@ struct SpeedScalingResult {
 class SpeedScalingWorkspace {
  public:
   explicit SpeedScalingWorkspace(const Model& model);
-  /// The λ the last query returned (0 after a Stop): the next query tries it second.
+  /// The λ the last query returned (0 after a Stop, and before the first query): the next
+  /// query tries it and a neighbour after λ = 1. 0: no warm start.
   double warm_scale() const { return warm_scale_; }
   /// Forget the warm start: the next query searches cold.
-  void reset() { warm_scale_ = 1.0; }
+  void reset() { warm_scale_ = 0.0; }
 
  private:
   friend SpeedScalingResult speed_scale(const Model&, const State&, Workspace&, SpeedScalingWorkspace&,
                                         const SpeedScalingOptions&);
   State scaled_;
-  double warm_scale_ = 1.0;
+  double warm_scale_ = 0.0;
 };
 
 /// `state` with every velocity scaled by `scale`: the velocity of each 1-DOF input in
@@ -70,7 +71,8 @@ void scale_state(const State& state, double scale, State& out);
 
 /// The largest λ found in [0, 1] whose scaled state (scale_state) a cycle certifies
 /// SAFE, by bisection: λ = 1 first (one cycle when the full cycle is safe); then the
-/// warm start (the last query's λ) and a neighbour 2·tolerance from it; then halving
+/// warm start (the last query's λ, when positive) and a neighbour 2·tolerance from it,
+/// above it when it held, else below; then halving
 /// of the interval between the largest certified λ and the smallest uncertified one
 /// above it; λ = 0 last when nothing else was certified. Monotonicity in λ is not
 /// assumed: a larger safe λ may be missed, but the λ returned was itself evaluated and
