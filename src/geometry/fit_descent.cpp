@@ -5,9 +5,8 @@
 #include <limits>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
-
 #include "kinsweep/geometry/fit.hpp"
+#include "kinsweep/geometry/principal_axes.hpp"
 #include "kinsweep/geometry/ssch_volume.hpp"
 
 namespace kinsweep::detail {
@@ -199,15 +198,9 @@ struct Candidate {
 DescentResult descend_volume(std::span<const Vec3> hull, std::size_t n, std::span<const std::vector<Vec3>> seeds,
                              int* evaluations) {
   Objective objective(hull, evaluations);
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : hull) centroid += p;
-  centroid /= double(hull.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : hull) cov += (p - centroid) * (p - centroid).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   // Principal axes find a turned box or cylinder; the body's own axes cover the cases
   // where they are ill-defined (a cube, a square-section bar).
-  const Frame frames[2] = {box_frame(hull, eig.eigenvectors()), box_frame(hull, Eigen::Matrix3d::Identity())};
+  const Frame frames[2] = {box_frame(hull, principal_axes(hull)), box_frame(hull, Eigen::Matrix3d::Identity())};
   const int best_frame = frames[0].half.prod() <= frames[1].half.prod() ? 0 : 1;
 
   std::vector<Candidate> candidates;

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
+#include "kinsweep/geometry/principal_axes.hpp"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -166,15 +166,11 @@ bool polytope_measures(std::span<const Vec3> points, HullMeasures* m) {
 
 HullMeasures hull_measures(std::span<const Vec3> points) {
   HullMeasures m;
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : points) centroid += p;
-  centroid /= double(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : points) cov += (p - centroid) * (p - centroid).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Vec3 centroid;
+  const Mat3 axes = principal_axes(points, &centroid);
   Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(0.0);
   for (const Vec3& p : points) {
-    const Vec3 q = eig.eigenvectors().transpose() * (p - centroid);
+    const Vec3 q = axes.transpose() * (p - centroid);
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
   }
@@ -190,7 +186,7 @@ HullMeasures hull_measures(std::span<const Vec3> points) {
     std::vector<Eigen::Vector2d> q;
     q.reserve(points.size());
     for (const Vec3& p : points)
-      q.emplace_back(eig.eigenvectors().col(2).dot(p - centroid), eig.eigenvectors().col(1).dot(p - centroid));
+      q.emplace_back(axes.col(2).dot(p - centroid), axes.col(1).dot(p - centroid));
     double area = 0.0, perimeter = 0.0;
     polygon_measures(q, &area, &perimeter);
     m.dimension = 2;

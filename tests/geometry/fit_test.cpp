@@ -200,6 +200,14 @@ double sampled_excess(const FitResult& fit, const std::vector<Vec3>& samples, do
 /// whose shortest side is more than half the longest: four points can only make a
 /// rounded slab or a tetrahedron, and for a cube the best found is 2.44 (2.5 asserted).
 /// At N = 8, within 1.3.
+/// Non-vacuous: the samples reach the boundary (every fit is tight at some vertex).
+void expect_boundary_reached(double worst, int near, int samples, const std::string& what) {
+  EXPECT_GT(worst, -1e-6);
+  EXPECT_GT(near, samples / 50);
+  std::printf("%s, %d samples, %d within 1%% of the boundary, worst excess %.3g of the size\n", what.c_str(), samples,
+              near, worst);
+}
+
 TEST(Fit, PrimitivesMeetTheVolumeTargets) {
   const std::vector<MeshCase> cases = primitive_cases();
   ASSERT_GE(cases.size(), 20u);
@@ -226,11 +234,7 @@ TEST(Fit, PrimitivesMeetTheVolumeTargets) {
       samples += static_cast<int>(x.size());
     }
   }
-  // Non-vacuous: samples reach the boundary (the SSCHs are tight at some vertex).
-  EXPECT_GT(worst, -1e-6);
-  EXPECT_GT(near, samples / 50);
-  std::printf("%zu primitives, %d samples, %d within 1%% of the boundary, worst excess %.3g of the size\n",
-              cases.size(), samples, near, worst);
+  expect_boundary_reached(worst, near, samples, std::to_string(cases.size()) + " primitives");
 }
 
 TEST(Fit, VolumeDescentContainsSampledMeshPoints) {
@@ -251,10 +255,7 @@ TEST(Fit, VolumeDescentContainsSampledMeshPoints) {
     worst = std::max(worst, sampled_excess(fit, x, (hi - lo).norm(), &near));
     samples += static_cast<int>(x.size());
   }
-  EXPECT_GT(worst, -1e-6);
-  EXPECT_GT(near, samples / 50);
-  std::printf("%zu meshes at N = 4, %d samples, %d within 1%% of the boundary, worst excess %.3g of the size\n",
-              meshes.size(), samples, near, worst);
+  expect_boundary_reached(worst, near, samples, std::to_string(meshes.size()) + " meshes at N = 4");
 }
 
 /// The descent stops in local optima that differ with N, so the volume is not monotone
