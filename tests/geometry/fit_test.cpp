@@ -15,6 +15,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/fit.hpp"
 #include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/geometry/primitives.hpp"
 #include "kinsweep/geometry/ssch_volume.hpp"
 #include "kinsweep/io/urdf_import.hpp"
 #include "support/containment.hpp"
@@ -327,6 +328,19 @@ TEST(Fit, DegenerateInputs) {
     EXPECT_LE(fit.ssch.points.size(), 4u);
     EXPECT_LE(fit.ssch.radius, 1e-8);
     check_contains(fit, p, 200);
+  }
+  {  // a flat mesh: a zero-length cylinder (an octagon), turned, at N = 1..4
+    Ssch disc = cylinder_ssch(0.1, 0.0);
+    const Isometry X(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+    for (Vec3& v : disc.points) v = X * v + Vec3(0.2, -0.1, 0.4);
+    for (int n : {1, 2, 3, 4}) {
+      FitOptions o;
+      o.max_points = n;
+      const FitResult fit = fit_ssch(disc.points, o);
+      EXPECT_LE(fit.ssch.points.size(), std::size_t(n));
+      EXPECT_LE(fit.ssch.radius, 0.11);  // never worse than the disc's circumscribed sphere
+      check_contains(fit, disc.points, 8);
+    }
   }
   {  // coplanar (tilted plane), N below and above the hull size
     std::vector<Vec3> p;
