@@ -113,6 +113,7 @@ TEST_F(OmplPanda, CollidingMotionRejectedWithLastValidBeforeFirstContact) {
   const int motions = scaled(10, 6);
   const int samples = 10000;
   int found = 0, with_prefix = 0;
+  std::vector<double> ratios;  // last valid time over the first sampled contact
   while (found < motions) {
     const std::vector<double> a = random_configuration();
     if (distance(a) <= 0.01) continue;
@@ -141,9 +142,13 @@ TEST_F(OmplPanda, CollidingMotionRejectedWithLastValidBeforeFirstContact) {
     for (std::size_t i = 0; i < q_last.size(); ++i) ASSERT_NEAR(q_last[i], q_expected[i], 1e-12);
     // The prefix is certified: dense samples of [0, t] are all free.
     for (int s = 0; s <= 500; ++s) ASSERT_GT(distance(lerp(a, b, t * s / 500.0)), 0.0);
-    if (t > 0.5 * t_contact) ++with_prefix;
+    if (t > 0.9 * t_contact) ++with_prefix;
+    ratios.push_back(t / t_contact);
   }
-  // The prefix is not trivially s1: most reach past half-way to the contact.
+  std::sort(ratios.begin(), ratios.end());
+  std::printf("last valid time / first sampled contact: median %.4f, smallest %.4f over %d motions\n",
+              ratios[ratios.size() / 2], ratios.front(), found);
+  // The prefix is not trivially s1: most reach past 90 % of the way to the contact.
   EXPECT_GE(with_prefix, motions / 2);
 }
 
