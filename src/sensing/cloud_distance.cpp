@@ -189,6 +189,7 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
   // What is within `tol` of best is left with its bound; 0 keeps the exact search (the
   // comparisons against best - 0 are those against best).
   const double tol = options.exact_within > 0.0 ? options.exact_within : 0.0;
+  const double stop_below = std::isnan(options.stop_at_or_below) ? -kInf : options.stop_at_or_below;
 
   double best = kInf;
   // Smallest bound of what was left unexamined (stop_above or max_exact): the result
@@ -203,6 +204,11 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
   bool limit_hit = false;
 
   while (top > 0) {
+    if (best <= stop_below) {
+      // Found one near enough: what is left keeps its bounds (the nodes on the stack).
+      for (int i = 0; i < top; ++i) left = std::min(left, shrink(q, bound[i]));
+      break;
+    }
     --top;
     const int ni = stack[top];
     // (Re-bounding a node with a slab found since it was pushed cost more than it saved.)
@@ -244,6 +250,10 @@ CloudDistance cloud_distance(SschView body, const ObstacleCloud& cloud, const Cl
           out.witness_body = v.witness_body;
           out.witness_cloud = v.witness_cloud;
           set_slab(q, v.direction);
+        }
+        if (best <= stop_below) {  // the rest of this leaf keeps the leaf's bound
+          if (i + 1 < node.begin + node.count) left = std::min(left, nb);
+          break;
         }
       }
       continue;

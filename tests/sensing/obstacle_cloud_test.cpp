@@ -374,6 +374,41 @@ TEST(CloudDistance, StopAboveAndMaxExactGiveFlaggedLowerBounds) {
   EXPECT_GT(exact_anyway, kRuns / 10);
 }
 
+/// stop_at_or_below: once a cell that near is found the query stops, with a certified
+/// lower bound at most that distance; a body farther than it gets its exact distance.
+TEST(CloudDistance, StopAtOrBelowGivesALowerBoundAtMostItsThreshold) {
+  Rng rng(26);
+  CloudQueryScratch scratch;
+  const int kRuns = testing::scaled(1500, 300);
+  int early = 0, beyond = 0, fewer = 0;
+  for (int t = 0; t < kRuns; ++t) {
+    const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
+    const ObstacleCloud cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
+    const Ssch body = random_body(rng, 10, 1.2);
+    CloudQueryOptions o;
+    o.inflation = (t % 2) ? uni(rng, 0.0, 0.03) : 0.0;
+    const CloudDistance exact = cloud_distance(body.view(), cloud, o, scratch);
+    CloudQueryOptions s = o;
+    // Thresholds on both sides of the exact distance, and above every cell of the cloud.
+    s.stop_at_or_below = t % 5 == 0 ? 10.0 : uni(rng, 0.0, 2.0) * exact.distance;
+    const CloudDistance a = cloud_distance(body.view(), cloud, s, scratch);
+    ASSERT_LE(a.distance, exact.distance);
+    if (exact.distance > s.stop_at_or_below) {
+      ASSERT_EQ(a.distance, exact.distance);
+      ASSERT_TRUE(a.exact);
+      ++beyond;
+    } else {
+      ASSERT_LE(a.distance, s.stop_at_or_below);
+      ASSERT_GE(a.distance, 0.0);
+      ++early;
+      fewer += a.cells_checked < exact.cells_checked;
+    }
+  }
+  EXPECT_GT(early, kRuns / 10);
+  EXPECT_GT(beyond, kRuns / 10);
+  EXPECT_GT(fewer, early / 10);  // it does save work
+}
+
 /// exact_within: a certified lower bound at most the tolerance below the exact value,
 /// flagged unless it is the exact value; 0, NaN and negative tolerances are exact.
 TEST(CloudDistance, ExactWithinGivesALowerBoundWithinTheTolerance) {

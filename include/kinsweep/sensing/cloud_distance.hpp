@@ -21,6 +21,11 @@ struct CloudQueryOptions {
   /// Once the distance is certified above this [m], stop with that lower bound (the
   /// verdict needs no more). Infinity: always the exact distance to the cell balls.
   double stop_above = std::numeric_limits<double>::infinity();
+  /// Once a cell at or below this distance is found [m], stop: a verdict needs no more
+  /// (the body is within it). The result is then the certified lower bound
+  /// min(found, bounds of what is left), flagged inexact when a bound left is smaller.
+  /// −∞ (the default) or NaN: never.
+  double stop_at_or_below = -std::numeric_limits<double>::infinity();
   /// Most exact SSCH-to-cell-ball distances per query; -1: no limit. Past it, the
   /// result is the certified lower bound of the nodes left (bounded cost).
   int max_exact = -1;
