@@ -69,7 +69,6 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
   std::optional<LoadedCloud> cloud;
   if (cloud_options && cloud_options->given()) {
     cloud = load_cloud(model, state, *cloud_options);  // errors name the file: exit 2, STOP
-    ws_options = cloud->world->workspace_options(ws_options);
   }
   // Tracked objects, published as captured at time 0 and checked at their file's age.
   std::optional<TrackedWorld> tracked;
@@ -82,7 +81,6 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
     for (const TrackedObject& o : tracked_file.objects) spec.max_points = std::max(spec.max_points, o.shape.points.size());
     tracked.emplace(model, spec);
     tracked->publish(tracked_file.objects, 0.0);
-    ws_options = tracked->workspace_options(ws_options);
   }
 #else
   (void)cloud_options;

@@ -159,13 +159,6 @@ SensedWorld::~SensedWorld() = default;
 std::span<const int> SensedWorld::checked_bodies(int sensor) const { return checked_[static_cast<std::size_t>(sensor)]; }
 std::span<const int> SensedWorld::check_levels(int sensor) const { return levels_[static_cast<std::size_t>(sensor)]; }
 
-WorkspaceOptions SensedWorld::workspace_options(WorkspaceOptions base) const {
-  for (const int f : check_)
-    if (std::find(base.extra_frames.begin(), base.extra_frames.end(), f) == base.extra_frames.end())
-      base.extra_frames.push_back(f);
-  return base;
-}
-
 SensorFeed::SensorFeed(const SensedWorld& world, int sensor) : world_(&world), sensor_(sensor) {}
 
 IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& capture_state, double capture_time) {
@@ -228,17 +221,12 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
 
 SensedWorkspace::SensedWorkspace(const SensedWorld& world, const Workspace& ws) {
   const Model& model = world.model();
-  std::size_t largest = 0;
+  std::vector<FrameVolumes::Entry> entries;
   for (int s = 0; s < world.sensors(); ++s) {
     const auto bodies = world.checked_bodies(s);
     const auto levels = world.check_levels(s);
     for (std::size_t k = 0; k < bodies.size(); ++k) {
-      require(ws.has_volume(bodies[k], levels[k]),
-              "sensor '" + world.spec(s).name + "': body '" + model.bodies()[static_cast<std::size_t>(bodies[k])].name +
-                  "' has no volume in frame '" + model.frames()[static_cast<std::size_t>(world.check_frame(s))].name +
-                  "': build the Workspace with SensedWorld::workspace_options()");
-      ws.bounds(bodies[k], levels[k]);  // throws unless kept
-      largest = std::max(largest, ws.volume_capacity(bodies[k], levels[k]));
+      entries.push_back(FrameVolumes::Entry{bodies[k], levels[k]});
       SensedPair p;
       p.sensor = s;
       p.body = bodies[k];
@@ -252,7 +240,8 @@ SensedWorkspace::SensedWorkspace(const SensedWorld& world, const Workspace& ws) 
   snapshots_.assign(static_cast<std::size_t>(world.sensors()), nullptr);
   order_.assign(pairs_.size(), 0);
   lower_.assign(pairs_.size(), 0.0);
-  moved_.assign(largest, Vec3::Zero());
+  volumes_ = FrameVolumes(model, ws, entries);
+  moved_.assign(volumes_.largest(), Vec3::Zero());
   X_capture_now_.assign(static_cast<std::size_t>(world.sensors()), Isometry::Identity());
   moved_frame_.assign(static_cast<std::size_t>(world.sensors()), 0);
   usable_.assign(static_cast<std::size_t>(world.sensors()), 0);
@@ -369,16 +358,24 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     sws.usable_[su] = 1;
   }
 
-  const bool limited = cycle.budget_us > 0 || cycle.max_refinements >= 0 || options.budget_us > 0 || options.max_exact >= 0;
+  // Limited: distances above `needed` are not wanted (the verdict's safety distance, or the
+  // cycle's refine_below when larger), and bounds may stand for them.
+  const bool limited = cycle.budget_us > 0 || cycle.max_refinements >= 0 || std::isfinite(cycle.refine_below) ||
+                       options.budget_us > 0 || options.max_exact >= 0;
+  const double needed = std::isfinite(cycle.refine_below) ? std::max(safety, cycle.refine_below) : safety;
   auto& pairs = sws.pairs_;
   const std::size_t n = pairs.size();
+  // Limited, each body's coarse check-frame volume is queried first (its bounding ball
+  // swept through the joints sweep() stops above): it clears most bodies at a fraction of
+  // the cost. Unlimited, every full volume, for exact distances.
+  sws.volumes_.update(model, ws);
   for (std::size_t k = 0; k < n; ++k) {
     sws.order_[k] = static_cast<int>(k);
     const SensedPair& p = pairs[k];
     const auto su = static_cast<std::size_t>(p.sensor);
     sws.lower_[k] = 0.0;
     if (limited && sws.usable_[su] && !sws.snapshots_[su]->cloud.empty()) {
-      const BoundingSphere& b = ws.bounds(p.body, p.level);
+      const BoundingSphere& b = sws.volumes_.coarse_bounds(static_cast<int>(k));
       const auto& root = sws.snapshots_[su]->cloud.nodes()[0];
       sws.lower_[k] = sphere_box_gap(sws.X_capture_now_[su] * b.center, b.radius + sws.inflation_[su], root.lo, root.hi);
     }
@@ -391,8 +388,33 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
 
   const double start_us = options.budget_us > 0 ? now_us(cycle) : 0.0;
   bool out_of_budget = false;
+  // One query of volume `v` (the check frame now), mapped into the check frame at capture.
+  const auto query = [&](SschView v, std::size_t su, const CloudQueryOptions& q) {
+    if (v.points.empty()) {  // unbounded (FrameVolumes without buffers): contact
+      CloudDistance d;
+      d.distance = 0.0;
+      d.exact = false;
+      return d;
+    }
+    const Isometry& X = sws.X_capture_now_[su];
+    if (sws.moved_frame_[su]) {
+      for (std::size_t i = 0; i < v.points.size(); ++i) sws.moved_[i] = X * v.points[i];
+      // The rigid map rounds by a few ulps of the coordinates: grow the radius by a margin.
+      double scale = 1.0 + X.translation().norm();
+      for (const Vec3& x : v.points) scale = std::max(scale, x.norm());
+      v = SschView{std::span<const Vec3>(sws.moved_).first(v.points.size()), v.radius + 1e-12 * scale};
+    }
+    CloudDistance d = cloud_distance(v, sws.snapshots_[su]->cloud, q, sws.scratch_);
+    if (sws.moved_frame_[su]) {
+      const Isometry X_now_capture = X.inverse();
+      d.witness_body = X_now_capture * d.witness_body;
+      d.witness_cloud = X_now_capture * d.witness_cloud;
+    }
+    return d;
+  };
   for (std::size_t c = 0; c < n; ++c) {
-    SensedPair& p = pairs[static_cast<std::size_t>(sws.order_[c])];
+    const int k = sws.order_[c];
+    SensedPair& p = pairs[static_cast<std::size_t>(k)];
     const auto su = static_cast<std::size_t>(p.sensor);
     if (!sws.usable_[su]) {
       p.inflation = 0.0;
@@ -404,26 +426,23 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     CloudQueryOptions q;
     q.inflation = sws.inflation_[su];
     if (limited) {
-      q.stop_above = safety;
+      q.stop_above = needed;
       if (!out_of_budget && options.budget_us > 0) out_of_budget = now_us(cycle) - start_us >= options.budget_us;
       q.max_exact = out_of_budget ? 0 : options.max_exact;
     }
-    SschView v = ws.volume(p.body, p.level);
-    const Isometry& X = sws.X_capture_now_[su];
-    if (sws.moved_frame_[su]) {
-      for (std::size_t i = 0; i < v.points.size(); ++i) sws.moved_[i] = X * v.points[i];
-      // The rigid map rounds by a few ulps of the coordinates: grow the radius by a margin.
-      double scale = 1.0 + X.translation().norm();
-      for (const Vec3& x : v.points) scale = std::max(scale, x.norm());
-      v = SschView{std::span<const Vec3>(sws.moved_).first(v.points.size()), v.radius + 1e-12 * scale};
-    }
     p.inflation = q.inflation;
-    p.distance = cloud_distance(v, sws.snapshots_[su]->cloud, q, sws.scratch_);
-    if (sws.moved_frame_[su]) {
-      const Isometry X_now_capture = X.inverse();
-      p.distance.witness_body = X_now_capture * p.distance.witness_body;
-      p.distance.witness_cloud = X_now_capture * p.distance.witness_cloud;
+    const bool coarse_first = limited && sws.volumes_.from_level(k) != p.level;
+    // Within the safety distance the verdict is STOP: no need to find the nearest cell.
+    if (limited) q.stop_at_or_below = safety;
+    if (coarse_first) {
+      CloudQueryOptions qc = q;
+      qc.stop_at_or_below = needed;  // the coarse volume can only clear the body, not stop it
+      p.distance = query(sws.volumes_.coarse(ws, k), su, qc);
+      p.distance.exact = false;  // a bound of the body's distance, whatever it is of the ball's
+      if (p.distance.distance > needed) continue;  // certified clear
     }
+    p.distance = query(sws.volumes_.full(model, ws, k), su, q);
+    r.full_volumes += sws.volumes_.from_level(k) != p.level;
   }
 
   for (std::size_t k = 0; k < n; ++k) {

@@ -26,11 +26,6 @@ TrackedWorld::TrackedWorld(const Model& model, TrackerSpec spec) : model_(&model
     if (moves_in_root(model, b)) checked_.push_back(b);
 }
 
-WorkspaceOptions TrackedWorld::workspace_options(WorkspaceOptions base) const {
-  base.extra_frames.push_back(0);
-  return base;
-}
-
 void TrackedWorld::publish(std::span<const TrackedObject> objects, double capture_time) {
   const std::string where = "tracker '" + spec_.name + "'";
   require(std::isfinite(capture_time), where + ": capture_time must be finite");
@@ -51,12 +46,9 @@ void TrackedWorld::publish(std::span<const TrackedObject> objects, double captur
 }
 
 TrackedWorkspace::TrackedWorkspace(const TrackedWorld& world, const Workspace& ws) {
-  for (const int b : world.checked_bodies()) {
-    const int root = ws.levels(b) - 1;
-    require(ws.has_volume(b, root), "tracker '" + world.spec().name + "': the workspace has no root-frame volume of a "
-                                    "checked body (build it with TrackedWorld::workspace_options())");
-    ws.bounds(b, root);  // throws unless kept
-  }
+  std::vector<FrameVolumes::Entry> entries;
+  for (const int b : world.checked_bodies()) entries.push_back(FrameVolumes::Entry{b, ws.levels(b) - 1});
+  volumes_ = FrameVolumes(world.model(), ws, entries);
   pairs_.resize(world.spec().max_objects * world.checked_bodies().size());
   swept_.resize(2 * world.spec().max_points);
 }
@@ -90,6 +82,7 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
   r.stop_time = t_stop;
   const double safety = model.safety_distance();
   const auto bodies = world.checked_bodies();
+  tws.volumes_.update(model, ws);
   for (std::size_t o = 0; o < list.objects.size(); ++o) {
     const SschView obj = sweep_tracked(list.objects[o], age, t_stop, tws.swept_);
     // The object's bounding sphere: its points' box centre and farthest point + radius.
@@ -99,12 +92,11 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
     double reach = 0.0;
     for (const Vec3& p : obj.points) reach = std::max(reach, (p - c).norm());
     reach = (reach + obj.radius) * (1.0 + 1e-12);
-    for (const int b : bodies) {
+    for (std::size_t k = 0; k < bodies.size(); ++k) {
       TrackedPair& pair = tws.pairs_[tws.count_++];
       pair.object = static_cast<int>(o);
-      pair.body = b;
-      const int root = ws.levels(b) - 1;
-      const BoundingSphere& s = ws.bounds(b, root);
+      pair.body = bodies[k];
+      const BoundingSphere& s = tws.volumes_.coarse_bounds(static_cast<int>(k));
       const double gap = ((s.center - c).norm() - s.radius - reach) * (1.0 - 1e-12);
       if (gap > safety) {  // certified clear: the exact distance is not needed for the verdict
         pair.distance = DistanceResult{};
@@ -112,7 +104,9 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
         pair.distance.distance = pair.distance.lower_bound = gap;
         ++r.bounded;
       } else {
-        pair.distance = ssch_distance(ws.volume(b, root), obj);
+        const SschView v = tws.volumes_.full(model, ws, static_cast<int>(k));
+        pair.distance = v.points.empty() ? DistanceResult{} : ssch_distance(v, obj);
+        if (v.points.empty()) pair.distance.distance = 0.0;  // unbounded: STOP
         if (!(pair.distance.distance >= 0.0)) pair.distance.distance = 0.0;  // NaN: STOP
         ++r.exact;
       }

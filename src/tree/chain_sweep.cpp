@@ -21,18 +21,22 @@ ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap) : cap_(cap), reduc
 
 SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, int level,
                            std::span<const JointMotion> motions, int which, double* spread) {
-  const SschView shape = ws.shape_volume(body);
+  return sweep_from(model, body, ws.shape_volume(body), 0, level, motions, which, spread);
+}
+
+SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
+                                std::span<const JointMotion> motions, int which, double* spread) {
   auto& bufs = buffer_[which];
   // Without buffers (a workspace without subdivision): an unbounded volume, which stops.
-  if (bufs[0].size() < shape.points.size()) return SschView{{}, std::numeric_limits<double>::infinity()};
+  if (bufs[0].size() < v.points.size()) return SschView{{}, std::numeric_limits<double>::infinity()};
   int cur = 0;
-  std::copy(shape.points.begin(), shape.points.end(), bufs[cur].begin());
-  std::size_t count = shape.points.size();
-  double radius = shape.radius;
+  std::copy(v.points.begin(), v.points.end(), bufs[cur].begin());
+  std::size_t count = v.points.size();
+  double radius = v.radius;
   const auto path = model.body_path(body);
   const auto frames = model.frames();
   const auto joints = model.joints();
-  for (int l = 0; l < level; ++l) {
+  for (int l = from_level; l < to_level; ++l) {
     const int j = frames[static_cast<std::size_t>(path[static_cast<std::size_t>(l)])].parent_joint;
     const Joint& joint = joints[static_cast<std::size_t>(j)];
     const JointMotion& m = motions[static_cast<std::size_t>(j)];
@@ -49,8 +53,12 @@ SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, in
       } else if (joint.kind == JointKind::Prismatic) {
         s = m.q.hi - m.q.lo;
       }
+      const JointOperation& op = swept_operation(*joint.op, count, cap_);
+      // Buffers too small for this chain (sized for another): unbounded, which stops.
+      if (count * static_cast<std::size_t>(op.max_points()) > bufs[0].size())
+        return SschView{{}, std::numeric_limits<double>::infinity()};
       SweepTask task{std::span<const Vec3>(in, count), out, {}};
-      swept_operation(*joint.op, count, cap_).apply_batch_in_parent(m, joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      op.apply_batch_in_parent(m, joint.X_parent_joint, std::span<SweepTask>(&task, 1));
       r = task.result;
     } else {
       for (std::size_t k = 0; k < count; ++k) out[k] = joint.X_parent_joint * in[k];

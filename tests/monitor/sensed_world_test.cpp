@@ -108,17 +108,9 @@ TEST(SensedWorld, CheckFramesOfRoomBaseAndHeadSensors) {
   for (std::size_t k = 0; k < w.checked_bodies(2).size(); ++k)
     EXPECT_EQ(m.body_path(w.checked_bodies(2)[k])[static_cast<std::size_t>(w.check_levels(2)[k])], vehicle_pose);
 
-  // The workspace sweeps every checked body down to the check frame, with its bounds.
-  const Workspace ws(m, w.workspace_options());
-  for (int s = 0; s < w.sensors(); ++s)
-    for (std::size_t k = 0; k < w.checked_bodies(s).size(); ++k) {
-      EXPECT_TRUE(ws.has_volume(w.checked_bodies(s)[k], w.check_levels(s)[k]));
-      EXPECT_NO_THROW(ws.bounds(w.checked_bodies(s)[k], w.check_levels(s)[k]));
-    }
-  // Without the check frames, the set-up refuses the workspace by name.
+  // Any workspace will do: the check-frame volumes are swept on demand.
   const Workspace plain(m);
-  const std::string msg = testing::error_of([&] { SensedWorkspace sws(w, plain); });
-  EXPECT_NE(msg.find("workspace_options"), std::string::npos) << msg;
+  EXPECT_NO_THROW(SensedWorkspace(w, plain));
 }
 
 TEST(SensedWorld, RefusesUnknownFramesAndBadPoses) {
@@ -259,7 +251,7 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   spec.cells.resolution = 0.05;
   spec.cells.point_radius = 0.01;
   SensedWorld w(m, {spec});
-  Workspace ws(m, w.workspace_options());
+  Workspace ws(m);
   SensedWorkspace sws(w, ws);
   Rng rng(seed);
   const State state = moving_state(m, 0.4, 0.3, 0.25);
@@ -349,7 +341,7 @@ TEST(SensedWorld, MonteCarloLidarOnTheBase) {
 struct Scene : ::testing::Test {
   const Model& m = justin();
   SensedWorld w{m, {sensor("head", "head")}};
-  Workspace ws{m, w.workspace_options()};
+  Workspace ws{m};
   SensedWorkspace sws{w, ws};
   State state = moving_state(m, 0.3, 0.2, 0.1);
   // A point `gap` [m] out of the head body at the state, in the head sensor's frame.
@@ -484,7 +476,7 @@ TEST_F(Scene, NoAllocationAndDeterministic) {
 
   // A second, independent set-up gives bit-identical results.
   SensedWorld w2(m, {sensor("head", "head")});
-  Workspace ws2(m, w2.workspace_options());
+  Workspace ws2(m);
   SensedWorkspace sws2(w2, ws2);
   w2.feed(0).ingest(pts, state, 0.0);
   run_cycle(m, state, ws, w, sws, {}, o);

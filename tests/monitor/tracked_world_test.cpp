@@ -67,7 +67,7 @@ struct Tracker {
   Workspace ws;
   TrackedWorkspace tws;
   explicit Tracker(const Model& m, TrackerSpec spec = {})
-      : world(m, std::move(spec)), ws(m, world.workspace_options()), tws(world, ws) {}
+      : world(m, std::move(spec)), ws(m), tws(world, ws) {}
   TrackedResult cycle(const Model& m, const State& s, double now, double horizon = std::nan("")) {
     int error_input = -1;
     EXPECT_EQ(compute_motions(m, s, ws, &error_input), StateError::None);

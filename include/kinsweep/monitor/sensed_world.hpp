@@ -18,6 +18,7 @@
 #include "kinsweep/sensing/cloud_filter.hpp"
 #include "kinsweep/sensing/obstacle_cloud.hpp"
 #include "kinsweep/sensing/snapshot_buffer.hpp"
+#include "kinsweep/tree/frame_volumes.hpp"
 
 namespace kinsweep {
 
@@ -93,9 +94,6 @@ class SensedWorld {
   /// Level of check_frame(sensor) in Model::body_path(checked_bodies(sensor)[k]).
   std::span<const int> check_levels(int sensor) const;
 
-  /// `base` with every check frame added to WorkspaceOptions::extra_frames.
-  WorkspaceOptions workspace_options(WorkspaceOptions base = {}) const;
-
   /// The feed of one sensor: one writer thread ingests, one cycle thread reads.
   SensorFeed& feed(int sensor) { return *feeds_[static_cast<std::size_t>(sensor)]; }
 
@@ -168,6 +166,9 @@ struct SensedResult {
   double min_distance = std::numeric_limits<double>::infinity();
   double stop_time = 0.0;                 ///< T_stop used [s]
   int exact = 0, bounded = 0;             ///< queries exact to the cells / lower bounds only
+  /// Bodies whose full check-frame volume was swept this cycle: those below the frames
+  /// sweep() reaches whose coarse volume could not clear them (FrameVolumes).
+  int full_volumes = 0;
 };
 
 /// Options of the sensed step. Times in seconds, on the clock of capture_time.
@@ -180,15 +181,17 @@ struct SensedOptions {
   /// Wall-clock budget of the cloud queries [µs] (clock: CycleOptions::clock_us); 0: none.
   double budget_us = 0.0;
   /// Most exact SSCH-to-cell distances per query; -1: none. With either limit, or a
-  /// limited CycleOptions, queries stop once certified above the safety distance.
+  /// limited CycleOptions (a budget, max_refinements or a finite refine_below), queries
+  /// stop once certified above the safety distance (or refine_below when larger), and a
+  /// body's coarse check-frame volume is tried before its full one (FrameVolumes).
   int max_exact = -1;
 };
 
 /// Per-thread scratch and results of the sensed step, sized at set-up.
 class SensedWorkspace {
  public:
-  /// Throws Error when `ws` lacks a check-frame volume (build it with
-  /// world.workspace_options()).
+  /// Sizes the check-frame volumes for `ws` (any Workspace of world.model()): the
+  /// cycle sweeps them from `ws`'s volumes on demand (FrameVolumes).
   SensedWorkspace(const SensedWorld& world, const Workspace& ws);
 
   std::span<const SensedPair> pairs() const { return pairs_; }
@@ -211,6 +214,7 @@ class SensedWorkspace {
   std::vector<char> moved_frame_;        // per sensor: X_capture_now_ is not the identity
   std::vector<char> usable_;             // per sensor: its snapshot may be queried
   std::vector<double> inflation_;        // per sensor [m]
+  FrameVolumes volumes_;                 // per pair: its body in the check frame
   CloudQueryScratch scratch_{128};
   SensedResult result_;
 };

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "kinsweep/tree/frame_volumes.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
 #include "kinsweep/sensing/snapshot_buffer.hpp"
@@ -42,10 +43,9 @@ class TrackedWorld {
   TrackedWorld(const TrackedWorld&) = delete;
   TrackedWorld& operator=(const TrackedWorld&) = delete;
 
+  const Model& model() const { return *model_; }
   const TrackerSpec& spec() const { return spec_; }
   std::span<const int> checked_bodies() const { return checked_; }
-  /// `base` with the root frame in WorkspaceOptions::extra_frames (volumes and bounds there).
-  WorkspaceOptions workspace_options(WorkspaceOptions base = {}) const;
 
   /// Writer (the tracker's thread): validates every object (Error naming it, or naming the
   /// capacity exceeded) and publishes the list. Allocates (buffers are reused).
@@ -81,8 +81,8 @@ struct TrackedResult {
 /// Per-thread scratch and results, sized from the tracker's capacities.
 class TrackedWorkspace {
  public:
-  /// Throws Error when `ws` lacks a root volume of a checked body (build it with
-  /// world.workspace_options()).
+  /// Sizes the root-frame volumes for `ws` (any Workspace of the model): the cycle sweeps
+  /// them from `ws`'s volumes on demand (FrameVolumes).
   TrackedWorkspace(const TrackedWorld& world, const Workspace& ws);
   std::span<const TrackedPair> pairs() const { return std::span<const TrackedPair>(pairs_).first(count_); }
   const TrackedResult& result() const { return result_; }
@@ -93,13 +93,14 @@ class TrackedWorkspace {
   std::vector<TrackedPair> pairs_;
   std::size_t count_ = 0;
   std::vector<Vec3> swept_;  // one object's swept points
+  FrameVolumes volumes_;     // per checked body: its root-frame volume
   TrackedResult result_;
 };
 
 /// After sweep(): every tracked object of the latest list, swept over [age, age + T_stop],
-/// against every checked body's root volume. Pairs whose bounding spheres are farther
-/// apart than the safety distance keep that certified lower bound; the others get the
-/// exact SSCH distance. STOP when any is at or below the safety distance, or on any error
+/// against every checked body's root volume. Pairs whose bounding spheres (the body's
+/// coarse volume's, FrameVolumes) are farther apart than the safety distance keep that
+/// certified lower bound; the others get the exact SSCH distance. STOP when any is at or below the safety distance, or on any error
 /// (no list yet, a stale or future list, no stop time for a moving object). Uses
 /// options.now / clock_s / horizon. Never throws, never allocates.
 TrackedResult update_tracked(const Model& model, const State& state, const Workspace& ws, TrackedWorld& world,

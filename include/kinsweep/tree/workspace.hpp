@@ -125,6 +125,8 @@ class Workspace {
   int pair_level_b(int pair) const { return pair_level_b_[pair]; }
 
   std::size_t point_capacity() const { return pool_.size(); }
+  /// WorkspaceOptions::max_points_per_volume (0: no cap).
+  std::size_t point_cap() const { return reducer_.cap(); }
 
   /// Level 0 of a body: its shape, reduced to the cap once at set-up.
   SschView shape_volume(int body) const;
