@@ -13,8 +13,10 @@
 
 #include "baselines/fcl_octree.hpp"
 #include "bench_stats.hpp"
+#include "cloud_options.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
+#include "kinsweep/monitor/sensed_world.hpp"
 #include "kinsweep/sensing/cloud_distance.hpp"
 #include "kinsweep/sensing/cloud_filter.hpp"
 #include "kinsweep/sensing/obstacle_cloud.hpp"
@@ -281,6 +283,44 @@ std::vector<Vec3> finite_points(const std::vector<Vec3>& in) {
   return out;
 }
 
+// The whole cycle with one sensor against the same cycle without, in verdict mode
+// (refine_below = the safety distance), alternating: what the sensor adds per cycle, the
+// check-frame volumes swept on demand (FrameVolumes) included.
+json time_sensed_cycle(const Model& model, const State& state, const WorkspaceOptions& workspace, SensedWorld& world,
+                       double safety, int cycles) {
+  Workspace ws(model, workspace);
+  SensedWorkspace sws(world, ws);
+  CycleOptions verdict;
+  verdict.refine_below = safety;
+  SensedOptions sensed;
+  sensed.now = 0.0;
+  std::vector<double> plain_us, with_us;
+  SensedResult last;
+  const int warmup = std::max(5, cycles / 10);
+  for (int i = -warmup; i < cycles; ++i) {
+    const auto t0 = Clock::now();
+    const CycleResult a = run_cycle(model, state, ws, verdict);
+    const auto t1 = Clock::now();
+    const CycleResult b = run_cycle(model, state, ws, world, sws, verdict, sensed);
+    const auto t2 = Clock::now();
+    g_sink = g_sink + a.min_distance + b.min_distance;
+    last = sws.result();
+    if (i < 0) continue;
+    plain_us.push_back(us_between(t0, t1));
+    with_us.push_back(us_between(t1, t2));
+  }
+  std::vector<double> added(plain_us.size());
+  for (std::size_t i = 0; i < added.size(); ++i) added[i] = with_us[i] - plain_us[i];
+  return {{"check_frame", model.frames()[static_cast<std::size_t>(world.check_frame(0))].name},
+          {"bodies", world.checked_bodies(0).size()},
+          {"cycle_us", stats(plain_us, 2)},
+          {"with_sensor_us", stats(with_us, 2)},
+          {"added_us", stats(added, 2)},
+          {"full_volumes", last.full_volumes},
+          {"min_distance", last.min_distance},
+          {"verdict", last.verdict == Verdict::Stop ? "STOP" : "SAFE"}};
+}
+
 json agreement(const std::vector<CloudDistance>& k, const std::vector<double>& brute, const FclRun& fcl, double tightness) {
   double gap = 0.0, over = 0.0, fcl_err = 0.0;
   int certified = 0;
@@ -477,6 +517,34 @@ json run_cloud_bench(const Model& model, const State& state, const WorkspaceOpti
   int verdict_certified = 0;
   for (std::size_t k = 0; k < check.verdict.size(); ++k) verdict_certified += check.verdict[k].distance <= brute[k] + 1e-9;
   out["agreement"]["verdict_certified_bodies"] = verdict_certified;
+  // The sensor in the whole cycle: the room camera (checked in the root) and, on a model
+  // with a head, the head camera seeing the same frame (checked below the mobile base).
+  {
+    json sensed = json::array();
+    SensorSpec room;
+    room.name = "room camera";
+    room.frame = model.frames()[0].name;
+    room.X_frame_sensor = camera.X_world_camera();
+    room.cells = {h, pr};
+    SensedWorld room_world(model, {room});
+    room_world.feed(0).ingest(sensor0, state, 0.0);
+    json r = time_sensed_cycle(model, state, workspace, room_world, safety, options.cycles);
+    r["sensor"] = room.name;
+    sensed.push_back(r);
+    const fs::path head = fs::path(KINSWEEP_SOURCE_DIR) / "models/justin_like/head_camera.json";
+    if (model.find_frame("head") >= 0 && fs::exists(head)) {
+      CloudOptions co;
+      co.cloud = frames[0];
+      co.camera = head.string();
+      co.resolution = h;
+      co.point_radius = pr;
+      LoadedCloud loaded = load_cloud(model, state, co);
+      json t = time_sensed_cycle(model, state, workspace, *loaded.world, safety, options.cycles);
+      t["sensor"] = "head camera";
+      sensed.push_back(t);
+    }
+    out["sensed_cycle"] = sensed;
+  }
   out["bodies"] = json::array();
   for (std::size_t k = 0; k < bodies.index.size(); ++k) {
     json b = {{"name", bodies.name[k]},
@@ -590,6 +658,14 @@ void print_cloud_bench(const json& c) {
               cy["verdict_us"]["median"].get<double>(), cy["verdict_us"]["p99"].get<double>());
   std::printf("%-44s %10.2f   (the row's own sweep: %.2f)\n", "sweep with the root-frame volumes [us]", cy["sweep_root_us"].get<double>(),
               cy["sweep_row_us"].get<double>());
+  if (c.contains("sensed_cycle"))
+    for (const json& sc : c["sensed_cycle"])
+      std::printf("%-44s %10.2f %10.2f   (cycle %.2f -> %.2f us; %d of %d full check-frame volumes; %s)\n",
+                  ("sensor in the cycle, " + sc["sensor"].get<std::string>() + " in " + sc["check_frame"].get<std::string>() +
+                   " [us]").c_str(),
+                  sc["added_us"]["median"].get<double>(), sc["added_us"]["p99"].get<double>(),
+                  sc["cycle_us"]["median"].get<double>(), sc["with_sensor_us"]["median"].get<double>(),
+                  sc["full_volumes"].get<int>(), sc["bodies"].get<int>(), sc["verdict"].get<std::string>().c_str());
   const json& f = c["fcl"];
   if (f["available"].get<bool>())
     std::printf("%-44s %10.1f   (%.1fx exact, %.1fx verdict; OcTree build %.1f ms, %zu leaves)\n", "FCL OcTree distance, same bodies [us]",
