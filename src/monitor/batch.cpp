@@ -57,7 +57,9 @@ State segment_state(const Model& model, std::span<const double> q_from, std::spa
     if (input.kind == InputKind::OneDof) {
       // Each coordinate of a straight segment moves monotonically between its ends.
       s.mode = InputState::Mode::Interval;
-      s.interval = {std::min(a[0], b[0]), std::max(a[0], b[0])};
+      // std::min/max would drop a NaN end: keep it, so the cycle stops naming the input.
+      s.interval = std::isnan(a[0]) || std::isnan(b[0]) ? Interval{a[0] + b[0], a[0] + b[0]}
+                                                         : Interval{std::min(a[0], b[0]), std::max(a[0], b[0])};
       continue;
     }
     s.mode = InputState::Mode::Pose;

@@ -235,6 +235,22 @@ void check_segments_conservative(const Model& m, int segments, int samples, std:
   EXPECT_LT(stop_segments, segments);       // and some are certified free
 }
 
+// A NaN at either end of a segment stops it, naming the input (std::min/max would drop it).
+TEST(Batch, NanWaypointStopsNamingTheInput) {
+  const Model& m = panda();
+  Workspace ws(m);
+  testing::Rng rng(5);
+  const std::vector<double> q = random_configuration(rng, m);
+  for (const bool at_end : {false, true}) {
+    std::vector<double> a = q, b = q;
+    (at_end ? b : a)[2] = std::numeric_limits<double>::quiet_NaN();
+    const CycleResult r = run_cycle(m, segment_state(m, a, b), ws);
+    EXPECT_EQ(r.verdict, Verdict::Stop);
+    EXPECT_NE(r.error, StateError::None);
+    EXPECT_GE(r.error_input, 0);
+  }
+}
+
 TEST(Batch, PandaSegmentsAreConservative) { check_segments_conservative(panda(), 80, 40, 21); }
 
 TEST(Batch, JustinLikeSegmentsAreConservative) { check_segments_conservative(justin(), 40, 40, 22); }
