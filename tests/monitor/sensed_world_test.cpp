@@ -259,6 +259,13 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   w.feed(0).ingest(p_sensor, state, 10.0);
   SensedOptions o;
   o.now = 10.0 + age;
+  // Verdict mode first (coarse check-frame volumes, queries stopping at the safety
+  // distance), then exact: both are checked against the brute force below.
+  CycleOptions verdict;
+  verdict.refine_below = m.safety_distance();
+  ASSERT_EQ(run_cycle(m, state, ws, w, sws, verdict, o).error, StateError::None);
+  std::vector<double> limited;
+  for (const SensedPair& pair : sws.pairs()) limited.push_back(pair.distance.distance);
   const CycleResult r = run_cycle(m, state, ws, w, sws, {}, o);
   ASSERT_EQ(r.error, StateError::None);
   ASSERT_EQ(sws.result().error, SensedError::None);
@@ -293,7 +300,8 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   std::vector<Isometry> joint_samples(m.joints().size(), Isometry::Identity());
   int checked = 0;
   double best_gap = std::numeric_limits<double>::infinity();  // not vacuous: some pair is near its brute force
-  for (const SensedPair& pair : sws.pairs()) {
+  for (std::size_t pi = 0; pi < sws.pairs().size(); ++pi) {
+    const SensedPair& pair = sws.pairs()[pi];
     // The nearer pairs are the interesting ones; the rest are checked on a few samples.
     const int n = pair.distance.distance < 0.3 ? samples : samples / 10 + 1;
     const Body& body = m.bodies()[static_cast<std::size_t>(pair.body)];
@@ -314,6 +322,7 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
       }
     }
     EXPECT_LE(pair.distance.distance, brute + 1e-9) << body.name << " in " << m.frames()[static_cast<std::size_t>(pair.frame)].name;
+    EXPECT_LE(limited[pi], brute + 1e-9) << "verdict mode, " << body.name;
     if (pair.distance.distance < 0.3) ++checked;
     if (pair.distance.distance > 0) best_gap = std::min(best_gap, brute - pair.distance.distance);
   }
@@ -446,10 +455,17 @@ TEST_F(Scene, BudgetedQueriesStayConservative) {
   run_cycle(m, state, ws, w, sws, {}, o);
   std::vector<double> exact;
   for (const SensedPair& p : sws.pairs()) exact.push_back(p.distance.distance);
+  const double safety = m.safety_distance();
   for (const int max_exact : {0, 1, 4}) {
     o.max_exact = max_exact;
     run_cycle(m, state, ws, w, sws, {}, o);
-    for (std::size_t k = 0; k < exact.size(); ++k) EXPECT_LE(sws.pairs()[k].distance.distance, exact[k] + 1e-12);
+    // At most the exact distance of the full volume, unless the coarse volume cleared the
+    // body above the safety distance: that bound is of the true swept set, which the
+    // Monte-Carlo tests check against sampled configurations.
+    for (std::size_t k = 0; k < exact.size(); ++k) {
+      const double d = sws.pairs()[k].distance.distance;
+      EXPECT_TRUE(d <= exact[k] + 1e-12 || d > safety) << k << ": " << d << " against " << exact[k];
+    }
   }
 }
 
