@@ -334,18 +334,36 @@ TEST(CloudDistance, NanOrInvalidInputGivesZeroNeverLarge) {
   EXPECT_FALSE(s.exact);
 }
 
+// One random case of the query limits: a cloud, a body, an inflation (every other case),
+// and the exact distance without limits.
+struct LimitCase {
+  ObstacleCloud cloud;
+  Ssch body;
+  CloudQueryOptions options;
+  CloudDistance exact;
+};
+
+LimitCase limit_case(Rng& rng, int t, CloudQueryScratch& scratch) {
+  LimitCase c;
+  const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
+  c.cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
+  c.body = random_body(rng, 10, 1.2);
+  c.options.inflation = (t % 2) ? uni(rng, 0.0, 0.03) : 0.0;
+  c.exact = cloud_distance(c.body.view(), c.cloud, c.options, scratch);
+  return c;
+}
+
 TEST(CloudDistance, StopAboveAndMaxExactGiveFlaggedLowerBounds) {
   Rng rng(25);
   CloudQueryScratch scratch;
   const int kRuns = testing::scaled(1500, 300);
   int stopped = 0, limited = 0, exact_anyway = 0;
   for (int t = 0; t < kRuns; ++t) {
-    const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
-    const ObstacleCloud cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
-    const Ssch body = random_body(rng, 10, 1.2);
-    CloudQueryOptions o;
-    o.inflation = (t % 2) ? uni(rng, 0.0, 0.03) : 0.0;
-    const CloudDistance exact = cloud_distance(body.view(), cloud, o, scratch);
+    const LimitCase c = limit_case(rng, t, scratch);
+    const ObstacleCloud& cloud = c.cloud;
+    const Ssch& body = c.body;
+    const CloudQueryOptions& o = c.options;
+    const CloudDistance& exact = c.exact;
     ASSERT_TRUE(exact.exact);
     CloudQueryOptions s = o;
     s.stop_above = uni(rng, 0.0, 1.5) * exact.distance;
@@ -382,13 +400,11 @@ TEST(CloudDistance, StopAtOrBelowGivesALowerBoundAtMostItsThreshold) {
   const int kRuns = testing::scaled(1500, 300);
   int early = 0, beyond = 0, fewer = 0;
   for (int t = 0; t < kRuns; ++t) {
-    const auto pts = random_cloud(rng, 50 + static_cast<int>(rng() % 800), uni(rng, 0.1, 0.6));
-    const ObstacleCloud cloud = ObstacleCloud::build(pts, {uni(rng, 0.01, 0.05), uni(rng, 0.0, 0.01)});
-    const Ssch body = random_body(rng, 10, 1.2);
-    CloudQueryOptions o;
-    o.inflation = (t % 2) ? uni(rng, 0.0, 0.03) : 0.0;
-    const CloudDistance exact = cloud_distance(body.view(), cloud, o, scratch);
-    CloudQueryOptions s = o;
+    const LimitCase c = limit_case(rng, t, scratch);
+    const ObstacleCloud& cloud = c.cloud;
+    const Ssch& body = c.body;
+    const CloudDistance& exact = c.exact;
+    CloudQueryOptions s = c.options;
     // Thresholds on both sides of the exact distance, and above every cell of the cloud.
     s.stop_at_or_below = t % 5 == 0 ? 10.0 : uni(rng, 0.0, 2.0) * exact.distance;
     const CloudDistance a = cloud_distance(body.view(), cloud, s, scratch);
