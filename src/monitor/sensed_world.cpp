@@ -367,8 +367,8 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
   const std::size_t n = pairs.size();
   // Limited, each body's coarse check-frame volume is queried first (its bounding ball
   // swept through the joints sweep() stops above): it clears most bodies at a fraction of
-  // the cost. Unlimited, every full volume, for exact distances.
-  sws.volumes_.update(model, ws);
+  // the cost. Unlimited, every full volume, for exact distances: no coarse ones.
+  sws.volumes_.update(model, ws, limited);
   for (std::size_t k = 0; k < n; ++k) {
     sws.order_[k] = static_cast<int>(k);
     const SensedPair& p = pairs[k];

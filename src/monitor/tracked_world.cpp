@@ -105,8 +105,7 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
         ++r.bounded;
       } else {
         const SschView v = tws.volumes_.full(model, ws, static_cast<int>(k));
-        pair.distance = v.points.empty() ? DistanceResult{} : ssch_distance(v, obj);
-        if (v.points.empty()) pair.distance.distance = 0.0;  // unbounded: STOP
+        pair.distance = v.points.empty() ? DistanceResult{} : ssch_distance(v, obj);  // unbounded: 0, STOP
         if (!(pair.distance.distance >= 0.0)) pair.distance.distance = 0.0;  // NaN: STOP
         ++r.exact;
       }

@@ -50,8 +50,9 @@ FrameVolumes::FrameVolumes(const Model& model, const Workspace& ws, std::span<co
   chain_ = ChainSweep(buffer, cap);
 }
 
-void FrameVolumes::update(const Model& model, const Workspace& ws) {
+void FrameVolumes::update(const Model& model, const Workspace& ws, bool with_coarse) {
   std::fill(full_ready_.begin(), full_ready_.end(), 0);
+  if (!with_coarse) return;
   for (std::size_t k = 0; k < entries_.size(); ++k) {
     const Entry& e = entries_[k];
     const SschView v = ws.volume(e.body, from_[k]);

@@ -39,12 +39,11 @@ class ChainSweep {
   /// returns an empty view of infinite radius, which any distance query reads as contact.
   SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
                  int which, double* spread = nullptr);
-  /// The same from `v`, a volume of `body` at `from_level` (at most capacity() points),
+  /// The same from `v`, a volume of `body` at `from_level` (it must fit the buffers),
   /// down to `to_level`: the rest of a chain whose first levels are already swept.
   /// `spread` (when given) is indexed by level as in sweep(). Never allocates.
   SschView sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
                       std::span<const JointMotion> motions, int which, double* spread = nullptr);
-  std::size_t capacity() const { return buffer_[0][0].size(); }
 
  private:
   std::size_t cap_ = 0;

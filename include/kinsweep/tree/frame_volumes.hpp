@@ -36,9 +36,10 @@ class FrameVolumes {
   /// The level sweep() computes that entry k starts from (== level: nothing to sweep).
   int from_level(int k) const { return from_[static_cast<std::size_t>(k)]; }
 
-  /// Every entry's coarse volume and its bounding sphere, after sweep(model, ws); marks
-  /// the full volumes of the last cycle stale. Never allocates.
-  void update(const Model& model, const Workspace& ws);
+  /// After sweep(model, ws): marks the full volumes of the last cycle stale and, with
+  /// `with_coarse`, computes every entry's coarse volume and its bounding sphere (a caller that
+  /// wants only full volumes skips that work). Never allocates.
+  void update(const Model& model, const Workspace& ws, bool with_coarse = true);
   /// Entry k's coarse volume: like full(k), it contains everything the body can sweep
   /// (not full(k) itself, which is another such set). Valid until the next update();
   /// ws's own volume where from_level(k) == level.

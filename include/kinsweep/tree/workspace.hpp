@@ -70,8 +70,8 @@ struct WorkspaceOptions {
   /// docs/realtime.md#lifted-pairs.
   bool lift_fixed_bodies = true;
   /// Frames (indices) every body whose path contains one of them is also swept down to,
-  /// with its bounding volumes kept: the check frames of sensed clouds
-  /// (docs/sensed-world.md). Through the same schedule, so each joint is still planned
+  /// every cycle, with its bounding volumes kept (sensed clouds and tracked objects sweep
+  /// their check frames on demand instead: tree/frame_volumes.hpp). Through the same schedule, so each joint is still planned
   /// once per cycle. Throws Error in the constructor for an index out of range.
   std::vector<int> extra_frames = {};
   /// Most sub-boxes one stopping pair may be split into by CycleOptions::subdivision
