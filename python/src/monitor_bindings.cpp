@@ -95,8 +95,10 @@ class Monitor {
  public:
   Monitor(std::shared_ptr<Model> model, std::size_t max_points_per_volume)
       : model_(std::move(model)),
-        // Every frame: volumes() reads any of them.
-        ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume, .volumes = VolumeSet::Every}),
+        // The cycle sweeps only the volumes it checks; volumes() and sweep_json() read every
+        // frame from a second workspace, swept on demand under the cycle's motions.
+        ws_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume}),
+        all_(*model_, WorkspaceOptions{.max_points_per_volume = max_points_per_volume, .volumes = VolumeSet::Every}),
         state_(State::null(*model_)),
         scaler_(*model_) {}
 
@@ -175,6 +177,7 @@ class Monitor {
       last_ = out.result;
       last_error_ = out.error;
       has_cycle_ = true;
+      all_swept_ = false;
       if (out.error.empty()) {
         for (std::size_t p = 0; p < out.distances.size(); ++p) {
           out.distances[p] = ws_.pairs()[p].distance;
@@ -361,8 +364,9 @@ class Monitor {
     const int b = body_index(body);
     const auto path = model_->body_path(b);
     py::list out;
-    for (int level = 0; level < ws_.levels(b); ++level) {
-      const SschView v = ws_.volume(b, level);
+    const Workspace& all = all_volumes();
+    for (int level = 0; level < all.levels(b); ++level) {
+      const SschView v = all.volume(b, level);
       out.append(py::make_tuple(model_->frames()[path[level]].name, v.radius, points_array(v.points)));
     }
     return out;
@@ -373,23 +377,24 @@ class Monitor {
     require_volumes("Monitor.volume");
     const int b = body_index(body);
     const auto path = model_->body_path(b);
-    int level = ws_.levels(b) - 1;  // root
+    const Workspace& all = all_volumes();
+    int level = all.levels(b) - 1;  // root
     if (frame) {
       level = -1;
-      for (int l = 0; l < ws_.levels(b); ++l)
+      for (int l = 0; l < all.levels(b); ++l)
         if (model_->frames()[path[l]].name == *frame) level = l;
       if (level < 0)
         throw Error("Monitor.volume: body '" + model_->bodies()[b].name + "': frame '" + *frame +
                     "' is not on its path to the root");
     }
-    const SschView v = ws_.volume(b, level);
+    const SschView v = all.volume(b, level);
     return py::make_tuple(v.radius, points_array(v.points));
   }
 
   py::object sweep_json() {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.sweep_json");
-    nlohmann::json doc = sweep_to_json(*model_, ws_, last_);
+    nlohmann::json doc = sweep_to_json(*model_, all_volumes(), ws_, last_);
     if (world_ && sws_->snapshot(0)) doc["environment"] = environment_to_json(*model_, *world_, *sws_);
     return from_json(doc);
   }
@@ -468,6 +473,17 @@ class Monitor {
     return state;
   }
 
+  // Every frame's volume of the last cycle (the caller holds mutex_ and has checked
+  // require_volumes): swept once per cycle, under that cycle's motions.
+  const Workspace& all_volumes() {
+    if (!all_swept_) {
+      std::copy(ws_.motions().begin(), ws_.motions().end(), all_.motions().begin());
+      sweep(*model_, all_);
+      all_swept_ = true;
+    }
+    return all_;
+  }
+
   void require_volumes(const std::string& where) const {
     require(has_cycle_, where + ": no cycle has run yet; call cycle() first");
     require(last_error_.empty(), where + ": the last cycle had an invalid state (" + last_error_ + ")");
@@ -491,13 +507,15 @@ class Monitor {
 
   std::shared_ptr<Model> model_;
   Workspace ws_;
+  Workspace all_;          // every frame, for volumes() and sweep_json()
+  bool all_swept_ = false;  // all_ holds the last cycle's volumes
   State state_;
   SpeedScalingWorkspace scaler_;  // speed_scale's scratch state and warm start
   std::string state_error_;  // non-empty: the last set_state/set_arrays failed
   CycleResult last_;
   std::string last_error_;
   bool has_cycle_ = false;
-  std::unique_ptr<SensedWorld> world_;  // set_point_cloud; the workspace sweeps every frame already
+  std::unique_ptr<SensedWorld> world_;  // set_point_cloud
   std::unique_ptr<SensedWorkspace> sws_;
   SensedOptions sensed_;
   std::unique_ptr<TrackedWorld> tracked_;  // set_tracked_objects

@@ -7,6 +7,10 @@
 namespace kinsweep {
 
 nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const CycleResult& result) {
+  return sweep_to_json(model, ws, ws, result);
+}
+
+nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const Workspace& ws, const CycleResult& result) {
   using json = nlohmann::json;
   const auto frames = model.frames();
   json bodies = json::array();
@@ -14,8 +18,8 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
     const Body& body = model.bodies()[static_cast<std::size_t>(b)];
     const auto path = model.body_path(b);
     json volumes = json::array();
-    for (int level = 0; level < ws.levels(b) && ws.has_volume(b, level); ++level) {
-      const SschView v = ws.volume(b, level);
+    for (int level = 0; level < swept.levels(b) && swept.has_volume(b, level); ++level) {
+      const SschView v = swept.volume(b, level);
       json points = json::array();
       for (const Vec3& p : v.points) points.push_back({p.x(), p.y(), p.z()});
       volumes.push_back({{"frame", frames[path[level]].name}, {"radius", v.radius}, {"points", std::move(points)}});

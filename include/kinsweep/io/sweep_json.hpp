@@ -11,6 +11,10 @@ namespace kinsweep {
 /// {"root", "safety_distance", "bodies": [{name, link, volumes: [{frame, radius, points}]}],
 ///  "pairs": [{a, b, frame, distance}], "stop"} for the cycle just run on `ws`.
 nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const CycleResult& result);
+/// The same, with the bodies' volumes read from `volumes` (swept under the same motions,
+/// for example a VolumeSet::Every workspace) and the pairs from `pairs`, the cycle's.
+nlohmann::json sweep_to_json(const Model& model, const Workspace& volumes, const Workspace& pairs,
+                             const CycleResult& result);
 
 /// The "environment" section of one sensor after a sensed cycle (docs/cli.md):
 /// {"sensor", "frame" (attached), "check_frame", "points_in", "points_used", "non_finite",
