@@ -294,8 +294,11 @@ json time_sensed_cycle(const Model& model, const State& state, const WorkspaceOp
   verdict.refine_below = safety;
   SensedOptions sensed;
   sensed.now = 0.0;
-  std::vector<double> plain_us, with_us;
-  SensedResult last;
+  // The same step with every body tried on its own (no clusters), alternating: the clusters' gain.
+  SensedOptions single = sensed;
+  single.clusters = false;
+  std::vector<double> plain_us, with_us, single_us;
+  SensedResult last, last_single;
   const int warmup = std::max(5, cycles / 10);
   for (int i = -warmup; i < cycles; ++i) {
     const auto t0 = Clock::now();
@@ -303,22 +306,33 @@ json time_sensed_cycle(const Model& model, const State& state, const WorkspaceOp
     const auto t1 = Clock::now();
     const CycleResult b = run_cycle(model, state, ws, world, sws, verdict, sensed);
     const auto t2 = Clock::now();
-    g_sink = g_sink + a.min_distance + b.min_distance;
     last = sws.result();
+    const CycleResult c = run_cycle(model, state, ws, world, sws, verdict, single);
+    const auto t3 = Clock::now();
+    last_single = sws.result();
+    g_sink = g_sink + a.min_distance + b.min_distance + c.min_distance;
     if (i < 0) continue;
     plain_us.push_back(us_between(t0, t1));
     with_us.push_back(us_between(t1, t2));
+    single_us.push_back(us_between(t2, t3));
   }
-  std::vector<double> added(plain_us.size());
-  for (std::size_t i = 0; i < added.size(); ++i) added[i] = with_us[i] - plain_us[i];
+  std::vector<double> added(plain_us.size()), added_single(plain_us.size());
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    added[i] = with_us[i] - plain_us[i];
+    added_single[i] = single_us[i] - plain_us[i];
+  }
   return {{"check_frame", model.frames()[static_cast<std::size_t>(world.check_frame(0))].name},
           {"bodies", world.checked_bodies(0).size()},
           {"cycle_us", stats(plain_us, 2)},
           {"with_sensor_us", stats(with_us, 2)},
           {"added_us", stats(added, 2)},
+          {"added_without_clusters_us", stats(added_single, 2)},
+          {"cluster_cleared", last.cluster_cleared},
           {"full_volumes", last.full_volumes},
+          {"full_volumes_without_clusters", last_single.full_volumes},
           {"min_distance", last.min_distance},
-          {"verdict", last.verdict == Verdict::Stop ? "STOP" : "SAFE"}};
+          {"verdict", last.verdict == Verdict::Stop ? "STOP" : "SAFE"},
+          {"verdict_without_clusters", last_single.verdict == Verdict::Stop ? "STOP" : "SAFE"}};
 }
 
 json agreement(const std::vector<CloudDistance>& k, const std::vector<double>& brute, const FclRun& fcl, double tightness) {
@@ -660,12 +674,14 @@ void print_cloud_bench(const json& c) {
               cy["sweep_row_us"].get<double>());
   if (c.contains("sensed_cycle"))
     for (const json& sc : c["sensed_cycle"])
-      std::printf("%-44s %10.2f %10.2f   (cycle %.2f -> %.2f us; %d of %d full check-frame volumes; %s)\n",
+      std::printf("%-44s %10.2f %10.2f   (cycle %.2f -> %.2f us; %d of %d cleared by clusters, %d full check-frame "
+                  "volumes; %s; each body on its own: %.2f us)\n",
                   ("sensor in the cycle, " + sc["sensor"].get<std::string>() + " in " + sc["check_frame"].get<std::string>() +
                    " [us]").c_str(),
                   sc["added_us"]["median"].get<double>(), sc["added_us"]["p99"].get<double>(),
                   sc["cycle_us"]["median"].get<double>(), sc["with_sensor_us"]["median"].get<double>(),
-                  sc["full_volumes"].get<int>(), sc["bodies"].get<int>(), sc["verdict"].get<std::string>().c_str());
+                  sc["cluster_cleared"].get<int>(), sc["bodies"].get<int>(), sc["full_volumes"].get<int>(),
+                  sc["verdict"].get<std::string>().c_str(), sc["added_without_clusters_us"]["median"].get<double>());
   const json& f = c["fcl"];
   if (f["available"].get<bool>())
     std::printf("%-44s %10.1f   (%.1fx exact, %.1fx verdict; OcTree build %.1f ms, %zu leaves)\n", "FCL OcTree distance, same bodies [us]",

@@ -226,7 +226,7 @@ SensedWorkspace::SensedWorkspace(const SensedWorld& world, const Workspace& ws) 
     const auto bodies = world.checked_bodies(s);
     const auto levels = world.check_levels(s);
     for (std::size_t k = 0; k < bodies.size(); ++k) {
-      entries.push_back(FrameVolumes::Entry{bodies[k], levels[k]});
+      entries.push_back(FrameVolumes::Entry{bodies[k], levels[k], s});
       SensedPair p;
       p.sensor = s;
       p.body = bodies[k];
@@ -240,7 +240,9 @@ SensedWorkspace::SensedWorkspace(const SensedWorld& world, const Workspace& ws) 
   snapshots_.assign(static_cast<std::size_t>(world.sensors()), nullptr);
   order_.assign(pairs_.size(), 0);
   lower_.assign(pairs_.size(), 0.0);
+  cleared_.assign(pairs_.size(), 0);
   volumes_ = FrameVolumes(model, ws, entries);
+  stack_.reserve(volumes_.clusters().size());
   moved_.assign(volumes_.largest(), Vec3::Zero());
   X_capture_now_.assign(static_cast<std::size_t>(world.sensors()), Isometry::Identity());
   moved_frame_.assign(static_cast<std::size_t>(world.sensors()), 0);
@@ -365,29 +367,13 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
   const double needed = std::isfinite(cycle.refine_below) ? std::max(safety, cycle.refine_below) : safety;
   auto& pairs = sws.pairs_;
   const std::size_t n = pairs.size();
-  // Limited, each body's coarse check-frame volume is queried first (its bounding ball
-  // swept through the joints sweep() stops above): it clears most bodies at a fraction of
-  // the cost. Unlimited, every full volume, for exact distances: no coarse ones.
-  sws.volumes_.update(model, ws, limited);
-  for (std::size_t k = 0; k < n; ++k) {
-    sws.order_[k] = static_cast<int>(k);
-    const SensedPair& p = pairs[k];
-    const auto su = static_cast<std::size_t>(p.sensor);
-    sws.lower_[k] = 0.0;
-    if (limited && sws.usable_[su] && !sws.snapshots_[su]->cloud.empty()) {
-      const BoundingSphere& b = sws.volumes_.coarse_bounds(static_cast<int>(k));
-      const auto& root = sws.snapshots_[su]->cloud.nodes()[0];
-      sws.lower_[k] = sphere_box_gap(sws.X_capture_now_[su] * b.center, b.radius + sws.inflation_[su], root.lo, root.hi);
-    }
-  }
-  if (limited)
-    std::sort(sws.order_.begin(), sws.order_.end(), [&](int x, int y) {
-      return sws.lower_[static_cast<std::size_t>(x)] < sws.lower_[static_cast<std::size_t>(y)] ||
-             (sws.lower_[static_cast<std::size_t>(x)] == sws.lower_[static_cast<std::size_t>(y)] && x < y);
-    });
-
+  sws.volumes_.update();
   const double start_us = options.budget_us > 0 ? now_us(cycle) : 0.0;
   bool out_of_budget = false;
+  const auto spent = [&] {
+    if (!out_of_budget && options.budget_us > 0) out_of_budget = now_us(cycle) - start_us >= options.budget_us;
+    return out_of_budget;
+  };
   // One query of volume `v` (the check frame now), mapped into the check frame at capture.
   const auto query = [&](SschView v, std::size_t su, const CloudQueryOptions& q) {
     if (v.points.empty()) {  // unbounded (FrameVolumes without buffers): contact
@@ -412,10 +398,76 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     }
     return d;
   };
+  const auto queryable = [&](std::size_t su) { return sws.usable_[su] && !sws.snapshots_[su]->cloud.empty(); };
+  // A coarse volume can only clear bodies, not stop them: its query ends at `needed`.
+  const auto coarse_options = [&](std::size_t su) {
+    CloudQueryOptions q;
+    q.inflation = sws.inflation_[su];
+    q.stop_above = needed;
+    q.stop_at_or_below = needed;
+    q.max_exact = out_of_budget ? 0 : options.max_exact;
+    return q;
+  };
+
+  // Limited, clusters first: a ball around several bodies' volumes, swept and queried
+  // once, clears them all when it is farther than `needed`; else its sub-clusters are
+  // tried. Unlimited (exact distances) every body is queried with its full volume.
+  std::fill(sws.cleared_.begin(), sws.cleared_.end(), 0);
+  if (limited && options.clusters) {
+    const auto clusters = sws.volumes_.clusters();
+    const auto members = sws.volumes_.members();
+    sws.stack_.clear();
+    for (int c = static_cast<int>(clusters.size()) - 1; c >= 0; --c)
+      if (clusters[static_cast<std::size_t>(c)].root) sws.stack_.push_back(c);
+    while (!sws.stack_.empty() && !spent()) {
+      const int c = sws.stack_.back();
+      sws.stack_.pop_back();
+      const FrameVolumes::Cluster& cl = clusters[static_cast<std::size_t>(c)];
+      const auto su = static_cast<std::size_t>(pairs[static_cast<std::size_t>(members[static_cast<std::size_t>(cl.first)])].sensor);
+      if (!queryable(su)) continue;
+      CloudDistance d = query(sws.volumes_.cluster_coarse(model, ws, c), su, coarse_options(su));
+      d.exact = false;  // a bound of each member's distance
+      if (d.distance > needed) {
+        for (int i = cl.first; i < cl.first + cl.count; ++i) {
+          const auto k = static_cast<std::size_t>(members[static_cast<std::size_t>(i)]);
+          sws.cleared_[k] = 1;
+          pairs[k].distance = d;
+          pairs[k].inflation = sws.inflation_[su];
+          ++r.cluster_cleared;
+        }
+        continue;
+      }
+      for (int child = cl.child_first + cl.child_count - 1; child >= cl.child_first; --child) sws.stack_.push_back(child);
+    }
+  }
+
+  // Limited, each remaining body's coarse check-frame volume is queried first (its bounding
+  // ball swept through the joints sweep() stops above): it clears most bodies at a
+  // fraction of the cost. Smallest lower bound first, for the budget.
+  for (std::size_t k = 0; k < n; ++k) {
+    sws.order_[k] = static_cast<int>(k);
+    const SensedPair& p = pairs[k];
+    const auto su = static_cast<std::size_t>(p.sensor);
+    sws.lower_[k] = 0.0;
+    if (sws.cleared_[k]) {
+      sws.lower_[k] = p.distance.distance;
+    } else if (limited && queryable(su)) {
+      const BoundingSphere& b = sws.volumes_.coarse_bounds(model, ws, static_cast<int>(k));
+      const auto& root = sws.snapshots_[su]->cloud.nodes()[0];
+      sws.lower_[k] = sphere_box_gap(sws.X_capture_now_[su] * b.center, b.radius + sws.inflation_[su], root.lo, root.hi);
+    }
+  }
+  if (limited)
+    std::sort(sws.order_.begin(), sws.order_.end(), [&](int x, int y) {
+      return sws.lower_[static_cast<std::size_t>(x)] < sws.lower_[static_cast<std::size_t>(y)] ||
+             (sws.lower_[static_cast<std::size_t>(x)] == sws.lower_[static_cast<std::size_t>(y)] && x < y);
+    });
+
   for (std::size_t c = 0; c < n; ++c) {
     const int k = sws.order_[c];
     SensedPair& p = pairs[static_cast<std::size_t>(k)];
     const auto su = static_cast<std::size_t>(p.sensor);
+    if (sws.cleared_[static_cast<std::size_t>(k)]) continue;
     if (!sws.usable_[su]) {
       p.inflation = 0.0;
       p.distance = CloudDistance{};
@@ -427,17 +479,13 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     q.inflation = sws.inflation_[su];
     if (limited) {
       q.stop_above = needed;
-      if (!out_of_budget && options.budget_us > 0) out_of_budget = now_us(cycle) - start_us >= options.budget_us;
-      q.max_exact = out_of_budget ? 0 : options.max_exact;
+      q.max_exact = spent() ? 0 : options.max_exact;
+      // Within the safety distance the verdict is STOP: no need to find the nearest cell.
+      q.stop_at_or_below = safety;
     }
     p.inflation = q.inflation;
-    const bool coarse_first = limited && sws.volumes_.from_level(k) != p.level;
-    // Within the safety distance the verdict is STOP: no need to find the nearest cell.
-    if (limited) q.stop_at_or_below = safety;
-    if (coarse_first) {
-      CloudQueryOptions qc = q;
-      qc.stop_at_or_below = needed;  // the coarse volume can only clear the body, not stop it
-      p.distance = query(sws.volumes_.coarse(ws, k), su, qc);
+    if (limited && sws.volumes_.from_level(k) != p.level) {
+      p.distance = query(sws.volumes_.coarse(model, ws, k), su, coarse_options(su));
       p.distance.exact = false;  // a bound of the body's distance, whatever it is of the ball's
       if (p.distance.distance > needed) continue;  // certified clear
     }

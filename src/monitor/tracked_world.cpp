@@ -82,7 +82,7 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
   r.stop_time = t_stop;
   const double safety = model.safety_distance();
   const auto bodies = world.checked_bodies();
-  tws.volumes_.update(model, ws);
+  tws.volumes_.update();
   for (std::size_t o = 0; o < list.objects.size(); ++o) {
     const SschView obj = sweep_tracked(list.objects[o], age, t_stop, tws.swept_);
     // The object's bounding sphere: its points' box centre and farthest point + radius.
@@ -96,7 +96,7 @@ TrackedResult update_tracked(const Model& model, const State& state, const Works
       TrackedPair& pair = tws.pairs_[tws.count_++];
       pair.object = static_cast<int>(o);
       pair.body = bodies[k];
-      const BoundingSphere& s = tws.volumes_.coarse_bounds(static_cast<int>(k));
+      const BoundingSphere& s = tws.volumes_.coarse_bounds(model, ws, static_cast<int>(k));
       const double gap = ((s.center - c).norm() - s.radius - reach) * (1.0 - 1e-12);
       if (gap > safety) {  // certified clear: the exact distance is not needed for the verdict
         pair.distance = DistanceResult{};

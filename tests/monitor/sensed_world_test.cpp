@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -220,14 +222,18 @@ TEST(StopTime, IntervalsNeedAHorizon) {
 
 // A scene of points around the robot at `state` in the check frame of `frame`: points
 // near sampled body surfaces (0.03 to 0.4 m out) and a few far ones, in the sensor frame.
-std::vector<Vec3> scene_points(Rng& rng, const Model& m, const State& state, const SensedWorld& w, int s, int n) {
+// With `near_bodies` > 0 only the first that many checked bodies get points, so the others'
+// clusters can clear them.
+std::vector<Vec3> scene_points(Rng& rng, const Model& m, const State& state, const SensedWorld& w, int s, int n,
+                               std::size_t near_bodies = 0) {
   const auto X_root = frame_poses(m, state);
   const SensorSpec& spec = w.spec(s);
   const Isometry X_root_sensor = X_root[static_cast<std::size_t>(w.attached_frame(s))] * spec.X_frame_sensor;
   const auto bodies = w.checked_bodies(s);
+  const std::size_t pool = near_bodies > 0 ? std::min(near_bodies, bodies.size()) : bodies.size();
   std::vector<Vec3> p_sensor;
   for (int i = 0; i < n; ++i) {
-    const Body& b = m.bodies()[static_cast<std::size_t>(bodies[static_cast<std::size_t>(rng() % bodies.size())])];
+    const Body& b = m.bodies()[static_cast<std::size_t>(bodies[static_cast<std::size_t>(rng() % pool)])];
     const Vec3 on = X_root[static_cast<std::size_t>(b.frame)] * testing::sample_body_point(rng, b.shape);
     const Vec3 p_root = on + testing::random_unit(rng) * testing::uniform(rng, b.shape.radius + 0.03, b.shape.radius + 0.4);
     p_sensor.push_back(X_root_sensor.inverse() * p_root);
@@ -240,8 +246,9 @@ std::vector<Vec3> scene_points(Rng& rng, const Model& m, const State& state, con
 // configurations of the motion set (forward kinematics, exact point-to-SSCH distance of
 // the body's static shape) to any sensed point displaced within its motion, the capture
 // pose error and the point radius.
-void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double speed, double age, double dpos,
-                 double dang, std::uint64_t seed) {
+// Returns how many bodies verdict mode cleared by a cluster's volume.
+int monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double speed, double age, double dpos,
+                double dang, std::uint64_t seed, std::size_t near_bodies = 0) {
   const Model& m = justin();
   SensorSpec spec = sensor("cam", frame, X_frame_sensor);
   spec.self_filter = false;  // every point is an obstacle: the brute force sees them all
@@ -255,7 +262,7 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   SensedWorkspace sws(w, ws);
   Rng rng(seed);
   const State state = moving_state(m, 0.4, 0.3, 0.25);
-  const std::vector<Vec3> p_sensor = scene_points(rng, m, state, w, 0, testing::scaled(300, 60));
+  const std::vector<Vec3> p_sensor = scene_points(rng, m, state, w, 0, testing::scaled(300, 60), near_bodies);
   w.feed(0).ingest(p_sensor, state, 10.0);
   SensedOptions o;
   o.now = 10.0 + age;
@@ -263,12 +270,13 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   // distance), then exact: both are checked against the brute force below.
   CycleOptions verdict;
   verdict.refine_below = m.safety_distance();
-  ASSERT_EQ(run_cycle(m, state, ws, w, sws, verdict, o).error, StateError::None);
+  EXPECT_EQ(run_cycle(m, state, ws, w, sws, verdict, o).error, StateError::None);
+  const int cluster_cleared = sws.result().cluster_cleared;
   std::vector<double> limited;
   for (const SensedPair& pair : sws.pairs()) limited.push_back(pair.distance.distance);
   const CycleResult r = run_cycle(m, state, ws, w, sws, {}, o);
-  ASSERT_EQ(r.error, StateError::None);
-  ASSERT_EQ(sws.result().error, SensedError::None);
+  EXPECT_EQ(r.error, StateError::None);
+  EXPECT_EQ(sws.result().error, SensedError::None);
 
   // Independent of the code under test: the stop time by its formula, the obstacle's and
   // the capture error's growth by sampling.
@@ -328,6 +336,7 @@ void monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, doubl
   }
   EXPECT_GT(checked, 0);
   if (std::isfinite(best_gap)) EXPECT_LT(best_gap, 0.1);  // (all 0 when the inflation swallows the robot)
+  return cluster_cleared;
 }
 
 TEST(SensedWorld, MonteCarloHeadCameraInVehiclePose) {
@@ -345,6 +354,18 @@ TEST(SensedWorld, MonteCarloRoomCameraInTheRoot) {
 
 TEST(SensedWorld, MonteCarloLidarOnTheBase) {
   monte_carlo("base_link", Isometry(Eigen::Translation3d(0.3, 0, 0.3)), 1.6, 0.02, 0.005, 0.005, 31);
+}
+
+// Points near the first few bodies only: the other bodies' clusters clear them (one ball
+// around several bodies, swept once), and those bounds are checked like the rest.
+TEST(SensedWorld, MonteCarloClustersClearFarBodies) {
+  const Isometry X_world_camera = Isometry(Eigen::Translation3d(2.5, 0.5, 2.0));
+  int cleared = 0;
+  cleared += monte_carlo("world", X_world_camera, 0.0, 0.0, 0.0, 0.0, 41, 3);
+  cleared += monte_carlo("world", X_world_camera, 1.6, 0.05, 0.01, 0.01, 42, 3);
+  cleared += monte_carlo("base_link", Isometry(Eigen::Translation3d(0.3, 0, 0.3)), 0.0, 0.0, 0.0, 0.0, 43, 3);
+  std::printf("bodies cleared by clusters under sampled truth: %d\n", cleared);
+  EXPECT_GT(cleared, 0);
 }
 
 struct Scene : ::testing::Test {
@@ -506,6 +527,21 @@ TEST_F(Scene, NoAllocationAndDeterministic) {
     EXPECT_EQ(std::memcmp(a.witness_cloud.data(), b.witness_cloud.data(), 3 * sizeof(double)), 0);
     EXPECT_EQ(a.cell, b.cell);
   }
+
+  // Verdict mode, with clusters clearing the bodies far from a cloud near three of them.
+  const std::vector<Vec3> few = scene_points(rng, m, state, w, 0, 2000, 3);
+  w.feed(0).ingest(few, state, 0.0);
+  w2.feed(0).ingest(few, state, 0.0);
+  CycleOptions verdict;
+  verdict.refine_below = m.safety_distance();
+  run_cycle(m, state, ws, w, sws, verdict, o);  // warm-up
+  const long start = testing::allocations.load();
+  for (int i = 0; i < 50; ++i) run_cycle(m, state, ws, w, sws, verdict, o);
+  EXPECT_EQ(testing::allocations.load() - start, 0);
+  EXPECT_GT(sws.result().cluster_cleared, 0);
+  run_cycle(m, state, ws2, w2, sws2, verdict, o);
+  for (std::size_t k = 0; k < sws.pairs().size(); ++k)
+    EXPECT_EQ(std::memcmp(&sws.pairs()[k].distance.distance, &sws2.pairs()[k].distance.distance, sizeof(double)), 0);
 }
 
 TEST_F(Scene, WriterThreadBesideTheCycle) {

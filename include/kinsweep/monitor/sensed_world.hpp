@@ -169,6 +169,9 @@ struct SensedResult {
   /// Bodies whose full check-frame volume was swept this cycle: those below the frames
   /// sweep() reaches whose coarse volume could not clear them (FrameVolumes).
   int full_volumes = 0;
+  /// Bodies cleared by a cluster's coarse volume (several bodies' balls in one, swept and
+  /// queried once) without a query of their own; their distance is that cluster's bound.
+  int cluster_cleared = 0;
 };
 
 /// Options of the sensed step. Times in seconds, on the clock of capture_time.
@@ -185,6 +188,9 @@ struct SensedOptions {
   /// stop once certified above the safety distance (or refine_below when larger), and a
   /// body's coarse check-frame volume is tried before its full one (FrameVolumes).
   int max_exact = -1;
+  /// Limited, query clusters of bodies before single bodies (FrameVolumes::clusters).
+  /// Off: every body on its own, as a baseline for benchmarks.
+  bool clusters = true;
 };
 
 /// Per-thread scratch and results of the sensed step, sized at set-up.
@@ -209,6 +215,8 @@ class SensedWorkspace {
   std::vector<const CloudSnapshot*> snapshots_;
   std::vector<int> order_;
   std::vector<double> lower_;
+  std::vector<char> cleared_;  // per pair: cleared by a cluster this cycle
+  std::vector<int> stack_;     // clusters still to query
   std::vector<Vec3> moved_;  // a volume mapped into the check frame at capture
   std::vector<Isometry> X_capture_now_;  // per sensor: check frame now -> at capture
   std::vector<char> moved_frame_;        // per sensor: X_capture_now_ is not the identity
