@@ -12,6 +12,39 @@
 
 namespace kinsweep::cli {
 
+SensorPlacement sensor_placement(const Model& model, const viz::Camera& camera, const std::string& where) {
+  if (camera.attached_frame.empty()) return {model.frames()[0].name, camera.X_camera_root.inverse()};
+  require(model.find_frame(camera.attached_frame) >= 0,
+          where + ": frame: unknown frame '" + camera.attached_frame + "' in model '" + model.name() + "'");
+  return {camera.attached_frame, camera.X_camera_frame.inverse()};
+}
+
+double SensorPoints::point_radius(double r) const { return leaf > 0.0 ? std::max(r, leaf * std::sqrt(3.0) / 2.0) : r; }
+
+SensorPoints read_sensor_points(const std::string& cloud, const std::string& depth, const viz::Camera* camera,
+                                double depth_scale) {
+  SensorPoints out;
+  if (!cloud.empty()) {
+    out.cloud = read_cloud(cloud, &out.leaf);
+    return out;
+  }
+  require(camera != nullptr, depth + ": a depth image needs the sensor's camera file (its intrinsics)");
+  const viz::Intrinsics& in = camera->intrinsics;
+  DepthIntrinsics& di = out.intrinsics;
+  di.width = in.width;
+  di.height = in.height;
+  di.fx = in.fx;
+  di.fy = in.fy;
+  di.cx = in.cx;
+  di.cy = in.cy;
+  if (std::any_of(in.distortion.begin(), in.distortion.end(), [](double k) { return k != 0.0; }))
+    di.distortion.assign(in.distortion.begin(), in.distortion.end());
+  DepthOptions d;
+  d.depth_scale = depth_scale;
+  out.cloud = read_depth_image(depth, di, d);
+  return out;
+}
+
 void add_cloud_options(CLI::App& app, CloudOptions& o) {
   auto* cloud = app.add_option("--cloud", o.cloud, "Sensed point cloud (.pcd .ply .bt .ot) in the sensor's frame");
   auto* depth = app.add_option("--depth", o.depth, "Depth image (.png .tiff), back-projected with --camera's intrinsics");
@@ -57,51 +90,25 @@ LoadedCloud load_cloud(const Model& model, const State& state, const CloudOption
   viz::Camera camera;
   if (!o.camera.empty()) {
     camera = viz::load_camera(o.camera);  // errors name the file and field
-    if (camera.attached_frame.empty()) {
-      spec.X_frame_sensor = camera.X_camera_root.inverse();
-    } else {
-      require(model.find_frame(camera.attached_frame) >= 0,
-              o.camera + ": frame: unknown frame '" + camera.attached_frame + "' in model '" + model.name() + "'");
-      spec.frame = camera.attached_frame;
-      spec.X_frame_sensor = camera.X_camera_frame.inverse();
-    }
+    const SensorPlacement at = sensor_placement(model, camera, o.camera);
+    spec.frame = at.frame;
+    spec.X_frame_sensor = at.X_frame_sensor;
   }
   spec.cells.resolution = o.resolution;
-  spec.cells.point_radius = o.point_radius;
   spec.obstacle_speed = o.obstacle_speed;
   spec.self_filter = !o.no_self_filter;
   spec.self_padding = o.self_padding;
 
-  std::vector<Vec3> p_sensor;
-  if (!o.cloud.empty()) {
-    double leaf = 0.0;
-    PointCloud cloud = read_cloud(o.cloud, &leaf);
-    // An OctoMap leaf centre stands for its whole leaf: half its diagonal keeps containment.
-    if (leaf > 0.0) spec.cells.point_radius = std::max(spec.cells.point_radius, leaf * std::sqrt(3.0) / 2.0);
-    p_sensor = std::move(cloud.points);
-  } else {
-    const viz::Intrinsics& in = camera.intrinsics;
-    DepthIntrinsics di;
-    di.width = in.width;
-    di.height = in.height;
-    di.fx = in.fx;
-    di.fy = in.fy;
-    di.cx = in.cx;
-    di.cy = in.cy;
-    if (std::any_of(in.distortion.begin(), in.distortion.end(), [](double k) { return k != 0.0; }))
-      di.distortion.assign(in.distortion.begin(), in.distortion.end());
-    DepthOptions d;
-    d.depth_scale = o.depth_scale;
-    const PointCloud cloud = read_depth_image(o.depth, di, d);
-    p_sensor = cloud.points;
-    if (o.unknown_as_occupied) {
-      UnknownSpace u;
-      u.lo = Vec3(o.region[0], o.region[1], o.region[2]);
-      u.hi = Vec3(o.region[3], o.region[4], o.region[5]);
-      require((u.lo.array() <= u.hi.array()).all(), "--region: min corner above max corner");
-      u.spacing = o.resolution;
-      add_unknown_space(cloud, di, u, p_sensor);
-    }
+  const SensorPoints read = read_sensor_points(o.cloud, o.depth, o.camera.empty() ? nullptr : &camera, o.depth_scale);
+  spec.cells.point_radius = read.point_radius(o.point_radius);
+  std::vector<Vec3> p_sensor = read.cloud.points;
+  if (o.unknown_as_occupied) {
+    UnknownSpace u;
+    u.lo = Vec3(o.region[0], o.region[1], o.region[2]);
+    u.hi = Vec3(o.region[3], o.region[4], o.region[5]);
+    require((u.lo.array() <= u.hi.array()).all(), "--region: min corner above max corner");
+    u.spacing = o.resolution;
+    add_unknown_space(read.cloud, read.intrinsics, u, p_sensor);
   }
 
   try {

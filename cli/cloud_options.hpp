@@ -1,6 +1,7 @@
 // The sensed-cloud options of the commands (--cloud, --depth, --camera, ...): parsing, and
-// loading them into a SensedWorld with its first snapshot. Shared by check and sweep, and
-// meant for serve, overlay, render and export. Contract: docs/cli.md, docs/sensed-world.md.
+// loading them into a SensedWorld with its first snapshot (check and sweep). Reading a
+// sensor's points and placing the sensor are shared with the viewing commands
+// (cloud_view.hpp). Contract: docs/cli.md, docs/sensed-world.md.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,9 @@
 #include <vector>
 
 #include "kinsweep/monitor/sensed_world.hpp"
+#include "kinsweep/sensor_io/cloud_file.hpp"
+#include "kinsweep/sensor_io/depth_image.hpp"
+#include "kinsweep/viz/camera.hpp"
 
 namespace kinsweep::cli {
 
@@ -32,6 +36,29 @@ struct CloudOptions {
 
   bool given() const { return !cloud.empty() || !depth.empty(); }
 };
+
+/// Where a sensor is: the frame its camera file attaches it to (`frame` + `T_camera_frame`),
+/// else the root (`T_camera_root`), and its pose there. `where` names the camera file in
+/// the error for a frame the model lacks.
+struct SensorPlacement {
+  std::string frame;
+  Isometry X_frame_sensor = Isometry::Identity();
+};
+SensorPlacement sensor_placement(const Model& model, const viz::Camera& camera, const std::string& where);
+
+/// A sensor's points, in its own frame (NaN entries kept): a cloud file (.pcd .ply .bt
+/// .ot), or a depth image back-projected with `camera`'s intrinsics and distortion.
+struct SensorPoints {
+  PointCloud cloud;
+  DepthIntrinsics intrinsics;  ///< of a depth image
+  /// An OctoMap's leaf edge (0 otherwise): a leaf centre stands for its whole leaf, so a
+  /// point radius of at least half its diagonal keeps containment.
+  double leaf = 0.0;
+  double point_radius(double r) const;
+};
+/// Throws Error naming the file (or the missing camera of a depth image).
+SensorPoints read_sensor_points(const std::string& cloud, const std::string& depth, const viz::Camera* camera,
+                                double depth_scale);
 
 /// Adds the cloud options to a subcommand.
 void add_cloud_options(CLI::App& app, CloudOptions& options);

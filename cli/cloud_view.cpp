@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cloud_options.hpp"
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/sensor_io/cloud_file.hpp"
-#include "kinsweep/sensor_io/depth_image.hpp"
 #include "kinsweep/viz/camera_file.hpp"
 #include "kinsweep/viz/frame_poses.hpp"
 
@@ -44,23 +43,11 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
   require(sensor != nullptr, "--cloud/--depth need the sensor's pose: give --sensor CAM.json (or --camera)");
 
   const std::vector<Isometry> X_root_frame = viz::frame_poses(model, state);
-  Isometry X_root_sensor = sensor->X_camera_root.inverse();
-  if (!sensor->attached_frame.empty()) {
-    const int f = model.find_frame(sensor->attached_frame);
-    require(f >= 0, "sensor camera: frame '" + sensor->attached_frame + "' is not a frame of model '" + model.name() + "'");
-    X_root_sensor = X_root_frame[static_cast<std::size_t>(f)] * sensor->X_camera_frame.inverse();
-  }
+  const SensorPlacement at = sensor_placement(model, *sensor, o.sensor.empty() ? "--camera" : o.sensor);
+  const Isometry X_root_sensor = X_root_frame[static_cast<std::size_t>(model.find_frame(at.frame))] * at.X_frame_sensor;
 
-  PointCloud cloud;
-  if (!o.cloud.empty()) {
-    cloud = read_cloud(o.cloud);
-  } else {
-    const viz::Intrinsics& in = sensor->intrinsics;
-    DepthIntrinsics depth{.width = in.width, .height = in.height, .fx = in.fx, .fy = in.fy, .cx = in.cx, .cy = in.cy};
-    if (std::any_of(in.distortion.begin(), in.distortion.end(), [](double k) { return k != 0.0; }))
-      depth.distortion.assign(in.distortion.begin(), in.distortion.end());
-    cloud = read_depth_image(o.depth, depth, {.depth_scale = o.depth_scale});
-  }
+  const SensorPoints read = read_sensor_points(o.cloud, o.depth, sensor, o.depth_scale);
+  const PointCloud& cloud = read.cloud;
   view.read = cloud.points.size();
   // The robot's own points at the state's configuration (the capture configuration here).
   std::vector<Ssch> self;
@@ -72,7 +59,8 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
   filter.self_bodies = self;
   filter.self_padding = o.self_padding;
   view.stats = filter_cloud(cloud.points, X_root_sensor, filter, view.points_root);
-  view.cells_root = ObstacleCloud::build(view.points_root, {.resolution = o.resolution, .point_radius = o.point_radius});
+  view.cells_root =
+      ObstacleCloud::build(view.points_root, {.resolution = o.resolution, .point_radius = read.point_radius(o.point_radius)});
   return view;
 }
 

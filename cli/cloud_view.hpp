@@ -1,7 +1,9 @@
 // A sensed cloud for the viewing commands (serve, overlay, render, export): read from a
 // cloud file or a depth image, placed in the root frame through the sensor's camera file,
 // the robot's own points removed at the state's configuration, and its obstacle cells.
-// Display only: the monitor's sensed world (cloud_options.hpp) decides verdicts.
+// Display only: the monitor's sensed world (cloud_options.hpp) decides verdicts; the
+// points are read and the sensor placed by the same routines (read_sensor_points,
+// sensor_placement), so an OctoMap's leaves are grown alike.
 #pragma once
 
 #include <optional>
