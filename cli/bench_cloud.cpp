@@ -287,13 +287,14 @@ std::vector<Vec3> finite_points(const std::vector<Vec3>& in) {
 // (refine_below = the safety distance), alternating: what the sensor adds per cycle, the
 // check-frame volumes swept on demand (FrameVolumes) included.
 json time_sensed_cycle(const Model& model, const State& state, const WorkspaceOptions& workspace, SensedWorld& world,
-                       double safety, int cycles) {
+                       double safety, int cycles, double budget_us = 0.0) {
   Workspace ws(model, workspace);
   SensedWorkspace sws(world, ws);
   CycleOptions verdict;
   verdict.refine_below = safety;
   SensedOptions sensed;
   sensed.now = 0.0;
+  sensed.budget_us = budget_us;
   // The same step with every body tried on its own (no clusters), alternating: the clusters' gain.
   SensedOptions single = sensed;
   single.clusters = false;
@@ -556,6 +557,11 @@ json run_cloud_bench(const Model& model, const State& state, const WorkspaceOpti
       json t = time_sensed_cycle(model, state, workspace, *loaded.world, safety, options.cycles);
       t["sensor"] = "head camera";
       sensed.push_back(t);
+      // A STOP cycle need not find every body's distance: the budget bounds the step, and
+      // the bodies past it keep certified lower bounds.
+      json b = time_sensed_cycle(model, state, workspace, *loaded.world, safety, options.cycles, kCycleTargetUs);
+      b["sensor"] = "head camera, " + std::to_string(static_cast<int>(kCycleTargetUs)) + " us budget";
+      sensed.push_back(b);
     }
     out["sensed_cycle"] = sensed;
   }

@@ -451,6 +451,8 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     sws.lower_[k] = 0.0;
     if (sws.cleared_[k]) {
       sws.lower_[k] = p.distance.distance;
+    } else if (limited && sws.usable_[su] && sws.snapshots_[su]->cloud.empty()) {
+      sws.lower_[k] = std::numeric_limits<double>::infinity();  // nothing to come near
     } else if (limited && queryable(su)) {
       const BoundingSphere& b = sws.volumes_.coarse_bounds(model, ws, static_cast<int>(k));
       const auto& root = sws.snapshots_[su]->cloud.nodes()[0];
@@ -475,11 +477,18 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
       p.distance.exact = false;
       continue;
     }
+    if (limited && spent()) {  // out of budget: the bound the order was sorted by, no more sweeps
+      p.inflation = sws.inflation_[su];
+      p.distance = CloudDistance{};
+      p.distance.distance = sws.lower_[static_cast<std::size_t>(k)];
+      p.distance.exact = false;
+      continue;
+    }
     CloudQueryOptions q;
     q.inflation = sws.inflation_[su];
     if (limited) {
       q.stop_above = needed;
-      q.max_exact = spent() ? 0 : options.max_exact;
+      q.max_exact = options.max_exact;
       // Within the safety distance the verdict is STOP: no need to find the nearest cell.
       q.stop_at_or_below = safety;
     }

@@ -246,8 +246,12 @@ std::vector<Vec3> scene_points(Rng& rng, const Model& m, const State& state, con
 // configurations of the motion set (forward kinematics, exact point-to-SSCH distance of
 // the body's static shape) to any sensed point displaced within its motion, the capture
 // pose error and the point radius.
-// Returns how many bodies verdict mode cleared by a cluster's volume.
-int monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double speed, double age, double dpos,
+// How many bodies verdict mode cleared by a cluster's volume, and how many got another
+// bound when the budget ran out.
+struct Limited {
+  int cluster_cleared = 0, cut = 0;
+};
+Limited monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double speed, double age, double dpos,
                 double dang, std::uint64_t seed, std::size_t near_bodies = 0) {
   const Model& m = justin();
   SensorSpec spec = sensor("cam", frame, X_frame_sensor);
@@ -274,6 +278,23 @@ int monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double
   const int cluster_cleared = sws.result().cluster_cleared;
   std::vector<double> limited;
   for (const SensedPair& pair : sws.pairs()) limited.push_back(pair.distance.distance);
+  // Verdict mode out of budget after a few queries (a clock that ticks 1 µs per reading):
+  // the bodies past it keep the bounds the order was sorted by.
+  CycleOptions ticking = verdict;
+  ticking.clock_us = [] {
+    static double t = 0.0;
+    return t += 1.0;
+  };
+  SensedOptions budget = o;
+  budget.budget_us = 4;
+  EXPECT_EQ(run_cycle(m, state, ws, w, sws, ticking, budget).error, StateError::None);
+  std::vector<double> budgeted;
+  int cut = 0;  // bodies whose bound the budget changed
+  for (const SensedPair& pair : sws.pairs()) {
+    budgeted.push_back(pair.distance.distance);
+    cut += budgeted.back() != limited[budgeted.size() - 1];
+  }
+
   const CycleResult r = run_cycle(m, state, ws, w, sws, {}, o);
   EXPECT_EQ(r.error, StateError::None);
   EXPECT_EQ(sws.result().error, SensedError::None);
@@ -331,12 +352,13 @@ int monte_carlo(const std::string& frame, const Isometry& X_frame_sensor, double
     }
     EXPECT_LE(pair.distance.distance, brute + 1e-9) << body.name << " in " << m.frames()[static_cast<std::size_t>(pair.frame)].name;
     EXPECT_LE(limited[pi], brute + 1e-9) << "verdict mode, " << body.name;
+    EXPECT_LE(budgeted[pi], brute + 1e-9) << "out of budget, " << body.name;
     if (pair.distance.distance < 0.3) ++checked;
     if (pair.distance.distance > 0) best_gap = std::min(best_gap, brute - pair.distance.distance);
   }
   EXPECT_GT(checked, 0);
   if (std::isfinite(best_gap)) EXPECT_LT(best_gap, 0.1);  // (all 0 when the inflation swallows the robot)
-  return cluster_cleared;
+  return {cluster_cleared, cut};
 }
 
 TEST(SensedWorld, MonteCarloHeadCameraInVehiclePose) {
@@ -357,15 +379,20 @@ TEST(SensedWorld, MonteCarloLidarOnTheBase) {
 }
 
 // Points near the first few bodies only: the other bodies' clusters clear them (one ball
-// around several bodies, swept once), and those bounds are checked like the rest.
+// around several bodies, swept once), and those bounds are checked like the rest, as are
+// those of a cycle whose budget runs out.
 TEST(SensedWorld, MonteCarloClustersClearFarBodies) {
   const Isometry X_world_camera = Isometry(Eigen::Translation3d(2.5, 0.5, 2.0));
-  int cleared = 0;
-  cleared += monte_carlo("world", X_world_camera, 0.0, 0.0, 0.0, 0.0, 41, 3);
-  cleared += monte_carlo("world", X_world_camera, 1.6, 0.05, 0.01, 0.01, 42, 3);
-  cleared += monte_carlo("base_link", Isometry(Eigen::Translation3d(0.3, 0, 0.3)), 0.0, 0.0, 0.0, 0.0, 43, 3);
-  std::printf("bodies cleared by clusters under sampled truth: %d\n", cleared);
+  int cleared = 0, cut = 0;
+  for (const Limited& r : {monte_carlo("world", X_world_camera, 0.0, 0.0, 0.0, 0.0, 41, 3),
+                           monte_carlo("world", X_world_camera, 1.6, 0.05, 0.01, 0.01, 42, 3),
+                           monte_carlo("base_link", Isometry(Eigen::Translation3d(0.3, 0, 0.3)), 0.0, 0.0, 0.0, 0.0, 43, 3)}) {
+    cleared += r.cluster_cleared;
+    cut += r.cut;
+  }
+  std::printf("bodies cleared by clusters under sampled truth: %d; bounds changed by the budget: %d\n", cleared, cut);
   EXPECT_GT(cleared, 0);
+  EXPECT_GT(cut, 0);  // not vacuous: the budget ran out before some bodies
 }
 
 struct Scene : ::testing::Test {
