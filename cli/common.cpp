@@ -91,6 +91,10 @@ void add_cycle_options(CLI::App& app, CycleOptions& cycle) {
   app.add_option("--subdivide-cycle", cycle.subdivision.max_boxes_per_cycle,
                  "Most sub-boxes per cycle over all pairs (-1: no limit)")
       ->default_val(cycle.subdivision.max_boxes_per_cycle);
+  // A report shows each lifted pair's tighter bound, not only what the verdict needed.
+  cycle.recheck_every_lifted_pair = true;
+  app.add_flag("!--lifted-until-stop", cycle.recheck_every_lifted_pair,
+               "Check lifted pairs in their common frame only until one confirms STOP, as the real-time cycle does");
 }
 
 }  // namespace kinsweep::cli

@@ -272,12 +272,13 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
 
   // Where only lifted pairs would stop the robot: a lifted volume can be looser than the
   // forward one (docs/realtime.md#lifted-pairs), so check those pairs in their common frame
-  // too and keep the larger bound (both are certified), until one still stops. Each check
-  // reads the budget first, as a refinement does.
+  // too and keep the larger bound (both are certified), until one still stops (or every
+  // one, on request). Each check reads the budget first, as a refinement does.
   bool other_stop = false;
-  for (std::size_t p = 0; p < pairs.size() && !other_stop; ++p)
+  const bool every = options.recheck_every_lifted_pair;
+  for (std::size_t p = 0; p < pairs.size() && !other_stop && !every; ++p)
     other_stop = !ws.pair_lifted(static_cast<int>(p)) && !(results[p].distance.lower_bound > safety);
-  for (std::size_t p = 0; p < pairs.size() && !other_stop; ++p) {
+  for (std::size_t p = 0; p < pairs.size() && (every || !other_stop); ++p) {
     PairResult& pr = results[p];
     const int pi = static_cast<int>(p);
     if (!ws.pair_lifted(pi) || pr.distance.lower_bound > safety) continue;

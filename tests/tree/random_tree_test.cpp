@@ -8,6 +8,7 @@
 #include <random>
 
 #include "kinsweep/distance/reference_distance.hpp"
+#include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/joints/operation_factory.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
@@ -140,6 +141,41 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
   EXPECT_EQ(distance_checks, samples);
   // Not vacuous: the samples reach the lifted volumes' boundary.
   EXPECT_GT(near_boundary, samples / 100);
+}
+
+// CycleOptions::recheck_every_lifted_pair: every lifted pair at or below the safety
+// distance gets the larger of its lifted and common-frame bounds, not only those checked
+// until a pair confirms STOP; the verdict is the same.
+TEST(RandomTree, EveryStoppingLiftedPairIsRecheckedOnRequest) {
+  Rng rng(20261220);
+  long stopping = 0, extra = 0, raised = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomTree t = make_tree(rng, 1 + trial % 4, true);
+    Workspace until(t.model), every(t.model);
+    Workspace forward_ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
+    CycleOptions all;
+    all.recheck_every_lifted_pair = true;
+    const CycleResult a = run_cycle(t.model, t.state, until);
+    const CycleResult b = run_cycle(t.model, t.state, every, all);
+    ASSERT_EQ(b.error, StateError::None);
+    EXPECT_EQ(a.verdict, b.verdict) << "trial " << trial;
+    run_cycle(t.model, t.state, forward_ws);
+    const double safety = t.model.safety_distance();
+    for (int p = 0; p < static_cast<int>(t.model.pairs().size()); ++p) {
+      if (!every.pair_lifted(p)) continue;
+      // The lifted bound alone: what the pair had before any recheck.
+      const double lifted = ssch_distance(every.pair_volume_a(p), every.pair_volume_b(p)).lower_bound;
+      if (lifted > safety) continue;
+      ++stopping;
+      const double reported = every.pairs()[p].distance.lower_bound;
+      EXPECT_NEAR(reported, std::max(lifted, forward_ws.pairs()[p].distance.lower_bound), 1e-9) << "trial " << trial << " pair " << p;
+      extra += every.pairs()[p].in_common_frame && !until.pairs()[p].in_common_frame;
+      raised += reported > lifted;
+    }
+  }
+  std::printf("stopping lifted pairs: %ld, rechecked only on request: %ld, raised by the common frame: %ld\n", stopping,
+              extra, raised);
+  EXPECT_GT(extra, 0);  // not vacuous: the default stops rechecking early somewhere
 }
 
 }  // namespace

@@ -51,6 +51,12 @@ struct CycleOptions {
   /// into sub-boxes (monitor/subdivision.hpp), nearest-to-clear pair first, within the
   /// same budget. Off when max_boxes is 0.
   SubdivisionOptions subdivision = {};
+  /// A lifted pair at or below the safety distance is also checked in its common frame,
+  /// keeping the larger certified bound (docs/realtime.md#lifted-pairs). False: only until
+  /// some pair confirms STOP, all the verdict needs. True: every such pair, so that no
+  /// reported distance is the loose lifted bound where the other is tighter (reports and
+  /// planners; each costs a sweep of the moving body down to the common frame).
+  bool recheck_every_lifted_pair = false;
 };
 
 /// Human-readable description of a cycle error, naming the input.
