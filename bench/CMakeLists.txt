@@ -71,6 +71,11 @@ add_executable(kinsweep_speed_scaling speed_scaling.cpp)
 target_link_libraries(kinsweep_speed_scaling PRIVATE kinsweep::kinsweep nlohmann_json::nlohmann_json)
 target_compile_options(kinsweep_speed_scaling PRIVATE -Wall -Wextra)
 
+# Cost of the static distance Jacobians beside the cycle on the Fig. 8 model (docs/jacobians.md).
+add_executable(kinsweep_jacobians jacobians.cpp)
+target_link_libraries(kinsweep_jacobians PRIVATE kinsweep::kinsweep)
+target_compile_options(kinsweep_jacobians PRIVATE -Wall -Wextra)
+
 # How often STOP is not needed: seeded states of every bundled robot, the verdict per
 # operation choice against a search of the motion set (bench/false_stops.sh,
 # docs/false-stops.md). The --small run fails on any missed stop.

@@ -41,16 +41,18 @@ int joint_coordinates(const Joint& joint, InputKind kind, int offset, int* out) 
 // and the points spanning it.
 struct Feature {
   int dim = 0;
+  double top = 0.0;  // the supporting plane's offset, max n·p
   Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();  // p0 (point); p0-p1 (segment ends); p0, p1, p2 span the face
 };
 
 Feature find_feature(std::span<const Vec3> points, const Vec3& n, double tol, std::span<int> scratch) {
   double top = -std::numeric_limits<double>::infinity();
   for (const Vec3& p : points) top = std::max(top, n.dot(p));
+  Feature f;
+  f.top = top;
   std::size_t count = 0;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (n.dot(points[i]) >= top - tol) scratch[count++] = static_cast<int>(i);
-  Feature f;
   f.p0 = points[static_cast<std::size_t>(scratch[0])];
   // The farthest point from p0, then the farthest from the line through both.
   double far = 0.0;
@@ -119,6 +121,32 @@ bool feature_witnesses(const Feature& fa, const Feature& fb, Vec3& a, Vec3& b) {
   return true;
 }
 
+struct Refined {
+  bool unique = false;
+  bool certified = false;
+};
+
+// The exact witnesses a, b from the features of A and B facing each other across
+// n_ab (A towards B), the direction renewed from the witnesses up to three times.
+// Certified once the planes normal to the witnesses' direction through them have all
+// of A and B behind them (within `margin`): then they are the closest points.
+Refined refine(std::span<const Vec3> points_a, std::span<const Vec3> points_b, Vec3 n_ab, double tol, double margin,
+               std::span<int> scratch_a, std::span<int> scratch_b, Vec3& a, Vec3& b) {
+  bool previous = false;
+  for (int pass = 0; pass < 3; ++pass) {
+    const Feature fa = find_feature(points_a, n_ab, tol, scratch_a);
+    const Feature fb = find_feature(points_b, -n_ab, tol, scratch_b);
+    const bool certified = previous && fa.top <= n_ab.dot(a) + margin && fb.top <= -n_ab.dot(b) + margin;
+    if (!feature_witnesses(fa, fb, a, b)) return {false, certified};
+    if (certified) return {true, true};
+    const Vec3 exact = (b - a).normalized();
+    if (!exact.allFinite()) return {true, false};  // touching cores
+    n_ab = exact;
+    previous = true;
+  }
+  return {true, false};
+}
+
 }  // namespace
 
 const char* to_string(JacobianStatus status) {
@@ -184,6 +212,8 @@ JacobianWorkspace::JacobianWorkspace(const Model& model)
     sphere_radius_.push_back(r + body.shape.radius);
   }
   p_root_.resize(points);
+  posed_.assign(model.bodies().size(), -1);
+  written_.resize(model.pairs().size());
   feature_a_.resize(largest);
   feature_b_.resize(largest);
   moves_.assign(jacobian_.size(), 0);
@@ -211,9 +241,15 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
   const auto frames = model.frames();
   const auto bodies = model.bodies();
   const auto model_pairs = model.pairs();
-  std::fill(jws.jacobian_.begin(), jws.jacobian_.end(), kNaN);
-  for (PairJacobian& p : jws.pairs_) p = PairJacobian{};
-  if (q.size() != jws.coordinates_) {
+  // Only the rows the last call wrote differ from "not computed".
+  for (std::size_t w = 0; w < jws.written_count_; ++w) {
+    const auto p = static_cast<std::size_t>(jws.written_[w]);
+    jws.pairs_[p] = PairJacobian{};
+    std::fill_n(jws.jacobian_.begin() + static_cast<std::ptrdiff_t>(p * jws.coordinates_), jws.coordinates_, kNaN);
+  }
+  jws.written_count_ = 0;
+  ++jws.call_;
+  if (q.size() != jws.coordinates_ || (options.refined_in && options.refined_in->pairs().size() != model_pairs.size())) {
     result.error = StateError::WrongSize;
     return result;
   }
@@ -292,16 +328,26 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
     jws.X_root_frame_[f] = X_root_joint * X_joint_child;
   }
 
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const Isometry& X = jws.X_root_frame_[static_cast<std::size_t>(bodies[b].frame)];
+  // A body's points in the root frame, posed on its first pair of this call.
+  const auto posed = [&](int body) {
+    const auto b = static_cast<std::size_t>(body);
     Vec3* out = jws.p_root_.data() + jws.body_offset_[b];
-    for (const Vec3& p : bodies[b].shape.points) *out++ = X * p;
-  }
+    if (jws.posed_[b] != jws.call_) {
+      const Isometry& X = jws.X_root_frame_[static_cast<std::size_t>(bodies[b].frame)];
+      for (std::size_t k = 0; k < bodies[b].shape.points.size(); ++k) out[k] = X * bodies[b].shape.points[k];
+      jws.posed_[b] = jws.call_;
+    }
+    return std::span<const Vec3>(out, bodies[b].shape.points.size());
+  };
 
   const std::size_t coordinates = jws.coordinates_;
   for (std::size_t p = 0; p < model_pairs.size(); ++p) {
     const BodyPair& pair = model_pairs[p];
     PairJacobian& out = jws.pairs_[p];
+    if (options.refined_in && !is_exact(options.refined_in->pairs()[p].distance.status)) {
+      ++result.pairs_skipped;
+      continue;
+    }
     const Body& body_a = bodies[static_cast<std::size_t>(pair.a)];
     const Body& body_b = bodies[static_cast<std::size_t>(pair.b)];
     const Vec3 c_a = jws.X_root_frame_[static_cast<std::size_t>(body_a.frame)] * jws.center_body_[static_cast<std::size_t>(pair.a)];
@@ -311,51 +357,51 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
       ++result.pairs_skipped;
       continue;
     }
-    const std::span<const Vec3> points_a(jws.p_root_.data() + jws.body_offset_[static_cast<std::size_t>(pair.a)],
-                                         body_a.shape.points.size());
-    const std::span<const Vec3> points_b(jws.p_root_.data() + jws.body_offset_[static_cast<std::size_t>(pair.b)],
-                                         body_b.shape.points.size());
-    const DistanceResult d = ssch_distance({points_a, body_a.shape.radius}, {points_b, body_b.shape.radius},
-                                           options.distance, &jws.caches_[p]);
+    const std::span<const Vec3> points_a = posed(pair.a), points_b = posed(pair.b);
+    jws.written_[jws.written_count_++] = static_cast<int>(p);
     const double radii = body_a.shape.radius + body_b.shape.radius;
+    const double tol = options.feature_tolerance * (size + (c_a - c_b).norm());
+    const double margin = 1e-12 * (size + c_a.norm() + c_b.norm());  // rounding of the scores
+    DistanceCache& cache = jws.caches_[p];
     ++result.pairs_undefined;  // until the gradient below is set
-    if (d.status == DistanceStatus::Overlap || !(d.core_distance > radii)) {
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+    // From the last call's direction first: where the same features still face each
+    // other, their supporting planes certify the witnesses and GJK is not needed.
+    Refined refined;
+    if (cache.direction.squaredNorm() > 0.0)
+      refined = refine(points_a, points_b, cache.direction.normalized(), tol, margin, jws.feature_a_, jws.feature_b_, a, b);
+    if (!refined.certified || !refined.unique) {
+      const DistanceResult d = ssch_distance({points_a, body_a.shape.radius}, {points_b, body_b.shape.radius},
+                                             options.distance, &cache);
+      if (d.status == DistanceStatus::Overlap || !(d.core_distance > radii)) {
+        out.status = JacobianStatus::Penetration;
+        out.distance = 0.0;
+        continue;
+      }
+      if (d.status != DistanceStatus::Converged) {
+        out.status = JacobianStatus::NotConverged;
+        out.distance = d.distance;
+        continue;
+      }
+      // GJK's direction is exact to its tolerance: its features stand, certified or not.
+      refined = refine(points_a, points_b, d.direction, tol, margin, jws.feature_a_, jws.feature_b_, a, b);
+      if (!refined.unique) {
+        out.status = JacobianStatus::NotUnique;
+        out.distance = d.distance;
+        out.n_root_ba = -d.direction;
+        out.p_root_a = d.witness_a;
+        out.p_root_b = d.witness_b;
+        continue;
+      }
+    }
+    const double core = (a - b).norm();
+    if (!(core > radii)) {
       out.status = JacobianStatus::Penetration;
       out.distance = 0.0;
       continue;
     }
-    if (d.status != DistanceStatus::Converged) {
-      out.status = JacobianStatus::NotConverged;
-      out.distance = d.distance;
-      continue;
-    }
-    // The features facing each other across the GJK direction, then their exact closest
-    // points; a second pass from the exact direction guards against a GJK direction that
-    // is off by more than the tolerance.
-    const double tol = options.feature_tolerance * (size + d.core_distance);
-    Vec3 n_ab = d.direction;  // A towards B
-    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-    bool unique = true;
-    for (int pass = 0; pass < 2; ++pass) {
-      const Feature fa = find_feature(points_a, n_ab, tol, jws.feature_a_);
-      const Feature fb = find_feature(points_b, -n_ab, tol, jws.feature_b_);
-      unique = feature_witnesses(fa, fb, a, b);
-      if (!unique) break;
-      const Vec3 exact = (b - a).normalized();
-      if ((exact - n_ab).norm() <= 1e-12 || !exact.allFinite()) break;
-      n_ab = exact;
-    }
-    const double core = (a - b).norm();
-    out.distance = std::max(0.0, core - radii);
-    if (!unique || !(core > radii)) {
-      out.status = unique ? JacobianStatus::Penetration : JacobianStatus::NotUnique;
-      out.distance = unique ? 0.0 : d.distance;
-      const Vec3 n = -d.direction;
-      out.n_root_ba = n;
-      out.p_root_a = d.witness_a;
-      out.p_root_b = d.witness_b;
-      continue;
-    }
+    out.distance = core - radii;
+    cache.direction = (b - a) / core;
     const Vec3 n = (a - b) / core;
     out.status = JacobianStatus::Defined;
     out.n_root_ba = n;

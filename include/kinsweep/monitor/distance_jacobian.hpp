@@ -13,6 +13,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
+#include "kinsweep/tree/workspace.hpp"
 
 namespace kinsweep {
 
@@ -41,8 +42,12 @@ struct PairJacobian {
 };
 
 struct JacobianOptions {
-  /// Pairs whose bounding-sphere lower bound exceeds this [m] are not computed (status
-  /// NotComputed): the "refined" pairs are those nearer. Infinity: every pair.
+  /// Only the pairs the last cycle on this workspace refined (exact distance): the
+  /// cycle's own choice of the pairs near enough to matter (CycleOptions::refine_below,
+  /// budget). Null: every pair. The others get status NotComputed.
+  const Workspace* refined_in = nullptr;
+  /// Pairs whose bounding-sphere lower bound at the configuration exceeds this [m] are
+  /// not computed either. Infinity: no such limit.
   double refine_below = std::numeric_limits<double>::infinity();
   DistanceOptions distance = {};
   /// Hull points within this fraction of the pair's size of the supporting plane
@@ -110,7 +115,9 @@ class JacobianWorkspace {
   std::vector<int> input_offset_;      // input -> first coordinate
   std::vector<Isometry> X_root_frame_;
   std::vector<JointMotionRates> rates_;  // per joint
-  std::vector<Vec3> p_root_;             // every body's points, posed
+  std::vector<Vec3> p_root_;             // every body's points, posed on first use per call
+  std::vector<int> posed_;               // body -> the call that posed it
+  int call_ = 0;
   std::vector<std::size_t> body_offset_;  // body -> first point, size bodies + 1
   std::vector<Vec3> center_body_;         // bounding sphere centre, body frame
   std::vector<double> sphere_radius_;     // bounding sphere radius, SSCH radius included
@@ -119,6 +126,8 @@ class JacobianWorkspace {
   std::vector<PairJacobian> pairs_;
   std::vector<double> jacobian_;
   std::vector<char> moves_;  // pairs × coordinates
+  std::vector<int> written_;  // the pairs the last call computed (reset on the next)
+  std::size_t written_count_ = 0;
   std::vector<double> q_;  // the State overload's configuration
 };
 
