@@ -5,6 +5,7 @@
 
 #include "cloud_options.hpp"
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/io/state_file.hpp"
 #include "kinsweep/viz/camera_file.hpp"
 #include "kinsweep/viz/frame_poses.hpp"
 
@@ -26,6 +27,7 @@ void add_cloud_view_options(CLI::App& app, CloudViewOptions& o) {
   app.add_option("--cloud", o.cloud, "Sensed cloud (.pcd, .ply, .bt, .ot) in the sensor's frame");
   app.add_option("--depth", o.depth, "Depth image (16-bit PNG/TIFF, or float TIFF in metres) of the sensor camera");
   app.add_option("--sensor", o.sensor, "CAMERA.json of the sensor (default: --camera)");
+  app.add_option("--capture-state", o.capture_state, "STATE.json at capture (default: the shown state)");
   app.add_option("--depth-scale", o.depth_scale, "Metres per unit of a 16-bit depth image (default 0.001)");
   app.add_option("--resolution", o.resolution, "Voxel edge of the obstacle cells [m] (default 0.02)");
   app.add_option("--point-radius", o.point_radius, "Radius of every sensed point [m] (default 0.01)");
@@ -42,14 +44,15 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
   const viz::Camera* sensor = own ? &*own : camera;
   require(sensor != nullptr, "--cloud/--depth need the sensor's pose: give --sensor CAM.json (or --camera)");
 
-  const std::vector<Isometry> X_root_frame = viz::frame_poses(model, state);
+  const State capture = o.capture_state.empty() ? state : load_state(o.capture_state, model);
+  const std::vector<Isometry> X_root_frame = viz::frame_poses(model, capture);
   const SensorPlacement at = sensor_placement(model, *sensor, o.sensor.empty() ? "--camera" : o.sensor);
   const Isometry X_root_sensor = X_root_frame[static_cast<std::size_t>(model.find_frame(at.frame))] * at.X_frame_sensor;
 
   const SensorPoints read = read_sensor_points(o.cloud, o.depth, sensor, o.depth_scale);
   const PointCloud& cloud = read.cloud;
   view.read = cloud.points.size();
-  // The robot's own points at the state's configuration (the capture configuration here).
+  // The robot's own points at the capture configuration.
   std::vector<Ssch> self;
   if (o.self_filter)
     for (std::size_t b = 0; b < model.bodies().size(); ++b)

@@ -24,6 +24,7 @@ struct CloudViewOptions {
   std::string cloud;   ///< .pcd, .ply, .bt, .ot in the sensor's frame
   std::string depth;   ///< depth image (16-bit PNG/TIFF or float TIFF), intrinsics from the sensor camera
   std::string sensor;  ///< CAMERA.json of the sensor; empty: the command's --camera
+  std::string capture_state;  ///< STATE.json at capture (an attached sensor's pose, the self filter); empty: the command's state
   double depth_scale = 0.001;
   double resolution = 0.02;
   double point_radius = 0.01;
@@ -32,8 +33,8 @@ struct CloudViewOptions {
   bool any() const { return !cloud.empty() || !depth.empty(); }
 };
 
-/// Adds --cloud, --depth, --sensor, --depth-scale, --resolution, --point-radius,
-/// --self-padding, --no-self-filter.
+/// Adds --cloud, --depth, --sensor, --capture-state, --depth-scale, --resolution,
+/// --point-radius, --self-padding, --no-self-filter.
 void add_cloud_view_options(CLI::App& app, CloudViewOptions& options);
 
 struct CloudView {
@@ -44,8 +45,9 @@ struct CloudView {
 };
 
 /// Reads and places the cloud. `camera` is the command's camera (used when --sensor is not
-/// given); a sensor attached to a link is placed at `state`'s configuration, and the self
-/// filter takes the bodies there. Throws Error naming the file or option.
+/// given); a sensor attached to a link is placed at the capture configuration (--capture-state,
+/// else `state`), and the self filter takes the bodies there. Throws Error naming the file or
+/// option.
 CloudView load_cloud_view(const Model& model, const State& state, const CloudViewOptions& options,
                           const viz::Camera* camera);
 

@@ -149,7 +149,7 @@ ServeApi::ServeApi(Model model, ServeOptions options)
     intrinsics_.cy = 0.5 * (h - 1);
   }
   if (options_.cloud.any()) {
-    // Captured at the null configuration: the page's sliders start there.
+    // Captured at --capture-state, else the null configuration the page's sliders start at.
     cloud_ = load_cloud_view(model_, State::null(model_), options_.cloud, camera_ ? &*camera_ : nullptr);
     cloud_shown_ = viz::subsample(cloud_->points_root, options_.max_cloud_points);
   }

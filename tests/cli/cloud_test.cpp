@@ -3,6 +3,8 @@
 // environment section; far and near clouds; and input errors (exit 2, STOP).
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -71,6 +73,25 @@ TEST(CloudCli, KinectSequenceFrameByFrameThroughCheck) {
     const auto again = run_cli("sweep " + kModel + " --state " + kFig8 + " --cloud " + cloud + " --camera " + cam + " --json");
     EXPECT_EQ(json::parse(again.out).at("environment"), env);
   }
+}
+
+// The viewing commands place a sensor attached to a link at the capture configuration:
+// --capture-state equal to the shown state changes nothing, another one moves the cells.
+TEST(CloudCli, ViewersPlaceAnAttachedSensorAtTheCaptureState) {
+  const std::string cloud = kSeq + kFrames[0] + ".pcd", cam = head_camera();
+  const auto cells = [&](const std::string& name, const std::string& capture) {
+    const std::string ply = write_temp(name + ".ply", ""), mesh = write_temp(name + "_mesh.ply", "");
+    const auto r = run_cli("export " + kModel + " --state " + kFig8 + " --out " + mesh + " --cloud " + cloud +
+                           " --sensor " + cam + " --cells-ply " + ply + capture);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(ply, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string shown = cells("shown", "");
+  ASSERT_GT(shown.size(), 1000u);
+  EXPECT_EQ(cells("same", " --capture-state " + kFig8), shown);
+  const std::string turned = write_temp("head_turned.json", R"({"joints": {"neck_j1": {"interval": [0.6, 0.6]}}})");
+  EXPECT_NE(cells("turned", " --capture-state " + turned), shown);
 }
 
 TEST(CloudCli, DepthImageWithTheCameraIntrinsics) {
