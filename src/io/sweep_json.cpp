@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 namespace kinsweep {
 
@@ -56,6 +58,27 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const W
               {"stop", result.verdict == Verdict::Stop},
               {"pairs_subdivided", result.pairs_subdivided},
               {"subdivision_boxes", result.subdivision_boxes}};
+}
+
+void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const JacobianWorkspace& jws) {
+  using json = nlohmann::json;
+  const std::vector<std::string> names = configuration_names(model);
+  json& pairs = doc.at("pairs");
+  for (std::size_t p = 0; p < model.pairs().size(); ++p) {
+    const PairJacobian& r = jws.pairs()[p];
+    json& entry = pairs.at(p);
+    entry["static_distance"] = std::isfinite(r.distance) ? json(r.distance) : json(nullptr);
+    entry["jacobian_status"] = to_string(r.status);
+    if (r.status != JacobianStatus::Defined) {
+      entry["jacobian"] = nullptr;
+      continue;
+    }
+    json gradient = json::object();
+    const auto g = jws.gradient(static_cast<int>(p));
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (jws.moves(static_cast<int>(p), k)) gradient[names[k]] = g[k];
+    entry["jacobian"] = std::move(gradient);
+  }
 }
 
 nlohmann::json environment_to_json(const Model& model, const SensedWorld& world, const SensedWorkspace& sws,

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "kinsweep/monitor/distance_jacobian.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
 
@@ -15,6 +16,14 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& ws, const Cycl
 /// for example a VolumeSet::Every workspace) and the pairs from `pairs`, the cycle's.
 nlohmann::json sweep_to_json(const Model& model, const Workspace& volumes, const Workspace& pairs,
                              const CycleResult& result);
+
+/// Adds to every entry of doc["pairs"] (a sweep_to_json document of `model`) the pair's
+/// static distance and its gradient after distance_jacobians (docs/jacobians.md):
+/// "static_distance" [m] (null when not computed), "jacobian_status" ("defined",
+/// "penetration", "not_unique", "not_converged", "not_computed") and "jacobian":
+/// {coordinate name (configuration_names): ∂d/∂q} over the coordinates of the joints
+/// between the pair's bodies and its common frame, or null unless "defined".
+void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const JacobianWorkspace& jws);
 
 /// The "environment" section of one sensor after a sensed cycle (docs/cli.md):
 /// {"sensor", "frame" (attached), "check_frame", "points_in", "points_used", "non_finite",
