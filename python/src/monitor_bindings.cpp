@@ -14,6 +14,8 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
+#include "kinsweep/monitor/batch.hpp"
+#include "kinsweep/monitor/distance_jacobian.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
 #include "kinsweep/monitor/speed_scaling.hpp"
@@ -391,6 +393,68 @@ class Monitor {
     return py::make_tuple(v.radius, points_array(v.points));
   }
 
+  // Static distances and their gradients (docs/jacobians.md) at the state's configuration,
+  // or at q (read in place when float64 and C-contiguous).
+  py::dict distance_jacobians(const std::optional<py::dict>& state, const std::optional<Array>& q, bool refined,
+                              double refine_below) {
+    const std::string where = "Monitor.distance_jacobians";
+    require(!(state && q), where + ": give a state or q, not both");
+    if (state) set_state(*state);
+    if (q)
+      require(q->ndim() == 1 && static_cast<std::size_t>(q->shape(0)) == configuration_size(*model_),
+              where + ": q: expected shape (" + std::to_string(configuration_size(*model_)) + ",), got " + shape_of(*q));
+    JacobianResult r;
+    py::array_t<double> jacobian, distances, witness_a, witness_b, direction;
+    py::array_t<bool> defined;
+    py::list status;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!jws_) jws_ = std::make_unique<JacobianWorkspace>(*model_);  // throws for custom joints
+      if (refined) require_volumes(where + "(refined=True)");
+      require(q || state_error_.empty(), where + ": the monitor holds no valid state (" + state_error_ + ")");
+      JacobianOptions options;
+      options.refine_below = refine_below;
+      if (refined) options.refined_in = &ws_;
+      {
+        py::gil_scoped_release release;
+        r = q ? kinsweep::distance_jacobians(*model_, std::span<const double>(q->data(), static_cast<std::size_t>(q->shape(0))),
+                                             *jws_, options)
+              : kinsweep::distance_jacobians(*model_, state_, *jws_, options);
+      }
+      require(r.error == StateError::None, where + ": " + describe_error(*model_, r));
+      const auto pairs = static_cast<py::ssize_t>(model_->pairs().size());
+      const auto n = static_cast<py::ssize_t>(jws_->coordinates());
+      jacobian = py::array_t<double>({pairs, n});
+      std::copy(jws_->jacobian().begin(), jws_->jacobian().end(), jacobian.mutable_data());
+      distances = py::array_t<double>(pairs);
+      defined = py::array_t<bool>(pairs);
+      witness_a = py::array_t<double>({pairs, py::ssize_t{3}});
+      witness_b = py::array_t<double>({pairs, py::ssize_t{3}});
+      direction = py::array_t<double>({pairs, py::ssize_t{3}});
+      for (py::ssize_t p = 0; p < pairs; ++p) {
+        const PairJacobian& pj = jws_->pairs()[static_cast<std::size_t>(p)];
+        distances.mutable_at(p) = pj.distance;
+        defined.mutable_at(p) = pj.status == JacobianStatus::Defined;
+        for (py::ssize_t k = 0; k < 3; ++k) {
+          witness_a.mutable_at(p, k) = pj.p_root_a[k];
+          witness_b.mutable_at(p, k) = pj.p_root_b[k];
+          direction.mutable_at(p, k) = pj.n_root_ba[k];
+        }
+        status.append(to_string(pj.status));
+      }
+    }
+    py::dict out;
+    out["coordinates"] = configuration_names(*model_);
+    out["jacobian"] = jacobian;
+    out["distances"] = distances;
+    out["defined"] = defined;
+    out["status"] = status;
+    out["witness_a"] = witness_a;
+    out["witness_b"] = witness_b;
+    out["direction"] = direction;
+    return out;
+  }
+
   py::object sweep_json() {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.sweep_json");
@@ -511,6 +575,7 @@ class Monitor {
   bool all_swept_ = false;  // all_ holds the last cycle's volumes
   State state_;
   SpeedScalingWorkspace scaler_;  // speed_scale's scratch state and warm start
+  std::unique_ptr<JacobianWorkspace> jws_;  // distance_jacobians, made on first use
   std::string state_error_;  // non-empty: the last set_state/set_arrays failed
   CycleResult last_;
   std::string last_error_;
@@ -821,6 +886,36 @@ Raises kinsweep.Error before the first cycle and after a cycle with an invalid s
       .def("volume", &Monitor::volume, py::arg("body"), py::arg("frame") = py::none(), R"doc(One swept volume of a body after the last cycle, as (radius, points (n, 3)), in
 `frame` (default: the root frame). Raises kinsweep.Error as volumes() does, and
 when the frame is not on the body's path to the root.
+)doc")
+      .def("distance_jacobians", &Monitor::distance_jacobians, py::arg("state") = py::none(), py::kw_only(),
+           py::arg("q") = py::none(), py::arg("refined") = false,
+           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
+           R"doc(Every pair's exact static distance and its gradient over the configuration
+(docs/jacobians.md), at the current state's configuration (1-DOF joints at their
+position or interval midpoint, planar and floating joints at their pose), after
+set_state(state) when a state dict is given, or at the configuration vector q.
+The GIL is released while it runs.
+
+Returns a dict of numpy arrays, rows in Model.pairs order:
+    coordinates: the names of the configuration coordinates (a 1-DOF joint's name;
+        '<planar>.x', '.y', '.theta'; '<floating>.x', '.y', '.z', '.roll', '.pitch',
+        '.yaw'), the columns of `jacobian` and the layout of q.
+    jacobian: (pairs, coordinates) ∂d/∂q [m/rad, m/m]; 0 for joints above a pair's
+        common frame; NaN rows where the gradient is not defined.
+    distances: (pairs,) the static SSCH distances [m] (0 on penetration, NaN where not
+        computed).
+    defined: (pairs,) bool, True where the gradient is defined.
+    status: per pair 'defined', 'penetration', 'not_unique' (the closest points are not
+        unique: parallel edges, an edge or face on a face), 'not_converged' or
+        'not_computed'.
+    witness_a, witness_b: (pairs, 3) the closest points on the two SSCHs, root frame.
+    direction: (pairs, 3) unit direction from witness_b towards witness_a.
+Keywords:
+    q: (coordinates,) float64 configuration, instead of the state.
+    refined: only the pairs the last cycle() refined (exact distance).
+    refine_below: only pairs whose bounding spheres come this near [m].
+Raises kinsweep.Error naming the joint for a NaN or infinite coordinate, for q of the
+wrong shape, and for a model with custom joints.
 )doc")
       .def("sweep_json", &Monitor::sweep_json, R"doc(The document `kinsweep sweep --json` prints for the last cycle, as a dict:
 {'root', 'safety_distance', 'bodies': [{'name', 'link', 'volumes': [{'frame',

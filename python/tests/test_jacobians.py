@@ -1,0 +1,110 @@
+"""Monitor.distance_jacobians: static distance gradients as numpy arrays (docs/jacobians.md)."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import kinsweep
+from conftest import DATA, PANDA_READY, panda_state
+
+JUSTIN = DATA / "justin_like" / "justin_like.urdf"
+
+
+def test_shapes_names_and_flags(monitor, panda):
+    r = monitor.distance_jacobians(panda_state())
+    pairs, n = len(panda.pairs), len(r["coordinates"])
+    assert r["coordinates"][:7] == list(PANDA_READY)
+    assert r["jacobian"].shape == (pairs, n) and r["jacobian"].dtype == np.float64
+    assert r["distances"].shape == (pairs,) and r["defined"].dtype == np.bool_
+    assert r["witness_a"].shape == r["witness_b"].shape == r["direction"].shape == (pairs, 3)
+    assert r["defined"].sum() > pairs // 2
+    assert len(r["status"]) == pairs
+    for k in range(pairs):
+        row = r["jacobian"][k]
+        if r["defined"][k]:
+            assert r["status"][k] == "defined"
+            assert np.all(np.isfinite(row))
+            assert np.isclose(np.linalg.norm(r["witness_a"][k] - r["witness_b"][k]), r["distances"][k], atol=1e-12)
+        else:
+            assert r["status"][k] != "defined" and np.all(np.isnan(row))
+
+
+def test_matches_central_differences(monitor):
+    rng = np.random.default_rng(4)
+    q0 = np.array(list(PANDA_READY.values()) + [0.02])
+    q0[:7] += rng.uniform(-0.3, 0.3, 7)
+    r = monitor.distance_jacobians(q=q0)
+    h = 1e-5
+    checked = 0
+    for k in range(len(q0)):
+        e = np.zeros_like(q0)
+        e[k] = h
+        up, down = monitor.distance_jacobians(q=q0 + e), monitor.distance_jacobians(q=q0 - e)
+        ok = r["defined"] & up["defined"] & down["defined"]
+        fd = (up["distances"] - down["distances"]) / (2 * h)
+        g = r["jacobian"][:, k]
+        err = np.abs(g - fd)[ok] / np.maximum.reduce([np.abs(g[ok]), np.abs(fd[ok]), np.full(ok.sum(), 1e-3)])
+        assert err.max() <= 1e-6, (k, err.max())
+        checked += ok.sum()
+    assert checked > 0.9 * len(q0) * r["defined"].sum()
+
+
+def test_state_and_q_agree(monitor):
+    q = np.array(list(PANDA_READY.values()) + [0.02])
+    state = {"joints": {name: {"position": x} for name, x in PANDA_READY.items()}}
+    state["joints"]["panda_finger_joint1"] = {"interval": [0.0, 0.04]}  # its midpoint
+    a, b = monitor.distance_jacobians(state), monitor.distance_jacobians(q=q)
+    np.testing.assert_array_equal(a["defined"], b["defined"])
+    np.testing.assert_allclose(a["jacobian"][a["defined"]], b["jacobian"][b["defined"]], rtol=1e-12, atol=1e-15)
+
+
+def test_refined_pairs_follow_the_cycle(monitor):
+    monitor.cycle(panda_state(), refine_below=0.05)
+    refined = monitor.distance_jacobians(refined=True)
+    every = monitor.distance_jacobians()
+    assert "not_computed" in refined["status"]
+    assert refined["defined"].sum() < every["defined"].sum()
+
+
+def test_planar_base_coordinates():
+    monitor = kinsweep.Monitor(kinsweep.load_model(JUSTIN))
+    r = monitor.distance_jacobians({"joints": {"vehicle": {"pose": [0.3, -0.2, 0.4]}}})
+    names = r["coordinates"]
+    assert {"vehicle.x", "vehicle.y", "vehicle.theta"} <= set(names)
+    x = names.index("vehicle.x")
+    # Some pair of a robot body and the room moves with the base.
+    assert np.any(np.abs(r["jacobian"][r["defined"], x]) > 1e-3)
+
+
+def test_nan_names_the_joint_and_wrong_shape(monitor):
+    q = np.array(list(PANDA_READY.values()) + [0.02])
+    q[2] = np.nan
+    with pytest.raises(kinsweep.Error, match="joint 'panda_joint3': NaN or infinite value"):
+        monitor.distance_jacobians(q=q)
+    with pytest.raises(kinsweep.Error, match=r"expected shape \(8,\)"):
+        monitor.distance_jacobians(q=np.zeros(3))
+
+
+@pytest.mark.skipif("KINSWEEP_CLI" not in os.environ, reason="the kinsweep executable is not built")
+def test_cli_reports_the_same_gradients(monitor, tmp_path):
+    state = panda_state()
+    path = tmp_path / "state.json"
+    path.write_text(json.dumps(state))
+    out = subprocess.run([os.environ["KINSWEEP_CLI"], "sweep", str(DATA / "panda" / "panda.urdf"), "--srdf",
+                          str(DATA / "panda" / "panda.srdf"), "--state", str(path), "--json", "--jacobians"],
+                         capture_output=True, text=True)
+    assert out.returncode in (0, 3), out.stderr
+    doc = json.loads(out.stdout)
+    monitor.cycle(state)
+    r = monitor.distance_jacobians(refined=True)
+    names = r["coordinates"]
+    for k, entry in enumerate(doc["pairs"]):
+        assert entry["jacobian_status"] == r["status"][k]
+        if entry["jacobian"] is None:
+            continue
+        assert entry["static_distance"] == pytest.approx(r["distances"][k], abs=1e-12)
+        for name, value in entry["jacobian"].items():
+            assert value == pytest.approx(r["jacobian"][k, names.index(name)], abs=1e-12)
