@@ -41,7 +41,6 @@ int joint_coordinates(const Joint& joint, InputKind kind, int offset, int* out) 
 // and the points spanning it.
 struct Feature {
   int dim = 0;
-  double top = 0.0;  // the supporting plane's offset, max n·p
   Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), p2 = Vec3::Zero();  // p0 (point); p0-p1 (segment ends); p0, p1, p2 span the face
 };
 
@@ -49,7 +48,6 @@ Feature find_feature(std::span<const Vec3> points, const Vec3& n, double tol, st
   double top = -std::numeric_limits<double>::infinity();
   for (const Vec3& p : points) top = std::max(top, n.dot(p));
   Feature f;
-  f.top = top;
   std::size_t count = 0;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (n.dot(points[i]) >= top - tol) scratch[count++] = static_cast<int>(i);
@@ -121,30 +119,20 @@ bool feature_witnesses(const Feature& fa, const Feature& fb, Vec3& a, Vec3& b) {
   return true;
 }
 
-struct Refined {
-  bool unique = false;
-  bool certified = false;
-};
-
 // The exact witnesses a, b from the features of A and B facing each other across
-// n_ab (A towards B), the direction renewed from the witnesses up to three times.
-// Certified once the planes normal to the witnesses' direction through them have all
-// of A and B behind them (within `margin`): then they are the closest points.
-Refined refine(std::span<const Vec3> points_a, std::span<const Vec3> points_b, Vec3 n_ab, double tol, double margin,
-               std::span<int> scratch_a, std::span<int> scratch_b, Vec3& a, Vec3& b) {
-  bool previous = false;
-  for (int pass = 0; pass < 3; ++pass) {
+// n_ab (A towards B, GJK's direction), once more from the witnesses' own direction
+// where it differs; false when the witnesses are not unique.
+bool refine(std::span<const Vec3> points_a, std::span<const Vec3> points_b, Vec3 n_ab, double tol,
+            std::span<int> scratch_a, std::span<int> scratch_b, Vec3& a, Vec3& b) {
+  for (int pass = 0; pass < 2; ++pass) {
     const Feature fa = find_feature(points_a, n_ab, tol, scratch_a);
     const Feature fb = find_feature(points_b, -n_ab, tol, scratch_b);
-    const bool certified = previous && fa.top <= n_ab.dot(a) + margin && fb.top <= -n_ab.dot(b) + margin;
-    if (!feature_witnesses(fa, fb, a, b)) return {false, certified};
-    if (certified) return {true, true};
+    if (!feature_witnesses(fa, fb, a, b)) return false;
     const Vec3 exact = (b - a).normalized();
-    if (!exact.allFinite()) return {true, false};  // touching cores
+    if (!exact.allFinite() || (exact - n_ab).norm() <= 1e-12) break;
     n_ab = exact;
-    previous = true;
   }
-  return {true, false};
+  return true;
 }
 
 }  // namespace
@@ -361,38 +349,27 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
     jws.written_[jws.written_count_++] = static_cast<int>(p);
     const double radii = body_a.shape.radius + body_b.shape.radius;
     const double tol = options.feature_tolerance * (size + (c_a - c_b).norm());
-    const double margin = 1e-12 * (size + c_a.norm() + c_b.norm());  // rounding of the scores
-    DistanceCache& cache = jws.caches_[p];
     ++result.pairs_undefined;  // until the gradient below is set
+    const DistanceResult d = ssch_distance({points_a, body_a.shape.radius}, {points_b, body_b.shape.radius},
+                                           options.distance, &jws.caches_[p]);
+    if (d.status == DistanceStatus::Overlap || !(d.core_distance > radii)) {
+      out.status = JacobianStatus::Penetration;
+      out.distance = 0.0;
+      continue;
+    }
+    if (d.status != DistanceStatus::Converged) {
+      out.status = JacobianStatus::NotConverged;
+      out.distance = d.distance;
+      continue;
+    }
     Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-    // From the last call's direction first: where the same features still face each
-    // other, their supporting planes certify the witnesses and GJK is not needed.
-    Refined refined;
-    if (cache.direction.squaredNorm() > 0.0)
-      refined = refine(points_a, points_b, cache.direction.normalized(), tol, margin, jws.feature_a_, jws.feature_b_, a, b);
-    if (!refined.certified || !refined.unique) {
-      const DistanceResult d = ssch_distance({points_a, body_a.shape.radius}, {points_b, body_b.shape.radius},
-                                             options.distance, &cache);
-      if (d.status == DistanceStatus::Overlap || !(d.core_distance > radii)) {
-        out.status = JacobianStatus::Penetration;
-        out.distance = 0.0;
-        continue;
-      }
-      if (d.status != DistanceStatus::Converged) {
-        out.status = JacobianStatus::NotConverged;
-        out.distance = d.distance;
-        continue;
-      }
-      // GJK's direction is exact to its tolerance: its features stand, certified or not.
-      refined = refine(points_a, points_b, d.direction, tol, margin, jws.feature_a_, jws.feature_b_, a, b);
-      if (!refined.unique) {
-        out.status = JacobianStatus::NotUnique;
-        out.distance = d.distance;
-        out.n_root_ba = -d.direction;
-        out.p_root_a = d.witness_a;
-        out.p_root_b = d.witness_b;
-        continue;
-      }
+    if (!refine(points_a, points_b, d.direction, tol, jws.feature_a_, jws.feature_b_, a, b)) {
+      out.status = JacobianStatus::NotUnique;
+      out.distance = d.distance;
+      out.n_root_ba = -d.direction;
+      out.p_root_a = d.witness_a;
+      out.p_root_b = d.witness_b;
+      continue;
     }
     const double core = (a - b).norm();
     if (!(core > radii)) {
@@ -401,7 +378,6 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
       continue;
     }
     out.distance = core - radii;
-    cache.direction = (b - a) / core;
     const Vec3 n = (a - b) / core;
     out.status = JacobianStatus::Defined;
     out.n_root_ba = n;

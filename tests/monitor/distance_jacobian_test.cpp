@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "kinsweep/io/load_model.hpp"
+#include "kinsweep/io/state_file.hpp"
 #include "kinsweep/joints/operation_factory.hpp"
 #include "kinsweep/monitor/batch.hpp"
 #include "kinsweep/monitor/distance_jacobian.hpp"
+#include "kinsweep/monitor/frame_poses.hpp"
 #include "support/allocation_count.hpp"
 #include "support/random_tree.hpp"
 #include "support/sampling.hpp"
@@ -57,6 +59,17 @@ void check_against_differences(const Model& model, JacobianWorkspace& jws, Jacob
                                const std::vector<double>& q, FdStats& stats) {
   ASSERT_EQ(distance_jacobians(model, q, jws).error, StateError::None);
   const std::size_t n = jws.coordinates(), pairs = model.pairs().size();
+  // The distances themselves: GJK from scratch on the bodies placed by frame_poses.
+  const std::vector<Isometry> X_root_frame = frame_poses(model, configuration_state(model, q));
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const PairJacobian& r = jws.pairs()[p];
+    if (r.status != JacobianStatus::Defined) continue;
+    const Body& a = model.bodies()[model.pairs()[p].a];
+    const Body& b = model.bodies()[model.pairs()[p].b];
+    const Ssch sa = transformed(X_root_frame[a.frame], a.shape), sb = transformed(X_root_frame[b.frame], b.shape);
+    EXPECT_NEAR(r.distance, ssch_distance(sa.view(), sb.view()).distance, 1e-10) << a.name << " - " << b.name;
+    EXPECT_NEAR((r.p_root_a - r.p_root_b).norm(), r.distance, 1e-10);
+  }
   // Rounding of d (~1e-16 m) over the step stays near 1e-11, and the truncation error
   // (h^2/6 times the third derivative) as small for the curvatures met here.
   const double h = 1e-5;
@@ -332,6 +345,38 @@ TEST(DistanceJacobian, StateGivesTheConfigurationOfItsPositions) {
   }
   EXPECT_EQ(configuration_names(model),
             (std::vector<std::string>{"free.x", "free.y", "free.z", "free.roll", "free.pitch", "free.yaw", "elbow", "slide"}));
+}
+
+// With refined_in, exactly the pairs the cycle refined, with the values of the full call.
+TEST(DistanceJacobian, RefinedPairsAreTheCyclesExactOnes) {
+  const Model model = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
+  const State state = load_state(std::string(KINSWEEP_TEST_DATA) + "/justin_like_fig8_state.json", model);
+  Workspace ws(model);
+  CycleOptions cycle;
+  cycle.refine_below = model.safety_distance();
+  ASSERT_EQ(run_cycle(model, state, ws, cycle).error, StateError::None);
+  JacobianWorkspace refined(model), every(model);
+  JacobianOptions options;
+  options.refined_in = &ws;
+  const JacobianResult r = distance_jacobians(model, state, refined, options);
+  ASSERT_EQ(distance_jacobians(model, state, every).error, StateError::None);
+  int exact = 0;
+  for (std::size_t p = 0; p < model.pairs().size(); ++p) {
+    const bool was_refined = is_exact(ws.pairs()[p].distance.status);
+    exact += was_refined;
+    EXPECT_EQ(refined.pairs()[p].status == JacobianStatus::NotComputed, !was_refined);
+    if (!was_refined) continue;
+    EXPECT_EQ(refined.pairs()[p].status, every.pairs()[p].status);
+    EXPECT_EQ(refined.pairs()[p].distance, every.pairs()[p].distance);
+    for (std::size_t k = 0; k < refined.coordinates(); ++k) {
+      const double a = refined.gradient(static_cast<int>(p))[k], b = every.gradient(static_cast<int>(p))[k];
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b)));
+    }
+  }
+  EXPECT_GT(exact, 0);
+  EXPECT_LT(exact, static_cast<int>(model.pairs().size()) / 2);
+  EXPECT_EQ(r.pairs_skipped, static_cast<int>(model.pairs().size()) - exact);
+  EXPECT_EQ(r.pairs_defined + r.pairs_undefined, exact);
 }
 
 TEST(DistanceJacobian, DoesNotAllocate) {
