@@ -7,12 +7,12 @@
 //
 //   kinsweep_jacobians [--reps N]     (run from the source tree)
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "../cli/bench_stats.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
@@ -22,17 +22,14 @@ using namespace kinsweep;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using cli::bench_stats::Clock;
+using cli::bench_stats::median;
 
 template <class F>
 double time_us(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   f();
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return cli::bench_stats::us_between(t0, Clock::now());
 }
 
 }  // namespace
