@@ -20,6 +20,9 @@ void add_model_options(CLI::App& app, ModelOptions& o, bool model_positional) {
   app.add_option("--revolute-op", o.revolute_op, "Operation for every revolute joint: circ1, circ2, circn:N");
   app.add_option("--joint-op", o.joint_ops, "Per-joint operation, JOINT=OP (repeatable)");
   app.add_option("--vehicle-op", o.vehicle_op, "Planar joints: vehicle_circ:L, vehicle_x, vehicle_x_omni, vehicle_circ_omni:L");
+  app.add_option("--package-path", o.package_paths,
+                 "Folder of a package for package:// mesh URIs, NAME=DIR (repeatable; before ROS_PACKAGE_PATH, "
+                 "AMENT_PREFIX_PATH and the package.xml above the URDF)");
 }
 
 Model load(const ModelOptions& o) {
@@ -31,6 +34,11 @@ Model load(const ModelOptions& o) {
     const auto eq = s.find('=');
     require(eq != std::string::npos && eq > 0, "--joint-op '" + s + "': expected JOINT=OP");
     options.joint_ops[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  for (const std::string& s : o.package_paths) {
+    const auto eq = s.find('=');
+    require(eq != std::string::npos && eq > 0 && eq + 1 < s.size(), "--package-path '" + s + "': expected NAME=DIR");
+    options.package_paths[s.substr(0, eq)] = s.substr(eq + 1);
   }
   return load_model(o.model, options);
 }

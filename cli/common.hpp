@@ -19,6 +19,7 @@ struct ModelOptions {
   std::string revolute_op;            ///< global override of the revolute operation
   std::vector<std::string> joint_ops; ///< "joint=op" per-joint overrides
   std::string vehicle_op;             ///< planar joints: vehicle operation
+  std::vector<std::string> package_paths;  ///< "NAME=DIR": package:// roots
 };
 
 /// Adds MODEL and the options of ModelOptions to a subcommand.

@@ -33,8 +33,11 @@ std::shared_ptr<Model> load(const std::filesystem::path& path, const std::option
                                   const std::optional<std::string>& revolute_op,
                                   const std::optional<std::string>& vehicle_op,
                                   const std::optional<std::map<std::string, std::string>>& joint_ops,
-                                  std::optional<double> safety_distance) {
+                                  std::optional<double> safety_distance,
+                                  const std::optional<std::map<std::string, std::filesystem::path>>& package_paths) {
   LoadOptions options;
+  if (package_paths)
+    for (const auto& [name, dir] : *package_paths) options.package_paths[name] = dir.string();
   if (srdf && !srdf->empty()) options.srdf = srdf->string();
   if (revolute_op) options.revolute_op = *revolute_op;
   if (vehicle_op) options.vehicle_op = *vehicle_op;
@@ -155,11 +158,13 @@ Units: metres and radians. Frame 0 (Model.root) is the root of the tree.
       "load_model",
       [](const std::filesystem::path& path, const std::optional<std::filesystem::path>& srdf,
          const std::optional<std::string>& revolute_op, const std::optional<std::string>& vehicle_op,
-         const std::optional<std::map<std::string, std::string>>& joint_ops, std::optional<double> safety_distance) {
-        return load(path, srdf, revolute_op, vehicle_op, joint_ops, safety_distance);
+         const std::optional<std::map<std::string, std::string>>& joint_ops, std::optional<double> safety_distance,
+         const std::optional<std::map<std::string, std::filesystem::path>>& package_paths) {
+        return load(path, srdf, revolute_op, vehicle_op, joint_ops, safety_distance, package_paths);
       },
       py::arg("path"), py::arg("srdf") = py::none(), py::arg("revolute_op") = py::none(),
       py::arg("vehicle_op") = py::none(), py::arg("joint_ops") = py::none(), py::arg("safety_distance") = py::none(),
+      py::arg("package_paths") = py::none(),
       R"doc(Loads a robot model from a .urdf file or a native .yaml/.yml model file.
 
 Args:
@@ -170,6 +175,8 @@ Args:
         'vehicle_x', 'vehicle_circ_omni:L', 'vehicle_x_omni'.
     joint_ops: per abstract joint, e.g. {'panda_joint1': 'circn:8'}; applied last.
     safety_distance: replaces the file's safety distance [m].
+    package_paths: package:// roots, {'name': folder}; searched before
+        ROS_PACKAGE_PATH, AMENT_PREFIX_PATH and the package.xml above the URDF.
 
 Non-fatal problems (SRDF links the model does not have) are issued as UserWarning.
 Raises kinsweep.Error (message naming the file and element) for any invalid input,

@@ -73,3 +73,23 @@ def test_srdf_warnings(tmp_path):
         kinsweep.load_model(PANDA_URDF, srdf=srdf)
     assert any("no_such_link" in str(w.message) for w in caught)
     assert all(issubclass(w.category, UserWarning) for w in caught)
+
+
+STL = ("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+       "endfacet\nendsolid t\n")
+
+
+def test_package_paths(tmp_path):
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "pkg" / "t.stl").write_text(STL)
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text('<?xml version="1.0"?><robot name="r"><link name="base"><collision><geometry>'
+                    '<mesh filename="package://mine/t.stl"/></geometry></collision></link></robot>')
+    with pytest.raises(kinsweep.Error, match="package://mine/t.stl"):
+        kinsweep.load_model(urdf)
+    model = kinsweep.load_model(urdf, package_paths={"mine": tmp_path / "pkg"})
+    assert model.bodies == ["base"]
+    xacro = tmp_path / "robot.urdf.xacro"
+    xacro.write_text("<robot/>")
+    with pytest.raises(kinsweep.Error, match="xacro"):
+        kinsweep.load_model(xacro)

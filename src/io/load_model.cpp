@@ -52,12 +52,18 @@ Model load_model(const std::string& path, const LoadOptions& options) {
   // Named references, not a structured binding: clang 14 (the fuzz build) cannot
   // capture bindings in the lambda below.
   auto loaded = [&]() -> std::pair<ModelBuilder, PairFilter> {
-    if (ext == ".urdf") return {import_urdf(path, options.urdf), PairFilter{}};
+    if (ext == ".urdf") {
+      UrdfImportOptions urdf = options.urdf;
+      for (const auto& [name, dir] : options.package_paths) urdf.package_paths[name] = dir;
+      return {import_urdf(path, urdf), PairFilter{}};
+    }
     if (ext == ".yaml" || ext == ".yml") {
-      ModelFile file = read_model_file(path);
+      ModelFile file = read_model_file(path, options.package_paths);
       warnings = std::move(file.warnings);
       return {std::move(file.builder), std::move(file.pairs)};
     }
+    require(ext != ".xacro", path + ": a xacro file; expand it to a URDF first: xacro " + path + " > robot.urdf (ROS's xacro "
+                                    "command; Debian/ROS package ros-*-xacro or python3-xacro)");
     throw Error(path + ": unknown model file extension '" + ext + "' (.urdf, .yaml, .yml)");
   }();
   ModelBuilder& builder = loaded.first;

@@ -632,7 +632,7 @@ void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& 
 
 }  // namespace
 
-ModelFile read_model_file(const std::string& path) {
+ModelFile read_model_file(const std::string& path, const std::map<std::string, std::string>& package_paths) {
   std::error_code ec;
   require(fs::is_regular_file(path, ec), path + ": model file not found");
   YAML::Node loaded;
@@ -654,6 +654,7 @@ ModelFile read_model_file(const std::string& path) {
     const Settings settings = read_settings(r, root);
 
     UrdfImportOptions urdf_options = settings.urdf;
+    for (const auto& [name, dir] : package_paths) urdf_options.package_paths[name] = dir;
     urdf_options.adjust_braking = [&](const std::string& input, JointKind kind, JointBraking& b) {
       if (settings.input_braking.IsMap() && settings.input_braking[input])
         apply_joint_braking(r, settings.input_braking[input], "braking.inputs." + input, b);

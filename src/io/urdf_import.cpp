@@ -218,6 +218,21 @@ Isometry to_isometry(const urdf::Pose& pose) {
 
 bool has_prefix(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
+/// The <name> of `dir/package.xml` (a ROS package manifest), or "" when there is none.
+std::string package_xml_name(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path manifest = dir / "package.xml";
+  if (!fs::is_regular_file(manifest, ec)) return "";
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(manifest.string().c_str()) != tinyxml2::XML_SUCCESS) return "";
+  const tinyxml2::XMLElement* pkg = doc.FirstChildElement("package");
+  const tinyxml2::XMLElement* name = pkg ? pkg->FirstChildElement("name") : nullptr;
+  if (!name || !name->GetText()) return "";
+  std::string text = name->GetText();
+  const auto first = text.find_first_not_of(" \t\r\n"), last = text.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? "" : text.substr(first, last - first + 1);
+}
+
 std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& options, const std::string& filename,
                               const std::string& where) {
   std::error_code ec;
@@ -231,17 +246,33 @@ std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& o
   require(slash != std::string::npos && slash > 0, where + ": malformed package URI '" + filename + "'");
   const std::string package = rest.substr(0, slash);
   const std::string inner = rest.substr(slash + 1);
+  // The order of ROS tools and Pinocchio: the caller's map, ROS_PACKAGE_PATH,
+  // AMENT_PREFIX_PATH, then the URDF's own package (the nearest folder above it whose
+  // package.xml names the package, or which is called so: a clone need not be).
   std::vector<fs::path> candidates;
   if (const auto it = options.package_paths.find(package); it != options.package_paths.end()) {
     candidates.push_back(fs::path(it->second) / inner);
   } else {
-    if (const char* ros = std::getenv("ROS_PACKAGE_PATH")) {
-      std::stringstream paths(ros);
+    const auto each_dir = [](const char* list, const auto& add) {
+      if (!list) return;
+      std::stringstream paths(list);
       for (std::string dir; std::getline(paths, dir, ':');)
-        if (!dir.empty()) candidates.push_back(fs::path(dir) / package / inner);
-    }
+        if (!dir.empty()) add(fs::path(dir));
+    };
+    each_dir(std::getenv("ROS_PACKAGE_PATH"), [&](const fs::path& d) {
+      candidates.push_back(d / package / inner);
+      if (package_xml_name(d) == package) candidates.push_back(d / inner);  // a package folder itself
+    });
+    each_dir(std::getenv("AMENT_PREFIX_PATH"), [&](const fs::path& d) { candidates.push_back(d / "share" / package / inner); });
     for (fs::path dir = urdf.dir; !dir.empty(); dir = dir.parent_path()) {
-      if (dir.filename() == package) candidates.push_back(dir / inner);
+      if (dir.filename() == package || package_xml_name(dir) == package) {
+        candidates.push_back(dir / inner);
+        break;
+      }
+      if (dir == dir.root_path()) break;
+    }
+    // Older layouts: a sibling folder named like the package, or the URDF's folder.
+    for (fs::path dir = urdf.dir; !dir.empty(); dir = dir.parent_path()) {
       candidates.push_back(dir / package / inner);
       if (dir == dir.root_path()) break;
     }

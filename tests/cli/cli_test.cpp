@@ -1,6 +1,10 @@
 // The command-line contract: exit codes, the JSON of `sweep --json`, and bad input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
@@ -70,6 +74,30 @@ TEST(Cli, DemoRuns) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("verdict"), std::string::npos);
   EXPECT_NE(r.out.find("cycle time median"), std::string::npos);
+}
+
+// --package-path NAME=DIR finds package:// meshes; a malformed one and a .xacro model are
+// input errors that say what to do.
+TEST(Cli, PackagePathOption) {
+  const std::string state = write_temp("pkg_state.json", R"({"joints": {}})");
+  const std::string dir = state.substr(0, state.rfind('/')) + "/pkg_mesh";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/t.stl") << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                   "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+  const std::string urdf = write_temp("pkg_robot.urdf", R"(<?xml version="1.0"?>
+<robot name="r"><link name="base"><collision><geometry><mesh filename="package://mine/t.stl"/></geometry></collision></link></robot>
+)");
+  auto r = run_cli("check " + urdf + " --state " + state);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("package://mine/t.stl"), std::string::npos) << r.err;
+  r = run_cli("check " + urdf + " --state " + state + " --package-path mine=" + dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli("check " + urdf + " --state " + state + " --package-path mine");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("NAME=DIR"), std::string::npos) << r.err;
+  r = run_cli("check " + write_temp("r.urdf.xacro", "<robot/>") + " --state " + state);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("xacro"), std::string::npos) << r.err;
 }
 
 struct BadInput {

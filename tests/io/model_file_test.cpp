@@ -308,6 +308,28 @@ TEST(ModelFile, LoadModelDispatchesAndOverrides) {
   EXPECT_NE(error_of([&] { load_model(data("MANIFEST.json")); }).find(".json"), std::string::npos);
 }
 
+// LoadOptions::package_paths serve a bare URDF and a model file's URDF alike, ahead of
+// the file's own package_paths; a .xacro file is refused naming the xacro command.
+TEST(ModelFile, PackagePathsFromTheCallerAndXacroFiles) {
+  TempDir dir("yaml_packages");
+  const std::string stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+                          "endfacet\nendsolid t\n";
+  dir.write("pkg_a/t.stl", stl);
+  const std::string urdf = dir.write("r.urdf", R"(<?xml version="1.0"?>
+<robot name="r"><link name="base"><collision><geometry><mesh filename="package://mine/t.stl"/></geometry></collision></link></robot>
+)");
+  const std::string yaml = dir.write("r.yaml", "urdf: r.urdf\npackage_paths: {mine: no_such_folder}\n");
+  EXPECT_NE(error_of([&] { load_model(urdf); }).find("package://mine/t.stl"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_model(yaml); }).find("no_such_folder"), std::string::npos);
+  LoadOptions o;
+  o.package_paths["mine"] = (dir.path / "pkg_a").string();
+  EXPECT_EQ(load_model(urdf, o).bodies().size(), 1u);
+  EXPECT_EQ(load_model(yaml, o).bodies().size(), 1u);  // the caller's folder wins over the file's
+  const std::string xacro = dir.write("robot.urdf.xacro", "<robot/>");
+  const std::string msg = error_of([&] { load_model(xacro); });
+  EXPECT_NE(msg.find("xacro " + xacro), std::string::npos) << msg;
+}
+
 TEST(ModelFile, ErrorsNameFileLineAndKey) {
   TempDir dir("yaml_errors");
   dir.write("cart.urdf", kCartUrdf);

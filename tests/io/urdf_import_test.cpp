@@ -2,10 +2,13 @@
 // mesh SSCHs against the raw assimp vertices (scale, mirroring, origin), and errors.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -395,6 +398,56 @@ TEST(UrdfImport, PackageUrisResolve) {
   const std::string msg = error_of([&] { load_urdf(elsewhere); });
   EXPECT_NE(msg.find("package://my_pkg/meshes/t.stl"), std::string::npos) << msg;
   EXPECT_NE(msg.find("base"), std::string::npos) << msg;
+}
+
+// package:// found as ROS tools find it, on a tree laid out like ROS workspaces: the
+// caller's map first, then ROS_PACKAGE_PATH, AMENT_PREFIX_PATH (share/NAME), then the
+// nearest folder above the URDF whose package.xml names the package, whatever the
+// folder is called (a clone of example-robot-data need not be).
+TEST(UrdfImport, PackageUrisResolveLikeRosTools) {
+  TempDir dir("io_ros_ws");
+  const std::string stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+                          "endfacet\nendsolid t\n";
+  const std::string manifest = "<?xml version=\"1.0\"?>\n<package format=\"3\">\n  <name> robot_description </name>\n"
+                               "  <version>1.0.0</version>\n</package>\n";
+  const std::string robot = R"(<?xml version="1.0"?>
+<robot name="r"><link name="base"><collision><geometry><mesh filename="package://robot_description/meshes/t.stl"/></geometry></collision></link></robot>
+)";
+  // A clone whose folder is not named after its package, with the URDF inside it.
+  dir.write("my-clone/package.xml", manifest);
+  dir.write("my-clone/meshes/t.stl", stl);
+  const std::string in_clone = dir.write("my-clone/robots/urdf/r.urdf", robot);
+  // The same package installed (ament) and in a source workspace (ROS_PACKAGE_PATH).
+  dir.write("install/share/robot_description/meshes/t.stl", stl);
+  dir.write("src/robot_description/meshes/t.stl", stl);
+  dir.write("explicit/meshes/t.stl", stl);
+  const std::string elsewhere = dir.write("elsewhere/r.urdf", robot);
+  const auto resolved = [](const std::string& urdf, const UrdfImportOptions& o = {}) {
+    const auto c = read_urdf_collisions(urdf, o);
+    return c.size() == 1 ? std::filesystem::path(c[0].mesh_file).lexically_normal() : std::filesystem::path();
+  };
+  const auto at = [&](const std::string& rel) { return (dir.path / rel).lexically_normal(); };
+  // Environment variables are restored at the end, whatever happens.
+  struct Env {
+    std::string name;
+    std::optional<std::string> old;
+    explicit Env(std::string n) : name(std::move(n)) {
+      if (const char* v = std::getenv(name.c_str())) old = v;
+      ::unsetenv(name.c_str());
+    }
+    ~Env() { old ? ::setenv(name.c_str(), old->c_str(), 1) : ::unsetenv(name.c_str()); }
+  } ros("ROS_PACKAGE_PATH"), ament("AMENT_PREFIX_PATH");
+
+  EXPECT_EQ(resolved(in_clone), at("my-clone/meshes/t.stl"));  // the package.xml above the URDF
+  EXPECT_NE(error_of([&] { resolved(elsewhere); }).find("package://robot_description/meshes/t.stl"), std::string::npos);
+  ::setenv("AMENT_PREFIX_PATH", (dir.path / "nothing").string().append(":").append((dir.path / "install").string()).c_str(), 1);
+  EXPECT_EQ(resolved(elsewhere), at("install/share/robot_description/meshes/t.stl"));
+  EXPECT_EQ(resolved(in_clone), at("install/share/robot_description/meshes/t.stl"));  // before the manifest
+  ::setenv("ROS_PACKAGE_PATH", (dir.path / "src").string().c_str(), 1);
+  EXPECT_EQ(resolved(elsewhere), at("src/robot_description/meshes/t.stl"));  // before ament
+  UrdfImportOptions o;
+  o.package_paths["robot_description"] = (dir.path / "explicit").string();
+  EXPECT_EQ(resolved(elsewhere, o), at("explicit/meshes/t.stl"));  // the caller's map first
 }
 
 // ---------------------------------------------------------------------------------

@@ -14,6 +14,9 @@ namespace kinsweep {
 struct LoadOptions {
   /// Import options for .urdf files. Model files carry their own settings.
   UrdfImportOptions urdf;
+  /// package:// roots, package name -> folder, for a .urdf or a model file's URDF; they
+  /// take precedence over urdf.package_paths and a model file's own.
+  std::map<std::string, std::string> package_paths;
   /// An SRDF whose <disable_collisions> pairs are added (besides a model file's own);
   /// unset or empty: none.
   std::optional<std::string> srdf;
@@ -33,7 +36,8 @@ struct LoadOptions {
 
 /// Loads a model: ".urdf" through import_urdf, ".yaml"/".yml" through
 /// read_model_file (extension case-insensitive). Throws Error for other extensions
-/// and for every error of the loaders, naming the file.
+/// (a ".xacro" one names the xacro command that expands it) and for every error of the
+/// loaders, naming the file.
 Model load_model(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace kinsweep

@@ -2,6 +2,7 @@
 // tree without URDF. The format is specified in docs/model-file.md.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ struct ModelFile {
 /// Throws Error naming the file, the line and the key for malformed YAML, unknown
 /// keys, wrong types, non-finite numbers, unknown names or operation types, and any
 /// error of the referenced URDF or SRDF.
-ModelFile read_model_file(const std::string& path);
+/// `package_paths` (package name -> folder) take precedence over the file's own.
+ModelFile read_model_file(const std::string& path, const std::map<std::string, std::string>& package_paths = {});
 
 /// read_model_file(path) built with its pair filter; warnings go to `warnings`, or
 /// to stderr when it is null.

@@ -61,9 +61,10 @@ struct UrdfImportOptions {
   CylinderOptions cylinder;
   /// Import <collision> elements as bodies (false: kinematics only).
   bool collision = true;
-  /// package:// resolution: package name -> directory. Unlisted packages are looked
-  /// up in ROS_PACKAGE_PATH, then as a folder of that name in the URDF's ancestors,
-  /// then relative to the URDF's folder (package prefix dropped).
+  /// package:// resolution: package name -> directory. Unlisted packages are looked up
+  /// as ROS tools do: in ROS_PACKAGE_PATH, in AMENT_PREFIX_PATH (share/NAME), then in the
+  /// nearest folder above the URDF whose package.xml names the package or which is named
+  /// so; last, as a folder of that name beside an ancestor, or in the URDF's folder.
   std::map<std::string, std::string> package_paths;
   /// Throw when joint_ops, input_braking or input_vehicle_braking name a joint or
   /// input the URDF does not have (catches typos). Loaders that add joints of their
