@@ -145,6 +145,14 @@ int run_fit(const ModelOptions& options, const FitCommand& command) {
   y << "version: 1\n";
   y << "urdf: " << json(fs::relative(model_path, out.parent_path()).string()).dump() << "\n";
   if (!options.srdf.empty()) y << "srdf: " << json(fs::relative(fs::absolute(options.srdf), out.parent_path()).string()).dump() << "\n";
+  if (!options.package_paths.empty()) {  // the file loads its URDF's meshes as this run did
+    y << "package_paths:\n";
+    for (const std::string& p : options.package_paths) {
+      const auto eq = p.find('=');  // checked by load()
+      y << "  " << json(p.substr(0, eq)).dump() << ": "
+        << json(fs::relative(fs::absolute(p.substr(eq + 1)), out.parent_path()).string()).dump() << "\n";
+    }
+  }
   y << "shapes:\n";
   for (const auto& [name, s] : shapes.items()) {
     y << "  " << json(name).dump() << ":\n    radius: " << number(s["radius"].get<double>()) << "\n    points:\n";
