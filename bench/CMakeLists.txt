@@ -99,3 +99,11 @@ if(TARGET kinsweep_ompl)
     set_tests_properties(ompl_motions_small PROPERTIES TIMEOUT 120)
   endif()
 endif()
+
+# The closed loop in MuJoCo (bench/closed_loop, docs/closed-loop.md); only when MuJoCo
+# (libmujoco-dev) is found.
+find_package(mujoco CONFIG QUIET)
+if(TARGET mujoco::mujoco)
+  add_subdirectory(closed_loop)
+endif()
+message(STATUS "kinsweep bench closed loop (MuJoCo): ${mujoco_FOUND}")
