@@ -47,7 +47,8 @@ using kinsweep::InputState;
 constexpr int kArm = 7;
 constexpr double kDt = 0.001;              // simulation step = monitor cycle [s]
 constexpr double kActuatorLatency = 0.002; // STOP seen at t acts from t + this [s]
-constexpr double kJudgeMarginM = 0.5;      // distances above this are reported as this [m]
+constexpr double kJudgeMarginM = 0.5;      // the judge's distances above this are reported as this [m]
+constexpr double kContactMarginM = 0.05;   // the same for the every-step contact check (cheaper)
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const char* const kJointNames[kArm] = {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
@@ -74,9 +75,9 @@ struct Clearance {
 
 class Judge {
  public:
-  explicit Judge(const mjModel* sim) : m_(mj_copyModel(nullptr, sim)), d_(mj_makeData(m_)) {
+  Judge(const mjModel* sim, double margin) : m_(mj_copyModel(nullptr, sim)), d_(mj_makeData(m_)), margin_(margin) {
     m_->opt.disableflags &= ~mjDSBL_CONTACT;
-    for (int g = 0; g < m_->ngeom; ++g) m_->geom_margin[g] = kJudgeMarginM;
+    for (int g = 0; g < m_->ngeom; ++g) m_->geom_margin[g] = margin;
   }
   ~Judge() {
     mj_deleteData(d_);
@@ -91,7 +92,7 @@ class Judge {
     mj_comPos(m_, d_);
     mj_collision(m_, d_);
     if (d_->ncon >= m_->nconmax) fail("the judge's contact list is full");
-    Clearance c;
+    Clearance c{margin_, margin_};
     for (int i = 0; i < d_->ncon; ++i) {
       const mjContact& k = d_->contact[i];
       const bool world = m_->geom_bodyid[k.geom1] == 0 || m_->geom_bodyid[k.geom2] == 0;
@@ -124,7 +125,7 @@ class Judge {
         for (int g2 = g1 + 1; g2 < m_->ngeom; ++g2) {
           if (!candidate(g1, g2)) continue;
           const double ref = reference(g1, g2);
-          if (!(ref > 1e-4 && ref < kJudgeMarginM - 1e-3)) continue;  // penetration depth is not a distance
+          if (!(ref > 1e-4 && ref < margin_ - 1e-3)) continue;  // penetration depth is not a distance
           ++out.pairs;
           const double got = best[g1 * m_->ngeom + g2];
           if (!std::isfinite(got)) ++out.missed;
@@ -199,6 +200,7 @@ class Judge {
 
   mjModel* m_;
   mjData* d_;
+  double margin_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -236,7 +238,7 @@ struct RunOptions {
 struct RunResult {
   bool contact = false;
   double t_contact = kInf;
-  double min_clearance = kJudgeMarginM;  ///< over the whole run [m]
+  double min_clearance = kContactMarginM;  ///< over the whole run, at most kContactMarginM [m]
   bool stopped = false;
   double t_stop = kInf;
   bool standstill = false;
@@ -251,7 +253,7 @@ struct RunResult {
 class Loop {
  public:
   Loop(const kinsweep::Model& model, mjModel* sim, const Limits& limits)
-      : model_(model), sim_(sim), d_(mj_makeData(sim)), judge_(sim), ws_(model), state_(kinsweep::State::null(model)),
+      : model_(model), sim_(sim), d_(mj_makeData(sim)), judge_(sim, kJudgeMarginM), contact_judge_(sim, kContactMarginM), ws_(model), state_(kinsweep::State::null(model)),
         limits_(limits), M_(static_cast<std::size_t>(sim->nv * sim->nv)) {
     for (int i = 0; i < kArm; ++i) {
       input_[i] = model.find_input(kJointNames[i]);
@@ -318,7 +320,7 @@ class Loop {
     for (int k = 0;; ++k) {
       const double t = k * kDt;
       // The measured state of this cycle.
-      const Clearance c = judge_(d_->qpos);
+      const Clearance c = contact_judge_(d_->qpos);
       r.min_clearance = std::min(r.min_clearance, c.min());
       if (c.min() < 0.0 && !r.contact) {
         r.contact = true;
@@ -331,7 +333,7 @@ class Loop {
         if (v_max < 1e-9) {
           r.standstill = true;
           if (ideal_brake_s >= kDt) r.brake_time_ratio = (t - brake_started_s) / ideal_brake_s;
-          r.clearance_standstill = c.min();
+          r.clearance_standstill = judge_(d_->qpos).min();
           break;
         }
       }
@@ -418,7 +420,8 @@ class Loop {
   const kinsweep::Model& model_;
   mjModel* sim_;
   mjData* d_;
-  Judge judge_;
+  Judge judge_;          // up to kJudgeMarginM: start postures, standstill
+  Judge contact_judge_;  // every step: contact, and the run's smallest clearance
   kinsweep::Workspace ws_;
   kinsweep::State state_;
   kinsweep::CycleOptions cycle_;
@@ -628,7 +631,7 @@ int main(int argc, char** argv) {
     double scale = 1.0;
     int contacts = 0, stops = 0, standstills = 0, brake_limited = 0, drive_limited = 0;
     std::vector<double> standstill_clearance;
-    double min_clearance = kJudgeMarginM, max_brake_time_ratio = 0.0, max_drive_accel = 0.0;
+    double min_clearance = kContactMarginM, max_brake_time_ratio = 0.0, max_drive_accel = 0.0;
   };
   std::vector<Row> rows;
   std::vector<RunResult> with_nominal(eps.size());
