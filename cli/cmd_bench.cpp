@@ -113,7 +113,7 @@ Loaded load_row(const fs::path& model_path, const json& bench, const json& state
   if (vehicle) {
     if (bench.contains("vehicle_op")) options.vehicle_op = vehicle_op_spec(bench["vehicle_op"], where);
   } else {
-    options.urdf.planar.hold_fixed = true;
+    options.hold_planar_fixed = true;  // a .urdf and a (fitted) model file alike
   }
   if (bench.contains("safety_distance")) options.safety_distance = bench["safety_distance"].get<double>();
   Model model = load_model(model_path.string(), options);

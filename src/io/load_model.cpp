@@ -55,10 +55,11 @@ Model load_model(const std::string& path, const LoadOptions& options) {
     if (ext == ".urdf") {
       UrdfImportOptions urdf = options.urdf;
       for (const auto& [name, dir] : options.package_paths) urdf.package_paths[name] = dir;
+      if (options.hold_planar_fixed) urdf.planar.hold_fixed = true;
       return {import_urdf(path, urdf), PairFilter{}};
     }
     if (ext == ".yaml" || ext == ".yml") {
-      ModelFile file = read_model_file(path, options.package_paths);
+      ModelFile file = read_model_file(path, {options.package_paths, options.hold_planar_fixed});
       warnings = std::move(file.warnings);
       return {std::move(file.builder), std::move(file.pairs)};
     }

@@ -632,7 +632,7 @@ void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& 
 
 }  // namespace
 
-ModelFile read_model_file(const std::string& path, const std::map<std::string, std::string>& package_paths) {
+ModelFile read_model_file(const std::string& path, const ModelFileOverrides& overrides) {
   std::error_code ec;
   require(fs::is_regular_file(path, ec), path + ": model file not found");
   YAML::Node loaded;
@@ -651,10 +651,11 @@ ModelFile read_model_file(const std::string& path, const std::map<std::string, s
            "package_paths", "joints", "inputs", "bodies", "shapes", "safety_distance", "braking", "pairs"});
     if (root["version"] && r.integer(root["version"], "version") != 1)
       r.fail(root["version"], "version", "unsupported version (this reader knows version 1)");
-    const Settings settings = read_settings(r, root);
+    Settings settings = read_settings(r, root);
+    if (overrides.hold_planar_fixed) settings.urdf.planar.hold_fixed = true;
 
     UrdfImportOptions urdf_options = settings.urdf;
-    for (const auto& [name, dir] : package_paths) urdf_options.package_paths[name] = dir;
+    for (const auto& [name, dir] : overrides.package_paths) urdf_options.package_paths[name] = dir;
     urdf_options.adjust_braking = [&](const std::string& input, JointKind kind, JointBraking& b) {
       if (settings.input_braking.IsMap() && settings.input_braking[input])
         apply_joint_braking(r, settings.input_braking[input], "braking.inputs." + input, b);

@@ -330,6 +330,24 @@ TEST(ModelFile, PackagePathsFromTheCallerAndXacroFiles) {
   EXPECT_NE(msg.find("xacro " + xacro), std::string::npos) << msg;
 }
 
+// LoadOptions::hold_planar_fixed makes the fixed-base variant of a model file as of a URDF
+// (kinsweep bench's "vehicle": false rows on a fitted model file).
+TEST(ModelFile, HoldPlanarFixedAppliesToModelFiles) {
+  const auto vehicles = [](const Model& m) {
+    int n = 0;
+    for (const Joint& j : m.joints()) n += j.kind == JointKind::Vehicle;
+    return n;
+  };
+  LoadOptions fixed;
+  fixed.hold_planar_fixed = true;
+  const std::string yaml = source("models/justin_like/justin_like.yaml");
+  EXPECT_EQ(vehicles(load_model(yaml)), 1);
+  const Model held = load_model(yaml, fixed);
+  EXPECT_EQ(vehicles(held), 0);
+  EXPECT_EQ(held.inputs().size() + 1, load_model(yaml).inputs().size());  // the planar input is gone
+  EXPECT_EQ(vehicles(load_model(data("justin_like/justin_like.urdf"), fixed)), 0);
+}
+
 TEST(ModelFile, ErrorsNameFileLineAndKey) {
   TempDir dir("yaml_errors");
   dir.write("cart.urdf", kCartUrdf);

@@ -17,6 +17,9 @@ struct LoadOptions {
   /// package:// roots, package name -> folder, for a .urdf or a model file's URDF; they
   /// take precedence over urdf.package_paths and a model file's own.
   std::map<std::string, std::string> package_paths;
+  /// Holds every planar joint fixed at its zero pose (a fixed-base variant), for a .urdf
+  /// (urdf.planar.hold_fixed) and a model file alike.
+  bool hold_planar_fixed = false;
   /// An SRDF whose <disable_collisions> pairs are added (besides a model file's own);
   /// unset or empty: none.
   std::optional<std::string> srdf;

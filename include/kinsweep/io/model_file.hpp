@@ -25,8 +25,14 @@ struct ModelFile {
 /// Throws Error naming the file, the line and the key for malformed YAML, unknown
 /// keys, wrong types, non-finite numbers, unknown names or operation types, and any
 /// error of the referenced URDF or SRDF.
-/// `package_paths` (package name -> folder) take precedence over the file's own.
-ModelFile read_model_file(const std::string& path, const std::map<std::string, std::string>& package_paths = {});
+/// What a caller sets over a model file's own settings.
+struct ModelFileOverrides {
+  /// package:// roots, package name -> folder, ahead of the file's package_paths.
+  std::map<std::string, std::string> package_paths;
+  /// Holds every planar joint fixed at its zero pose (planar.hold_fixed), whatever the file says.
+  bool hold_planar_fixed = false;
+};
+ModelFile read_model_file(const std::string& path, const ModelFileOverrides& overrides = {});
 
 /// read_model_file(path) built with its pair filter; warnings go to `warnings`, or
 /// to stderr when it is null.
