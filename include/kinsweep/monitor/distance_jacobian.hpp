@@ -24,7 +24,7 @@ enum class JacobianStatus {
   NotUnique,     ///< the closest points are not unique (parallel edges, an edge or a face
                  ///< on a face): d has a kink there in general
   NotConverged,  ///< GJK stopped at its iteration limit: no exact witness
-  NotComputed    ///< left out by JacobianOptions::refine_below
+  NotComputed    ///< left out (JacobianOptions::refined_in, refine_below) or a bad configuration
 };
 
 const char* to_string(JacobianStatus status);
@@ -33,10 +33,13 @@ const char* to_string(JacobianStatus status);
 struct PairJacobian {
   JacobianStatus status = JacobianStatus::NotComputed;
   /// The exact SSCH distance at the configuration [m]: |p_a - p_b| between the core
-  /// witnesses minus both radii; 0 on penetration, NaN when not computed.
+  /// witnesses minus both radii (NotUnique: GJK's, as exact); 0 on penetration, NaN when
+  /// not computed.
   double distance = std::numeric_limits<double>::quiet_NaN();
-  Vec3 p_root_a = Vec3::Zero();  ///< witness on body a's SSCH surface
-  Vec3 p_root_b = Vec3::Zero();  ///< witness on body b's SSCH surface
+  /// Closest points on body a's and b's SSCH surfaces (NotUnique: one such pair; zero on
+  /// penetration and when not computed).
+  Vec3 p_root_a = Vec3::Zero();
+  Vec3 p_root_b = Vec3::Zero();
   /// Unit direction from b's witness towards a's: moving a along it increases d.
   Vec3 n_root_ba = Vec3::Zero();
 };
@@ -57,7 +60,8 @@ struct JacobianOptions {
 };
 
 struct JacobianResult {
-  StateError error = StateError::None;  ///< NonFinite or WrongSize: nothing computed
+  /// NonFinite, or WrongSize (q's length, or refined_in of another model): nothing computed.
+  StateError error = StateError::None;
   int error_input = -1;                 ///< the input the error names
   int pairs_defined = 0;                ///< status Defined
   int pairs_undefined = 0;              ///< Penetration, NotUnique or NotConverged
