@@ -247,6 +247,7 @@ struct RunResult {
   int saturated_brake_steps = 0;  ///< the same while braking
   double max_drive_accel = 0.0;   ///< largest |joint acceleration| before the brake acts [rad/s^2]
   double brake_time_ratio = 0.0;  ///< brake to standstill over the time at the commanded deceleration
+  bool limit_hit = false;         ///< some joint reached its end stop
 
 };
 
@@ -264,6 +265,7 @@ class Loop {
       state_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
       const auto& b = model.inputs()[input_[i]].braking;
       decel_[i] = b.deceleration;
+      safety_factor_ = b.safety_factor;
     }
     if (sim->nv != kArm || sim->nu != kArm) fail("the MuJoCo scene must have the 7 arm joints and motors only");
     for (int u = 0; u < kArm; ++u) {
@@ -321,6 +323,8 @@ class Loop {
       const double t = k * kDt;
       // The measured state of this cycle.
       const Clearance c = contact_judge_(d_->qpos);
+      for (int i = 0; i < kArm; ++i)
+        r.limit_hit = r.limit_hit || d_->qpos[qadr_[i]] <= limits_.lo[i] || d_->qpos[qadr_[i]] >= limits_.hi[i];
       r.min_clearance = std::min(r.min_clearance, c.min());
       if (c.min() < 0.0 && !r.contact) {
         r.contact = true;
@@ -328,9 +332,15 @@ class Loop {
       }
       const bool brake_active = braking_requested && t >= brake_from - 1e-12;
       if (brake_active) {
-        double v_max = 0.0;
-        for (int i = 0; i < kArm; ++i) v_max = std::max(v_max, std::abs(d_->qvel[vadr_[i]]));
-        if (v_max < 1e-9) {
+        // Standing still: every joint at rest, or held in its end stop (a brake weaker than
+        // the model's may reach one; MuJoCo's soft limit then holds it with a small creep).
+        bool still = true;
+        for (int i = 0; i < kArm; ++i) {
+          const double v = std::abs(d_->qvel[vadr_[i]]), q = d_->qpos[qadr_[i]];
+          const bool in_stop = q <= limits_.lo[i] || q >= limits_.hi[i];
+          still = still && (v < 1e-9 || (in_stop && v < 1e-3));
+        }
+        if (still) {
           r.standstill = true;
           if (ideal_brake_s >= kDt) r.brake_time_ratio = (t - brake_started_s) / ideal_brake_s;
           r.clearance_standstill = judge_(d_->qpos).min();
@@ -389,10 +399,11 @@ class Loop {
       const double err = e.q_target[i] - q;
       v_cmd = std::clamp(8.0 * err, -1.0, 1.0) * e.speed * kVelocityLimit[i];
     }
-    // Never into a joint limit: the speed from which the drive still stops before it.
-    const double margin = 0.02;
-    const double up = std::sqrt(2.0 * kAccelLimit[i] * std::max(0.0, limits_.hi[i] - margin - q));
-    const double down = std::sqrt(2.0 * kAccelLimit[i] * std::max(0.0, q - limits_.lo[i] - margin));
+    // Never into a joint limit: the speed from which the weakest brake the model allows
+    // (deceleration / safety factor) still stops before it; the margin covers the latency.
+    const double margin = 0.02, a = decel_[i] / safety_factor_;
+    const double up = std::sqrt(2.0 * a * std::max(0.0, limits_.hi[i] - margin - q));
+    const double down = std::sqrt(2.0 * a * std::max(0.0, q - limits_.lo[i] - margin));
     return std::clamp(v_cmd, -down, up);
   }
 
@@ -429,6 +440,7 @@ class Loop {
   std::vector<double> M_;
   std::array<int, kArm> input_{}, qadr_{}, vadr_{}, motor_of_dof_{};
   std::array<double, kArm> decel_{};
+  double safety_factor_ = 1.0;
   std::vector<double> cycle_us_;
 };
 
@@ -603,14 +615,14 @@ int main(int argc, char** argv) {
     csv = std::fopen(csv_path.c_str(), "w");
     if (!csv) fail("cannot write " + csv_path);
     std::fprintf(csv, "episode,kind,run,decel_scale,delay_ms,contact,t_contact,min_clearance,stopped,t_stop,standstill,"
-                      "clearance_standstill,saturated_drive_steps,saturated_brake_steps,max_drive_accel,brake_time_ratio\n");
+                      "clearance_standstill,saturated_drive_steps,saturated_brake_steps,max_drive_accel,brake_time_ratio,limit_hit\n");
   }
   auto log = [&](const Episode& e, const char* run, double scale, double delay_ms, const RunResult& r) {
     if (!csv) return;
-    std::fprintf(csv, "%d,%s,%s,%g,%g,%d,%.4f,%.6f,%d,%.4f,%d,%.6f,%d,%d,%.4f,%.4f\n", e.index, kind_name(e.kind), run,
+    std::fprintf(csv, "%d,%s,%s,%g,%g,%d,%.4f,%.6f,%d,%.4f,%d,%.6f,%d,%d,%.4f,%.4f,%d\n", e.index, kind_name(e.kind), run,
                  scale, delay_ms, r.contact ? 1 : 0, r.t_contact, r.min_clearance, r.stopped ? 1 : 0, r.t_stop,
                  r.standstill ? 1 : 0, r.clearance_standstill, r.saturated_drive_steps, r.saturated_brake_steps,
-                 r.max_drive_accel, r.brake_time_ratio);
+                 r.max_drive_accel, r.brake_time_ratio, r.limit_hit ? 1 : 0);
   };
 
   // Without the monitor.
@@ -629,7 +641,7 @@ int main(int argc, char** argv) {
   // real brake, so every row stops at the same times; only what follows differs.
   struct Row {
     double scale = 1.0;
-    int contacts = 0, stops = 0, standstills = 0, brake_limited = 0, drive_limited = 0;
+    int contacts = 0, stops = 0, standstills = 0, brake_limited = 0, drive_limited = 0, limit_hits = 0;
     std::vector<double> standstill_clearance;
     double min_clearance = kContactMarginM, max_brake_time_ratio = 0.0, max_drive_accel = 0.0;
   };
@@ -650,6 +662,7 @@ int main(int argc, char** argv) {
       row.standstills += r.standstill;
       row.brake_limited += r.saturated_brake_steps > 0;
       row.drive_limited += r.saturated_drive_steps > 0;
+      row.limit_hits += r.limit_hit;
       if (r.standstill) row.standstill_clearance.push_back(r.clearance_standstill);
       row.min_clearance = std::min(row.min_clearance, r.min_clearance);
       row.max_brake_time_ratio = std::max(row.max_brake_time_ratio, r.brake_time_ratio);
@@ -700,15 +713,15 @@ int main(int argc, char** argv) {
               contacts_without, episodes, contacts_without_kind[0], episodes_kind[0], contacts_without_kind[1],
               episodes_kind[1], contacts_without_kind[2], episodes_kind[2]);
   std::printf("\nwith the monitor:\n\n| real / configured deceleration | contacts | stops | standstill clearance min "
-              "[mm] | median [mm] | smallest clearance [mm] | brakes torque-limited | braking time / ideal, max |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+              "[mm] | median [mm] | smallest clearance, to 50 [mm] | brakes torque-limited | braking time / ideal, max | end stop reached |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) {
     const double mn = row.standstill_clearance.empty()
                           ? std::numeric_limits<double>::quiet_NaN()
                           : *std::min_element(row.standstill_clearance.begin(), row.standstill_clearance.end());
-    std::printf("| %g | %d | %d | %.1f | %.1f | %.1f | %d | %.2f |\n", row.scale, row.contacts, row.stops, 1000.0 * mn,
-                1000.0 * percentile(row.standstill_clearance, 0.5), 1000.0 * row.min_clearance, row.brake_limited,
-                row.max_brake_time_ratio);
+    std::printf("| %g | %d | %d | %.1f | %.1f | %.1f | %d | %.2f | %d |\n", row.scale, row.contacts, row.stops,
+                1000.0 * mn, 1000.0 * percentile(row.standstill_clearance, 0.5), 1000.0 * row.min_clearance,
+                row.brake_limited, row.max_brake_time_ratio, row.limit_hits);
   }
   std::printf("\nfalse stops: of %d stops, still contact-free with the brake delayed by\n\n| real brake |", stops_nominal);
   for (double d : delays_ms) std::printf(" %g ms |", d);
