@@ -681,10 +681,11 @@ int main(int argc, char** argv) {
   // with the weakest the model allows (configured / safety factor).
   const std::vector<double> delays_ms = small ? std::vector<double>{20} : std::vector<double>{5, 20, 50, 200};
   const std::array<double, 2> replay_scales = {1.0, 1.0 / safety_factor};
-  std::array<std::vector<int>, 2> still_clear;
+  std::array<std::vector<int>, 2> still_clear, still_apart;  // contact-free; and >= the safety distance
   int stops_nominal = 0;
   for (std::size_t s = 0; s < replay_scales.size(); ++s) {
     still_clear[s].assign(delays_ms.size(), 0);
+    still_apart[s].assign(delays_ms.size(), 0);
     for (std::size_t i = 0; i < eps.size(); ++i) {
       const RunResult& r = with_nominal[i];
       if (!r.stopped) continue;
@@ -696,6 +697,7 @@ int main(int argc, char** argv) {
                                                  .duration_s = duration + delays_ms[k] / 1000.0});
         log(eps[i], "delayed", replay_scales[s], delays_ms[k], late);
         still_clear[s][k] += !late.contact;
+        still_apart[s][k] += late.min_clearance >= model.safety_distance();
       }
     }
   }
@@ -723,14 +725,16 @@ int main(int argc, char** argv) {
                 1000.0 * mn, 1000.0 * percentile(row.standstill_clearance, 0.5), 1000.0 * row.min_clearance,
                 row.brake_limited, row.max_brake_time_ratio, row.limit_hits);
   }
-  std::printf("\nfalse stops: of %d stops, still contact-free with the brake delayed by\n\n| real brake |", stops_nominal);
+  std::printf("\nfalse stops: of %d stops, still contact-free (at least the safety distance apart) with the brake "
+              "delayed by\n\n| real brake |",
+              stops_nominal);
   for (double d : delays_ms) std::printf(" %g ms |", d);
   std::printf("\n|---|");
   for (std::size_t k = 0; k < delays_ms.size(); ++k) std::printf("---|");
   std::printf("\n");
   for (std::size_t s = 0; s < replay_scales.size(); ++s) {
     std::printf("| %g of configured |", replay_scales[s]);
-    for (int n : still_clear[s]) std::printf(" %d |", n);
+    for (std::size_t k = 0; k < delays_ms.size(); ++k) std::printf(" %d (%d) |", still_clear[s][k], still_apart[s][k]);
     std::printf("\n");
   }
   std::printf("\nstops in episodes that have no contact without the monitor at all: %d\n", stops_in_clear_episodes);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The closed-loop figure (docs/closed-loop.md) from kinsweep_closed_loop --csv:
 left, the clearance at standstill with the monitor at the configured deceleration;
-right, contacts and the smallest clearance against the real deceleration."""
+right, contacts and the clearance at standstill against the real deceleration."""
 import argparse
 import csv
 from collections import defaultdict
@@ -30,7 +30,11 @@ def main():
         by_scale[float(r["decel_scale"])].append(r)
     scales = sorted(by_scale)
     contacts = [sum(r["contact"] == "1" for r in by_scale[s]) for s in scales]
-    min_clear = [1000 * min(float(r["min_clearance"]) for r in by_scale[s]) for s in scales]
+    def standstill_at(s):
+        return sorted(1000 * float(r["clearance_standstill"]) for r in by_scale[s] if r["standstill"] == "1")
+
+    min_clear = [standstill_at(s)[0] for s in scales]
+    median_clear = [standstill_at(s)[len(standstill_at(s)) // 2] for s in scales]
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
     a.hist(standstill, bins=40, color="#4c72b0")
@@ -39,14 +43,16 @@ def main():
     a.set_title(f"Panda, monitor on: {len(standstill)} stops in {episodes} episodes\n"
                 f"min {min(standstill):.1f} mm, without monitor {contacts_without} contacts" if standstill else "no stops")
 
-    b.plot(scales, min_clear, "o-", color="#4c72b0", label="smallest clearance, all episodes [mm]")
+    b.plot(scales, median_clear, "s--", color="#55a868", label="median clearance at standstill [mm]")
+    b.plot(scales, min_clear, "o-", color="#4c72b0", label="smallest clearance at standstill [mm]")
     b.axhline(0, color="grey", lw=0.8)
     b.set_xlabel("real deceleration / configured")
-    b.set_ylabel("smallest clearance [mm]")
+    b.set_ylabel("clearance at standstill [mm]")
     b.invert_xaxis()
     b2 = b.twinx()
     b2.bar(scales, contacts, width=0.03, color="#c44e52", alpha=0.6, label="episodes in contact")
     b2.set_ylabel("episodes in contact", color="#c44e52")
+    b2.set_ylim(bottom=0)
     b.axvline(0.5, color="k", ls="--", lw=0.8)
     b.text(0.5, b.get_ylim()[1] * 0.9, " 1 / safety factor", fontsize=8)
     b.set_title("sensitivity: brakes weaker than configured")
