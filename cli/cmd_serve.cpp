@@ -59,7 +59,9 @@ void answer(httplib::Response& res, Handler&& handler) {
 
 int run_serve(const ServeCommand& command) {
   require(command.port >= 0 && command.port <= 65535, "--port " + std::to_string(command.port) + ": not a port");
-  ServeApi api(load(command.model), command.serve);
+  ServeOptions serve = command.serve;
+  Model model = load(command.model, &serve.home);  // before `serve` is copied into the api
+  ServeApi api(std::move(model), serve);
 
   httplib::Server server;
   server.set_payload_max_length(16u << 20);

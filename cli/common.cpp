@@ -25,8 +25,9 @@ void add_model_options(CLI::App& app, ModelOptions& o, bool model_positional) {
                  "AMENT_PREFIX_PATH and the package.xml above the URDF)");
 }
 
-Model load(const ModelOptions& o) {
+Model load(const ModelOptions& o, std::map<std::string, double>* home) {
   LoadOptions options;
+  options.home = home;
   if (!o.srdf.empty()) options.srdf = o.srdf;
   if (!o.revolute_op.empty()) options.revolute_op = o.revolute_op;
   if (!o.vehicle_op.empty()) options.vehicle_op = o.vehicle_op;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,9 @@ struct ModelOptions {
 /// Adds MODEL and the options of ModelOptions to a subcommand.
 void add_model_options(CLI::App& app, ModelOptions& options, bool model_positional = true);
 
-/// Loads the model (URDF or native YAML) with the options applied. Throws Error.
-Model load(const ModelOptions& options);
+/// Loads the model (URDF or native YAML) with the options applied; a model file's home
+/// posture goes to `home` when given. Throws Error.
+Model load(const ModelOptions& options, std::map<std::string, double>* home = nullptr);
 
 /// The bundled demo model (models/justin_like), found beside the binary or in the source tree.
 std::string bundled_model_path();

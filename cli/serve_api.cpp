@@ -185,7 +185,8 @@ json ServeApi::model_info() const {
                {"pairs", model_.pairs().size()},
                {"intrinsics", viz::intrinsics_to_json(intrinsics_)},
                {"image", has_image() ? json{{"width", image_bgr_.cols}, {"height", image_bgr_.rows}} : json()},
-               {"labels_file", !options_.labels.empty()}};
+               {"labels_file", !options_.labels.empty()},
+               {"home", options_.home}};
   info["cloud"] = cloud_ ? json{{"points", cloud_shown_.size()},
                                 {"points_kept", cloud_->points_root.size()},
                                 {"points_read", cloud_->read},

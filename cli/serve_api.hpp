@@ -3,6 +3,7 @@
 // malformed request (the server answers 400 with that message).
 #pragma once
 
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -24,6 +25,7 @@ struct ServeOptions {
   int segments = 12;   ///< tessellation of the meshes sent to the page
   CloudViewOptions cloud;  ///< a sensed cloud shown with the volumes; its sensor defaults to `camera`
   std::size_t max_cloud_points = 100000;  ///< the page gets at most this many (viz::subsample)
+  std::map<std::string, double> home;     ///< the model file's home posture: where the sliders start
 };
 
 class ServeApi {

@@ -50,6 +50,12 @@ bodies:                        # added to the URDF's bodies
 
 safety_distance: 0.02          # m
 
+home:                          # where the viewers open: arms forward, clear of the base (SAFE at rest)
+  left_arm_j1: 0.5
+  right_arm_j1: 0.5
+  left_arm_j3: 1.0
+  right_arm_j3: 1.0
+
 pairs:
   disable:
     - [table, shelf]           # environment bodies never move relative to each other

@@ -61,6 +61,7 @@ Model load_model(const std::string& path, const LoadOptions& options) {
     if (ext == ".yaml" || ext == ".yml") {
       ModelFile file = read_model_file(path, {options.package_paths, options.hold_planar_fixed});
       warnings = std::move(file.warnings);
+      if (options.home) *options.home = std::move(file.home);
       return {std::move(file.builder), std::move(file.pairs)};
     }
     require(ext != ".xacro", path + ": a xacro file; expand it to a URDF first: xacro " + path + " > robot.urdf (ROS's xacro "

@@ -648,7 +648,7 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
   try {
     r.map(root, "",
           {"version", "name", "urdf", "srdf", "root", "mount", "operations", "planar", "floating", "cylinder",
-           "package_paths", "joints", "inputs", "bodies", "shapes", "safety_distance", "braking", "pairs"});
+           "package_paths", "joints", "inputs", "bodies", "shapes", "safety_distance", "braking", "pairs", "home"});
     if (root["version"] && r.integer(root["version"], "version") != 1)
       r.fail(root["version"], "version", "unsupported version (this reader knows version 1)");
     Settings settings = read_settings(r, root);
@@ -735,6 +735,21 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
         if (m.find_input(name) < 0) r.fail(kv.first, "braking.inputs." + name, "unknown input '" + name + "'");
       }
 
+    // A named posture the viewers open at (1-DOF inputs; the rest at zero).
+    std::map<std::string, double> home;
+    if (const YAML::Node h = root["home"]) {
+      if (!h.IsMap()) r.fail(h, "home", "expected a mapping joint -> position");
+      for (const auto& kv : h) {
+        const std::string name = r.string(kv.first, "home");
+        const std::string key = "home." + name;
+        const int i = m.find_input(name);
+        if (i < 0) r.fail(kv.first, key, "unknown joint '" + name + "'");
+        if (m.inputs()[static_cast<std::size_t>(i)].kind != InputKind::OneDof)
+          r.fail(kv.first, key, "'" + name + "' is not a one-degree-of-freedom joint");
+        home[name] = r.number(kv.second, key);
+      }
+    }
+
     PairFilter filter;
     std::vector<std::string> warnings;
     if (const YAML::Node srdf = root["srdf"]) {
@@ -759,7 +774,7 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
         target.insert(target.end(), names.begin(), names.end());
       }
     }
-    return ModelFile{std::move(*builder), std::move(filter), std::move(warnings)};
+    return ModelFile{std::move(*builder), std::move(filter), std::move(warnings), std::move(home)};
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind(path, 0) == 0) throw;

@@ -264,6 +264,9 @@ async function main() {
   page.on('pageerror', (e) => pageErrors.push(e.message));
   await page.goto(url);
   await page.waitForFunction(() => window.kinsweep?.ready, null, { timeout: 30000 });
+  // A newcomer's first picture: the model file's home posture, SAFE.
+  const opened = await page.evaluate(() => document.getElementById('verdict').textContent);
+  check(opened === 'SAFE', `the page must open at the home posture, SAFE; it shows ${opened}`);
   await page.evaluate(([p, v]) => window.kinsweep.setPositions(p, v), [positions, velocities]);
 
   // Stage 1: orbit the view by hand from the starting guess (a real drag on the canvas).

@@ -147,7 +147,7 @@ async function main() {
     sweeper.request(state);
     labelling?.configurationChanged();
     if (labelling?.lastFit) labelling.refreshOverlay().catch((err) => setStatus(err.message, true));
-  });
+  }, model.home);
 
   labelling = new Labelling({
     view,

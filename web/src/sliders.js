@@ -43,9 +43,12 @@ function slider(container, label, lo, hi, value, onInput, unit) {
 }
 
 export class Sliders {
-  constructor(container, inputs, onChange) {
+  /// `home`: {joint: position} of the model's home posture (the sliders start and reset
+  /// there; other joints at 0 or the limit nearest to it).
+  constructor(container, inputs, onChange, home = {}) {
     this.onChange = onChange;
     this.joints = [];
+    this.home = home || {};
     const changed = () => this.onChange(this.state());
     for (const input of inputs) {
       const group = document.createElement('div');
@@ -59,7 +62,7 @@ export class Sliders {
         const span = input.kind === 'revolute' ? REVOLUTE_SPAN : PRISMATIC_SPAN;
         const [lo, hi] = input.limits || [-span, span];
         const unit = input.kind === 'revolute' ? 'rad' : 'm';
-        entry.position.push(slider(group, 'q', lo, hi, Math.min(hi, Math.max(lo, 0)), changed, unit));
+        entry.position.push(slider(group, 'q', lo, hi, Math.min(hi, Math.max(lo, this.home[input.name] ?? 0)), changed, unit));
         const vmax = SPEED[input.kind];
         entry.velocity.push(slider(group, 'v', -vmax, vmax, 0, changed, `${unit}/s`));
       } else if (input.kind === 'planar') {
@@ -132,10 +135,14 @@ export class Sliders {
     this.onChange(this.state());
   }
 
-  /// Every joint at 0 (or the limit nearest to it), no motion.
+  /// Every joint at its home position, else 0 (or the limit nearest to it), no motion.
   reset() {
     for (const j of this.joints) {
-      for (const s of [...j.position, ...j.velocity]) s.value = Math.min(Number(s.input.max), Math.max(Number(s.input.min), 0));
+      const home = j.position.length === 1 ? this.home[j.name] ?? 0 : 0;
+      j.position.forEach((s, k) => {
+        s.value = Math.min(Number(s.input.max), Math.max(Number(s.input.min), k === 0 ? home : 0));
+      });
+      for (const s of j.velocity) s.value = 0;
     }
     this.onChange(this.state());
   }

@@ -35,6 +35,8 @@ struct LoadOptions {
   std::optional<double> safety_distance;
   /// Receives non-fatal warnings (unknown SRDF links); null prints them to stderr.
   std::vector<std::string>* warnings = nullptr;
+  /// Receives a model file's `home` posture (1-DOF input -> position); a URDF has none.
+  std::map<std::string, double>* home = nullptr;
 };
 
 /// Loads a model: ".urdf" through import_urdf, ".yaml"/".yml" through

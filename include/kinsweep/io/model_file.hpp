@@ -18,6 +18,8 @@ struct ModelFile {
   PairFilter pairs;
   /// Non-fatal findings (SRDF pairs naming unknown links), naming file and line.
   std::vector<std::string> warnings;
+  /// `home`: a posture the viewers open at, 1-DOF input -> position (others at zero).
+  std::map<std::string, double> home;
 };
 
 /// Reads the model file at `path`. Relative paths in it (urdf, srdf, meshes,
