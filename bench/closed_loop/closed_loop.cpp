@@ -262,6 +262,7 @@ class Loop {
       if (input_[i] < 0 || j < 0) fail(std::string("no joint ") + kJointNames[i]);
       qadr_[i] = sim->jnt_qposadr[j];
       vadr_[i] = sim->jnt_dofadr[j];
+      if (vadr_[i] != i) fail("the arm joints must be the scene's first seven degrees of freedom, in order");
       state_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
       const auto& b = model.inputs()[input_[i]].braking;
       decel_[i] = b.deceleration;
@@ -407,19 +408,28 @@ class Loop {
     return std::clamp(v_cmd, -down, up);
   }
 
+  // Computed torque tau = b + alpha * M * qacc_des, b = bias - passive. Where a motor's
+  // limit would clip it, the whole acceleration is scaled down (largest alpha in [0, 1]
+  // that fits every motor), so that no joint is pushed beyond its command through the
+  // coupling in M: the drive's accelerations stay within the model's latency acceleration.
   void step(const std::array<double, kArm>& qacc_des, bool braking, RunResult& r) {
     mj_step1(sim_, d_);
     mj_fullM(sim_, M_.data(), d_->qM);
-    bool saturated = false;
+    std::array<double, kArm> b{}, m{};
+    double alpha = 1.0;
     for (int row = 0; row < kArm; ++row) {
-      double tau = d_->qfrc_bias[row] - d_->qfrc_passive[row];
-      for (int col = 0; col < kArm; ++col) tau += M_[row * kArm + col] * qacc_des[col];
+      b[row] = d_->qfrc_bias[row] - d_->qfrc_passive[row];
+      for (int col = 0; col < kArm; ++col) m[row] += M_[row * kArm + col] * qacc_des[col];
       const int u = motor_of_dof_[row];
       const double lo = sim_->actuator_ctrlrange[2 * u], hi = sim_->actuator_ctrlrange[2 * u + 1];
-      if (tau < lo || tau > hi) saturated = true;
-      d_->ctrl[u] = std::clamp(tau, lo, hi);
+      if (b[row] + m[row] > hi) alpha = std::min(alpha, std::max(0.0, (hi - b[row]) / m[row]));
+      if (b[row] + m[row] < lo) alpha = std::min(alpha, std::max(0.0, (lo - b[row]) / m[row]));
     }
-    if (saturated) ++(braking ? r.saturated_brake_steps : r.saturated_drive_steps);
+    for (int row = 0; row < kArm; ++row) {
+      const int u = motor_of_dof_[row];
+      d_->ctrl[u] = std::clamp(b[row] + alpha * m[row], sim_->actuator_ctrlrange[2 * u], sim_->actuator_ctrlrange[2 * u + 1]);
+    }
+    if (alpha < 1.0) ++(braking ? r.saturated_brake_steps : r.saturated_drive_steps);
     std::array<double, kArm> v_before{};
     for (int i = 0; i < kArm; ++i) v_before[i] = d_->qvel[vadr_[i]];
     mj_step2(sim_, d_);
@@ -741,8 +751,8 @@ int main(int argc, char** argv) {
   const Row& nominal = rows.front();
   std::printf("drive: largest joint acceleration before the brake acts %.2f rad/s^2 (model's latency_acceleration %g), "
               "torque-limited in %d episodes\n",
-              nominal.max_drive_accel,
-              model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration, nominal.drive_limited);
+              nominal.max_drive_accel, model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration,
+              nominal.drive_limited);
   const std::vector<double>& cyc = nominal_cycles_us;
   std::printf("monitor cycle (wall clock, shared machine): median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",
               percentile(cyc, 0.5), percentile(cyc, 0.99), percentile(cyc, 1.0), cyc.size());
@@ -750,6 +760,11 @@ int main(int argc, char** argv) {
   mj_deleteModel(sim);
   if (failures > 0) {
     std::printf("FAIL: %d contacts with the monitor within the safety factor\n", failures);
+    return 1;
+  }
+  const double latency_acceleration = model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration;
+  if (nominal.max_drive_accel > latency_acceleration * (1.0 + 1e-6)) {
+    std::printf("FAIL: the drive accelerated beyond the braking model's latency acceleration\n");
     return 1;
   }
   if (contacts_without == 0 || stops_nominal == 0) {
