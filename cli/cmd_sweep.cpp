@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 
 #include "common.hpp"
@@ -22,41 +21,35 @@ namespace {
 
 bool jacobians = false;
 
-// The options of `sweep` this run reads; any other one given is refused by name.
-const std::set<std::string> kKnown = {"model",        "--srdf",        "--revolute-op", "--joint-op",
-                                      "--vehicle-op", "--state",       "--json",        "--budget-us",
-                                      "--refine-below", "--subdivide", "--subdivide-cycle", "--jacobians"};
-
-template <class T>
-void read(const CLI::App& sweep, const std::string& name, T& out) {
-  const CLI::Option* o = sweep.get_option_no_throw(name);
-  if (o && o->count() > 0) out = o->as<T>();
-}
-
 int run_sweep_jacobians(const CLI::App& sweep) {
-  for (const CLI::Option* o : sweep.get_options())
-    if (o->count() > 0 && !kKnown.contains(o->get_name()) && o->get_name() != "--help")
-      throw Error("--jacobians checks the model's own pairs; not with " + o->get_name());
-  require(sweep.get_option("--json")->count() > 0, "--jacobians: the gradients are in the JSON form only; add --json");
+  // The options main bound for `sweep`, bound again to this run's variables: each given
+  // option's results are replayed into its twin, so defaults and conversions stay main's.
+  CLI::App twin;
   ModelOptions options;
-  read(sweep, "model", options.model);
-  read(sweep, "--srdf", options.srdf);
-  read(sweep, "--revolute-op", options.revolute_op);
-  read(sweep, "--joint-op", options.joint_ops);
-  read(sweep, "--vehicle-op", options.vehicle_op);
   std::string state_path;
-  read(sweep, "--state", state_path);
   CycleOptions cycle;
-  read(sweep, "--budget-us", cycle.budget_us);
-  read(sweep, "--refine-below", cycle.refine_below);
-  read(sweep, "--subdivide", cycle.subdivision.max_boxes);
-  read(sweep, "--subdivide-cycle", cycle.subdivision.max_boxes_per_cycle);
+  add_model_options(twin, options);
+  twin.add_option("--state", state_path);
+  add_cycle_options(twin, cycle);
+  for (CLI::Option* o : twin.get_options()) {
+    const CLI::Option* given = sweep.get_option_no_throw(o->get_name());
+    if (!given || given->count() == 0) continue;
+    o->add_result(given->results());
+    o->run_callback();
+  }
+  for (const CLI::Option* o : sweep.get_options()) {
+    const std::string name = o->get_name();
+    if (o->count() > 0 && !twin.get_option_no_throw(name) && name != "--json" && name != "--jacobians")
+      throw Error("--jacobians checks the model's own pairs; not with " + name);
+  }
+  require(sweep.get_option("--json")->count() > 0, "--jacobians: the gradients are in the JSON form only; add --json");
 
   const Model model = load(options);
   const State state = load_state(state_path, model);
   if (options.srdf.empty() && options.model.ends_with(".urdf"))
     if (const std::string w = self_overlap_warning(model, state); !w.empty()) std::cerr << "kinsweep: warning: " << w << "\n";
   Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});
+  run_cycle(model, state, ws, cycle);  // warms the caches as plain `sweep` does: the same document
   const CycleResult result = run_cycle(model, state, ws, cycle);
   if (result.error != StateError::None) {
     std::cerr << "kinsweep: error: " << describe_error(model, result) << "\nverdict: STOP\n";

@@ -93,11 +93,18 @@ def test_cli_reports_the_same_gradients(monitor, tmp_path):
     state = panda_state()
     path = tmp_path / "state.json"
     path.write_text(json.dumps(state))
-    out = subprocess.run([os.environ["KINSWEEP_CLI"], "sweep", str(DATA / "panda" / "panda.urdf"), "--srdf",
-                          str(DATA / "panda" / "panda.srdf"), "--state", str(path), "--json", "--jacobians"],
-                         capture_output=True, text=True)
-    assert out.returncode in (0, 3), out.stderr
+    args = [os.environ["KINSWEEP_CLI"], "sweep", str(DATA / "panda" / "panda.urdf"), "--srdf",
+            str(DATA / "panda" / "panda.srdf"), "--state", str(path), "--json"]
+    out = subprocess.run(args + ["--jacobians"], capture_output=True, text=True)
+    plain = subprocess.run(args, capture_output=True, text=True)
+    assert out.returncode == plain.returncode and out.returncode in (0, 3), out.stderr
     doc = json.loads(out.stdout)
+    # The rest of the document is plain sweep --json's.
+    rest = json.loads(out.stdout)
+    for entry in rest["pairs"]:
+        for key in ("static_distance", "jacobian_status", "jacobian"):
+            del entry[key]
+    assert rest == json.loads(plain.stdout)
     monitor.cycle(state)
     r = monitor.distance_jacobians(refined=True)
     names = r["coordinates"]
