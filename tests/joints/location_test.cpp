@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "kinsweep/joints/location.hpp"
 #include "support/containment.hpp"
@@ -26,25 +27,40 @@ TEST(Trans3D1, TranslatedPointWithErrorRadius) {
   EXPECT_EQ(r.radius, 0.25);
 }
 
-TEST(LocationMonteCarlo, Trans3D1) {
-  std::mt19937_64 rng(401);
-  ContainmentStats st;
-  for (int d = 0; d < 2000; ++d) {
+ContainmentStats location_monte_carlo(const std::string& label, const JointOperation& op, std::uint64_t seed,
+                                      bool expect_conservative = true, int draws = 2000) {
+  std::mt19937_64 rng(seed);
+  ContainmentStats st, random;
+  for (int d = 0; d < draws; ++d) {
     JointMotion m;
     m.translation = log_uniform(rng, -2, 2) * random_direction(rng);
     m.position_error = d % 4 == 0 ? 0.0 : d % 4 == 1 ? log_uniform(rng, -12, -4) : uniform_real(rng, 0, 2);
     const Vec3 p = log_uniform(rng, -2, 1) * random_direction(rng);
-    const auto r = apply_checked(Trans3D1(), m, p);
+    const auto r = apply_checked(op, m, p);
     const double scale = std::max({p.norm(), m.translation.norm(), m.position_error});
     for (int i = 0; i < 50; ++i) {
-      const double len = i % 2 ? m.position_error : m.position_error * std::cbrt(uniform_real(rng, 0, 1));
-      st.check(r.view(), p + m.translation + len * random_direction(rng), scale);
+      const bool on_sphere = i % 2;
+      const double len = on_sphere ? m.position_error : m.position_error * std::cbrt(uniform_real(rng, 0, 1));
+      const Vec3 x = p + m.translation + len * random_direction(rng);
+      st.check(r.view(), x, scale);
+      // Uniform in the ball of a non-zero error: on its boundary only by chance.
+      if (!on_sphere && m.position_error > 0) random.check(r.view(), x, scale);
     }
   }
-  std::printf("%s\n", st.summary("trans3d1").c_str());
+  std::printf("%s\n%s\n", st.summary(label).c_str(), random.summary(label + ", uniform in the ball").c_str());
+  if (!expect_conservative) return st;
   EXPECT_GE(st.samples, 100000);
   EXPECT_EQ(st.violations, 0);
-  EXPECT_GT(st.hits, 0);
+  EXPECT_GE(random.hit_rate(), 0.2);  // measured 37.3 %: the ball is the exact set
+  return st;
+}
+
+TEST(LocationMonteCarlo, Trans3D1) { location_monte_carlo("trans3d1", Trans3D1(), 401); }
+
+// Negative control: a ball 1 % too small is found out.
+TEST(LocationMonteCarlo, DetectsShrunkRadius) {
+  const testing::ScaledRadiusOperation shrunk(std::make_shared<Trans3D1>(), 0.99);
+  EXPECT_GT(location_monte_carlo("trans3d1 radius x 0.99, expected to fail", shrunk, 402, false, 200).violations, 0);
 }
 
 }  // namespace

@@ -77,11 +77,13 @@ const char* case_name(Case c) {
   return names[int(c)];
 }
 
+// `random_rate`: the least share of the draws not on the boundary by construction (no rim,
+// β > 0, p ≠ 0) that must lie within the band of the volume's boundary.
 ContainmentStats orientation_monte_carlo(const std::string& label, const JointOperation& op, std::uint64_t seed,
-                                         bool expect_conservative = true, int draws = 2400) {
+                                         bool expect_conservative = true, int draws = 2400, double random_rate = 0.0) {
   std::mt19937_64 rng(seed);
   const double sw = Rot3D4::ball_switch_angle();
-  std::map<Case, ContainmentStats> stats;
+  std::map<Case, ContainmentStats> stats, random;
   for (int d = 0; d < draws; ++d) {
     const Case c = Case(d % int(Case::Count));
     const Mat3 R = random_rotation(rng);
@@ -108,9 +110,11 @@ ContainmentStats orientation_monte_carlo(const std::string& label, const JointOp
       const double angle = i == 1 ? 0.0 : rim ? top : top * std::sqrt(uniform_real(rng, 0, 1));
       const Mat3 R_true = axis_angle(axis, angle) * R;  // angle(R·R_true^T) = angle <= β
       stats[c].check(r.view(), R_true * p, scale);
+      // Neither a rim nor the unmoved point: on the boundary only where the bound is tight.
+      if (!rim && i != 1 && c != Case::Zero && c != Case::PointAtOrigin) random[c].check(r.view(), R_true * p, scale);
     }
   }
-  testing::ContainmentStats total;
+  testing::ContainmentStats total, interior;
   for (const auto& [c, st] : stats) {
     std::printf("  %s\n", st.summary(label + " / " + case_name(c)).c_str());
     if (expect_conservative) {
@@ -119,15 +123,19 @@ ContainmentStats orientation_monte_carlo(const std::string& label, const JointOp
     }
     total.merge(st);
   }
-  std::printf("%s\n", total.summary(label).c_str());
+  for (const auto& [c, st] : random) interior.merge(st);
+  std::printf("%s\n%s\n", total.summary(label).c_str(), interior.summary(label + ", random draws").c_str());
   if (expect_conservative) {
     EXPECT_GE(total.samples, 100000);
+    EXPECT_GE(interior.hit_rate(), random_rate) << label;
   }
   return total;
 }
 
-TEST(OrientationMonteCarlo, Rot3D1) { orientation_monte_carlo("rot3d1", Rot3D1(), 301); }
-TEST(OrientationMonteCarlo, Rot3D4) { orientation_monte_carlo("rot3d4", Rot3D4(), 302); }
+// Random draws within the band of the boundary, measured: Rot3D1 83.4 %, Rot3D4 67.5 %;
+// asserted at about half.
+TEST(OrientationMonteCarlo, Rot3D1) { orientation_monte_carlo("rot3d1", Rot3D1(), 301, true, 2400, 0.4); }
+TEST(OrientationMonteCarlo, Rot3D4) { orientation_monte_carlo("rot3d4", Rot3D4(), 302, true, 2400, 0.3); }
 
 // Rot3D4 with its square shrunk to f3 = 0.8·sin β (NOTES.md §1).
 class Rot3D4Shrunk final : public JointOperation {

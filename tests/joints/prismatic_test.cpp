@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
+#include <memory>
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/prismatic.hpp"
@@ -44,11 +46,15 @@ TEST(Prismatic, RejectsInvalidAxis) {
   EXPECT_THROW(Trans2(Vec3(1, 1, 0)), Error);
 }
 
-template <class Op>
-void prismatic_monte_carlo(const std::string& label, std::uint64_t seed) {
+// `random_rate`: the least share of random draws (not at an interval end) that must lie
+// within the band of the volume's boundary, about half the measured share.
+using MakePrismatic = std::function<JointOperationPtr(const Vec3& axis)>;
+
+ContainmentStats prismatic_monte_carlo(const std::string& label, const MakePrismatic& make, std::uint64_t seed,
+                                       double random_rate, bool expect_conservative = true, int draws = 2000) {
   std::mt19937_64 rng(seed);
-  ContainmentStats st;
-  for (int d = 0; d < 2000; ++d) {
+  ContainmentStats st, random;
+  for (int d = 0; d < draws; ++d) {
     const Vec3 axis = random_direction(rng);
     const Vec3 p = log_uniform(rng, -2, 1) * random_direction(rng);
     double lo = uniform_real(rng, -2, 2), width = uniform_real(rng, 0, 2);
@@ -59,22 +65,48 @@ void prismatic_monte_carlo(const std::string& label, std::uint64_t seed) {
       case 4: lo = -width / 2; break;  // straddling 0
       default: break;
     }
-    const Op op(axis);
-    const auto r = apply_checked(op, prismatic_motion(lo, lo + width), p);
+    const JointOperationPtr op = make(axis);
+    const auto r = apply_checked(*op, prismatic_motion(lo, lo + width), p);
     const double scale = std::max({p.norm(), std::abs(lo), std::abs(lo + width), 1e-3});
     for (int i = 0; i < 50; ++i) {
       const double q = i == 0 ? lo : i == 1 ? lo + width : uniform_real(rng, lo, lo + width);
       st.check(r.view(), p + q * axis, scale);
+      // Not at an end by construction, and drawn from intervals of non-zero width.
+      if (i > 1 && width > 0) random.check(r.view(), p + q * axis, scale);
     }
   }
-  std::printf("%s\n", st.summary(label).c_str());
+  std::printf("%s\n%s\n", st.summary(label).c_str(), random.summary(label + ", random draws").c_str());
+  if (!expect_conservative) return st;
   EXPECT_GE(st.samples, 100000);
   EXPECT_EQ(st.violations, 0);
-  EXPECT_GT(st.hits, 0);
+  // A slack radius or a longer segment would lower it.
+  EXPECT_GE(random.hit_rate(), random_rate);
+  return st;
 }
 
-TEST(PrismaticMonteCarlo, Trans1) { prismatic_monte_carlo<Trans1>("trans1", 201); }
-TEST(PrismaticMonteCarlo, Trans2) { prismatic_monte_carlo<Trans2>("trans2", 202); }
+// Measured: Trans1 (a ball around the segment's midpoint) 25.6 %; Trans2 (the segment
+// itself, no radius) 100 %, every point of the motion lies on it.
+TEST(PrismaticMonteCarlo, Trans1) {
+  prismatic_monte_carlo("trans1", [](const Vec3& a) { return std::make_shared<Trans1>(a); }, 201, 0.15);
+}
+TEST(PrismaticMonteCarlo, Trans2) {
+  prismatic_monte_carlo("trans2", [](const Vec3& a) { return std::make_shared<Trans2>(a); }, 202, 0.99);
+}
+
+// Negative controls: the harness finds samples outside a ball 1 % too small (Trans1) and
+// a segment 1 % too short (Trans2).
+TEST(PrismaticMonteCarlo, DetectsShrunkVolumes) {
+  const ContainmentStats ball = prismatic_monte_carlo(
+      "trans1 radius x 0.99, expected to fail",
+      [](const Vec3& a) { return std::make_shared<testing::ScaledRadiusOperation>(std::make_shared<Trans1>(a), 0.99); },
+      203, 0.0, false, 200);
+  EXPECT_GT(ball.violations, 0);
+  const ContainmentStats segment = prismatic_monte_carlo(
+      "trans2 segment x 0.99, expected to fail",
+      [](const Vec3& a) { return std::make_shared<testing::ShrunkHullOperation>(std::make_shared<Trans2>(a), 0.99); },
+      204, 0.0, false, 200);
+  EXPECT_GT(segment.violations, 0);
+}
 
 }  // namespace
 }  // namespace kinsweep

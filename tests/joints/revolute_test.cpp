@@ -169,12 +169,15 @@ bool expects_hits(Case c) { return c != Case::OnAxis && c != Case::NearAxis && c
 using MakeOp = std::function<JointOperationPtr(const Vec3& axis, int max_subarcs)>;
 
 // Returns the total statistics; with expect_conservative = false only reports.
+// `random_rate`: the least share of the random angles (not at an interval end or sub-arc
+// point by construction) that must lie within the band of the volume's boundary.
 ContainmentStats monte_carlo(const std::string& label, const MakeOp& make, std::uint64_t seed,
-                             bool expect_conservative = true, int draws = 2200) {
+                             bool expect_conservative = true, int draws = 2200, double random_rate = 0.0) {
   std::mt19937_64 rng(seed);
   const int kDraws = draws;
   constexpr int kPerDraw = 50;
   std::map<Case, ContainmentStats> stats;
+  ContainmentStats random;
   for (int d = 0; d < kDraws; ++d) {
     const Case c = Case(d % int(Case::Count));
     Vec3 axis = random_direction(rng);
@@ -213,8 +216,12 @@ ContainmentStats monte_carlo(const std::string& label, const MakeOp& make, std::
       else if (i < 3 + 2 * k) a = lo + std::min(width, 2 * kPi) * (i - 3) / (2.0 * k);  // sub-arc mids/ends
       else a = uniform_real(rng, lo, hi);
       st.check(r.view(), axis_angle(axis, a) * p, scale);
+      // Random angles of a non-zero interval, off the axis: on the boundary only where the bound is tight.
+      if (i >= 3 + 2 * k && width > 0 && expects_hits(c)) random.check(r.view(), axis_angle(axis, a) * p, scale);
     }
   }
+  std::printf("  %s\n", random.summary(label + ", random angles").c_str());
+  if (expect_conservative) EXPECT_GE(random.hit_rate(), random_rate) << label;
   ContainmentStats total;
   for (const auto& [c, st] : stats) {
     std::printf("  %s\n", st.summary(label + " / " + case_name(c)).c_str());
@@ -234,20 +241,22 @@ ContainmentStats monte_carlo(const std::string& label, const MakeOp& make, std::
   return total;
 }
 
+// Random angles within the band of the boundary, measured: Circ1 52.0 %, Circ2 35.5 %,
+// CircN:3 39.9 %, CircN:4 44.3 %, CircN:8 58.8 %; asserted at about half.
 TEST(RevoluteMonteCarlo, Circ1) {
-  monte_carlo("circ1", [](const Vec3& a, int c) { return std::make_shared<Circ1>(a, c); }, 101);
+  monte_carlo("circ1", [](const Vec3& a, int c) { return std::make_shared<Circ1>(a, c); }, 101, true, 2200, 0.25);
 }
 TEST(RevoluteMonteCarlo, Circ2) {
-  monte_carlo("circ2", [](const Vec3& a, int c) { return std::make_shared<Circ2>(a, c); }, 102);
+  monte_carlo("circ2", [](const Vec3& a, int c) { return std::make_shared<Circ2>(a, c); }, 102, true, 2200, 0.17);
 }
 TEST(RevoluteMonteCarlo, CircN3) {
-  monte_carlo("circn:3", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 3, c); }, 103);
+  monte_carlo("circn:3", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 3, c); }, 103, true, 2200, 0.2);
 }
 TEST(RevoluteMonteCarlo, CircN4) {
-  monte_carlo("circn:4", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 4, c); }, 104);
+  monte_carlo("circn:4", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 4, c); }, 104, true, 2200, 0.2);
 }
 TEST(RevoluteMonteCarlo, CircN8) {
-  monte_carlo("circn:8", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 8, c); }, 108);
+  monte_carlo("circn:8", [](const Vec3& a, int c) { return std::make_shared<CircN>(a, 8, c); }, 108, true, 2200, 0.3);
 }
 
 // The harness fails bounds 1% too small: every operation touches its motion set.

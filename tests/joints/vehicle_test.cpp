@@ -430,6 +430,15 @@ TEST(VehicleMonteCarlo, DetectsNonConservativeBounds) {
       },
       1, sample_circular, no_phi, 641, 420, &printed, false);
   EXPECT_GT(printed.violations, 0);
+  // Eq. (22) (Vehicle_circ) with its radius 1 % too small.
+  for (const int L : {1, 2}) {
+    ContainmentStats shrunk;
+    vehicle_monte_carlo(
+        "vehicle_circ:" + std::to_string(L) + " radius x 0.99, expected to fail",
+        [L](int c) { return std::make_shared<testing::ScaledRadiusOperation>(std::make_shared<VehicleCirc>(L, c), 0.99); },
+        L, sample_circular, no_phi, 642 + L, 420, &shrunk, false);
+    EXPECT_GT(shrunk.violations, 0) << L;
+  }
 }
 
 // Eq. (22) with the sign of Q(α) flipped (NOTES.md) puts the apexes inside the arcs.

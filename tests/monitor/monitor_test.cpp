@@ -7,10 +7,15 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <vector>
 
+#include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/models.hpp"
+#include "support/random_tree.hpp"
+#include "support/sampling.hpp"
+#include "support/scale.hpp"
 
 
 namespace kinsweep {
@@ -59,12 +64,32 @@ TEST_F(Fixture, HostileStatesStop) {
   EXPECT_EQ(run_cycle(model, wrong, ws).verdict, Verdict::Stop);
 }
 
+// Intervals of many turns: the result is finite and, against sampled configurations of
+// the motion (exact static distances), never above the truth.
 TEST_F(Fixture, HugeIntervalsStayConservativeAndFinite) {
   set(0, -1e3, 1e3);  // far more than a full turn
   set(1, -2, 2);
   const CycleResult r = run_cycle(model, state, ws);
   EXPECT_EQ(r.error, StateError::None);
   EXPECT_TRUE(std::isfinite(r.min_distance));
+  testing::Rng rng(62);
+  const auto pairs = model.pairs();
+  std::vector<Isometry> config(model.joints().size(), Isometry::Identity());
+  std::vector<double> truth(pairs.size(), std::numeric_limits<double>::infinity());
+  for (int k = 0; k < testing::scaled(300, 30); ++k) {
+    for (std::size_t j = 0; j < config.size(); ++j) config[j] = testing::sample_joint(rng, model.joints()[j], ws.motions()[j]);
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const Ssch a = testing::placed(model, pairs[p].a, config), b = testing::placed(model, pairs[p].b, config);
+      truth[p] = std::min(truth[p], std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius));
+    }
+  }
+  int apart = 0;  // not vacuous: some pair keeps a distance through the turns
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    EXPECT_LE(ws.pairs()[p].distance.distance, truth[p] + 1e-9) << "pair " << p;
+    EXPECT_LE(ws.pairs()[p].distance.lower_bound, truth[p] + 1e-9) << "pair " << p;
+    apart += ws.pairs()[p].distance.distance > 0.0;
+  }
+  EXPECT_GT(apart, 0);
 }
 
 TEST_F(Fixture, StopWhenVolumesReachEachOther) {

@@ -90,6 +90,27 @@ class ScaledRadiusOperation final : public JointOperation {
   double factor_;
 };
 
+/// Wraps an operation and moves its points toward their centroid by `factor` (< 1): a
+/// negative control for operations whose volume is mostly its hull (a segment, a fan).
+class ShrunkHullOperation final : public JointOperation {
+ public:
+  ShrunkHullOperation(JointOperationPtr inner, double factor) : inner_(std::move(inner)), factor_(factor) {}
+  JointKind motion_kind() const override { return inner_->motion_kind(); }
+  std::string name() const override { return inner_->name() + " hull*" + std::to_string(factor_); }
+  int max_points() const override { return inner_->max_points(); }
+  PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
+    const PointSweep s = inner_->apply(m, p, out);
+    Vec3 centre = Vec3::Zero();
+    for (int i = 0; i < s.count; ++i) centre += out[i] / s.count;
+    for (int i = 0; i < s.count; ++i) out[i] = centre + factor_ * (out[i] - centre);
+    return s;
+  }
+
+ private:
+  JointOperationPtr inner_;
+  double factor_;
+};
+
 /// Uniform random unit vector.
 Vec3 random_direction(std::mt19937_64& rng);
 /// Uniform random unit vector orthogonal to the unit vector n.
