@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 #endif
 #include "bench_stats.hpp"
 #include "common.hpp"
+#include "registry.hpp"
 #include "flops.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
@@ -695,5 +697,42 @@ int run_bench(const std::string& path, const BenchOptions& options) {
   std::printf("\nAbsolute times on a shared machine are noisy; ratios within one run are the robust figures.\n");
   return kSafe;
 }
+
+namespace {
+
+struct BenchCommand {
+  std::string file;
+  BenchOptions options;
+  bool no_baselines = false;
+};
+
+const RegisterCommand registration{[](CLI::App& app) {
+  auto command = std::make_shared<BenchCommand>();
+  BenchOptions& o = command->options;
+  CLI::App* sub = app.add_subcommand("bench", "Reproduce the paper's Fig. 8 from a benchmark file, with Bullet and FCL distance baselines");
+  sub->add_option("bench", command->file, "Benchmark file (e.g. bench/fig8.json)")->required();
+  sub->add_flag("--json", o.json, "Print JSON (docs/performance.md)");
+  sub->add_option("--cycles", o.cycles, "Timed cycles per row, after warm-up")->check(CLI::PositiveNumber);
+  sub->add_option("--row", o.rows, "Run only this row (repeatable)");
+  sub->add_flag("--no-baselines", command->no_baselines, "Skip the Bullet and FCL distance baselines");
+  sub->add_option("--max-points", o.max_points, "Point cap per swept volume (0: none)");
+  sub->add_option("--refine-below", o.refine_below, "Refine only pairs whose lower bound is below this [m]");
+  sub->add_flag("!--no-verdict", o.verdict, "Skip the verdict-cycle timings");
+  sub->add_flag("!--no-lift", o.lift, "Check every pair in its common frame (no environment lifted through the mobile base)");
+  sub->add_option("--budget-us", o.budget_us, "Also time cycles with this distance budget [us] and report p99.9")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--cloud", o.cloud, "Also run the sensed-cloud section (docs/performance.md#sensed-clouds)");
+  sub->add_flag("--cloud-only", o.cloud_only, "Run only the sensed-cloud section");
+  sub->add_option("--cloud-frame", o.cloud_frames, "PCD frame for the cloud section (repeatable)");
+  sub->add_option("--cloud-reps", o.cloud_reps, "Timed ingests per frame")->check(CLI::PositiveNumber);
+  sub->add_flag("!--no-cloud-scaling", o.cloud_scaling, "Skip the cloud scaling sweeps");
+  return std::pair<CLI::App*, CommandRunner>{sub, [command] {
+    BenchOptions options = command->options;
+    options.baselines = !command->no_baselines;
+    return run_bench(command->file, options);
+  }};
+}};
+
+}  // namespace
 
 }  // namespace kinsweep::cli

@@ -1,18 +1,23 @@
 // `kinsweep check` and `kinsweep sweep`: one monitor cycle on a STATE.json, with a sensed
-// cloud when --cloud or --depth is given (docs/sensed-world.md).
+// cloud when --cloud or --depth is given (docs/sensed-world.md), and for sweep --json the
+// distance gradients on request (--jacobians, docs/jacobians.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <numeric>
 #include <optional>
+#include <string>
 
 #include "common.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/collision_matrix.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/io/sweep_json.hpp"
+#include "kinsweep/monitor/distance_jacobian.hpp"
+#include "registry.hpp"
 #ifdef KINSWEEP_CLI_CLOUD
 #include "cloud_options.hpp"
 #include "kinsweep/io/tracked_file.hpp"
@@ -57,7 +62,13 @@ void add_speed_scale_options(CLI::App& app, bool& enabled, SpeedScalingOptions& 
 }
 
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle,
-              const CloudOptions* cloud_options, const SpeedScalingOptions* scaling) {
+              const CloudOptions* cloud_options, const SpeedScalingOptions* scaling, bool jacobians) {
+  require(!jacobians || json, "--jacobians: the gradients are in the JSON form only; add --json");
+  require(!jacobians || !scaling, "--jacobians checks the model's own pairs; not with --speed-scale");
+#ifdef KINSWEEP_CLI_CLOUD
+  require(!jacobians || !cloud_options || (!cloud_options->given() && cloud_options->tracked.empty()),
+          "--jacobians checks the model's own pairs; not with --cloud, --depth or --tracked");
+#endif
   const Model model = load(options);
   const State state = load_state(state_path, model);
   // A bare URDF checks every non-adjacent pair; overlapping ones would stop every cycle.
@@ -167,6 +178,17 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
                         {"pairs", pairs}};
     }
 #endif
+    if (jacobians) {
+      JacobianWorkspace jws(model);
+      JacobianOptions jo;
+      jo.refined_in = &ws;  // the pairs this cycle refined
+      const JacobianResult jr = distance_jacobians(model, state, jws, jo);
+      if (jr.error != StateError::None) {
+        std::cerr << "kinsweep: error: " << describe_error(model, jr) << "\nverdict: STOP\n";
+        return kInputError;
+      }
+      add_jacobians_to_json(doc, model, jws);
+    }
     if (scaled)
       doc["speed_scale"] = {{"scale", scaled->scale},
                             {"stop", scaled->verdict == Verdict::Stop},
@@ -218,5 +240,52 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
   }
   return result.verdict == Verdict::Stop ? kStop : kSafe;
 }
+
+namespace {
+
+struct CheckCommand {
+  ModelOptions model;
+  std::string state;
+  bool json = false, jacobians = false, speed = false;
+  CycleOptions cycle;
+  SpeedScalingOptions speed_options;
+#ifdef KINSWEEP_CLI_CLOUD
+  CloudOptions cloud;
+#endif
+  int run() const {
+#ifdef KINSWEEP_CLI_CLOUD
+    const CloudOptions* c = &cloud;
+#else
+    const CloudOptions* c = nullptr;
+#endif
+    return run_check(model, state, json, cycle, c, speed ? &speed_options : nullptr, jacobians);
+  }
+};
+
+// check and sweep share their options; sweep adds --json and --jacobians.
+std::pair<CLI::App*, CommandRunner> add_check(CLI::App& app, bool sweep) {
+  auto command = std::make_shared<CheckCommand>();
+  CLI::App* sub = sweep ? app.add_subcommand("sweep", "One monitor cycle, printing every swept volume and pair distance")
+                        : app.add_subcommand("check", "One monitor cycle: pair table, nearest first, and the verdict "
+                                                      "(exit 0 safe, 3 stop, 2 input error)");
+  add_model_options(*sub, command->model);
+  sub->add_option("--state", command->state, "STATE.json")->required();
+  if (sweep) {
+    sub->add_flag("--json", command->json, "Print the JSON contract (docs/cli.md)");
+    sub->add_flag("--jacobians", command->jacobians,
+                  "With --json: every refined pair's static distance and its gradient over the joints (docs/jacobians.md)");
+  }
+  add_cycle_options(*sub, command->cycle);
+  add_speed_scale_options(*sub, command->speed, command->speed_options);
+#ifdef KINSWEEP_CLI_CLOUD
+  add_cloud_options(*sub, command->cloud);
+#endif
+  return {sub, [command] { return command->run(); }};
+}
+
+const RegisterCommand check_registration{[](CLI::App& app) { return add_check(app, false); }};
+const RegisterCommand sweep_registration{[](CLI::App& app) { return add_check(app, true); }};
+
+}  // namespace
 
 }  // namespace kinsweep::cli

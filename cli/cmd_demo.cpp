@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "common.hpp"
+#include "registry.hpp"
 #include "kinsweep/core/error.hpp"
 
 namespace kinsweep::cli {
@@ -101,5 +103,27 @@ int run_demo(const ModelOptions& options, int steps, int every) {
     std::printf("verdict: SAFE throughout\n");
   return kSafe;
 }
+
+namespace {
+
+struct DemoCommand {
+  ModelOptions model;
+  int steps = 250, every = 10;
+};
+
+const RegisterCommand registration{[](CLI::App& app) {
+  auto command = std::make_shared<DemoCommand>();
+  CLI::App* sub = app.add_subcommand("demo", "Run a scripted motion of the bundled Justin-class model, one monitor cycle per step");
+  add_model_options(*sub, command->model, false);
+  sub->add_option("--steps", command->steps, "Number of cycles")->check(CLI::PositiveNumber);
+  sub->add_option("--every", command->every, "Print a row every N cycles")->check(CLI::PositiveNumber);
+  return std::pair<CLI::App*, CommandRunner>{sub, [command] {
+    ModelOptions o = command->model;
+    if (o.model.empty()) o.model = bundled_model_path();
+    return run_demo(o, command->steps, command->every);
+  }};
+}};
+
+}  // namespace
 
 }  // namespace kinsweep::cli

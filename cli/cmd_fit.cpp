@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common.hpp"
+#include "registry.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/fit.hpp"
 
@@ -166,5 +168,20 @@ int run_fit(const ModelOptions& options, const FitCommand& command) {
   std::printf("\nwrote %s (%zu fitted bodies)\n", out.string().c_str(), shapes.size());
   return kSafe;
 }
+
+namespace {
+
+const RegisterCommand registration{[](CLI::App& app) {
+  auto options = std::make_shared<ModelOptions>();
+  auto command = std::make_shared<FitCommand>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit conservative SSCHs of at most N points to every collision body and write a model file");
+  add_model_options(*sub, *options);
+  sub->add_option("--points", command->points, "Most points per body (default 12)");
+  sub->add_option("--method", command->method, "greedy (tightest) or directions (fastest)");
+  sub->add_option("--out", command->out, "Output model file (default: MODEL.fitted.yaml beside the URDF)");
+  return std::pair<CLI::App*, CommandRunner>{sub, [options, command] { return run_fit(*options, *command); }};
+}};
+
+}  // namespace
 
 }  // namespace kinsweep::cli

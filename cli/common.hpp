@@ -43,9 +43,10 @@ struct CloudOptions;  // cloud_options.hpp
 /// Adds --speed-scale and its limits (SpeedScalingOptions) to check or sweep.
 void add_speed_scale_options(CLI::App& app, bool& enabled, SpeedScalingOptions& options);
 /// check (json false) and sweep (json true); with a sensed cloud when `cloud` gives one,
-/// and the speed-scaling query (docs/speed-scaling.md) when `scaling` is given.
+/// the speed-scaling query (docs/speed-scaling.md) when `scaling` is given, and with
+/// `jacobians` (JSON only) every refined pair's static distance gradient (docs/jacobians.md).
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle = {},
-              const CloudOptions* cloud = nullptr, const SpeedScalingOptions* scaling = nullptr);
+              const CloudOptions* cloud = nullptr, const SpeedScalingOptions* scaling = nullptr, bool jacobians = false);
 
 struct FitCommand {
   int points = 12;             ///< most points per fitted body
