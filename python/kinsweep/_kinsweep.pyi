@@ -147,6 +147,14 @@ class Monitor:
         subdivide_cycle: int = 32,
     ) -> dict[str, Any]: ...
     def reset_speed_scale(self) -> None: ...
+    def distance_jacobians(
+        self,
+        state: Optional[dict[str, Any]] = None,
+        *,
+        q: Optional[npt.NDArray[np.float64]] = None,
+        refined: bool = False,
+        refine_below: float = ...,
+    ) -> dict[str, Any]: ...
     def set_point_cloud(
         self,
         points: npt.NDArray[np.float64],
@@ -186,6 +194,7 @@ def load_model(
     vehicle_op: Optional[str] = None,
     joint_ops: Optional[dict[str, str]] = None,
     safety_distance: Optional[float] = None,
+    package_paths: Optional[dict[str, _Path]] = None,
 ) -> Model: ...
 def braking_interval(
     q: float,
