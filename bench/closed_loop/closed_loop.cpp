@@ -11,14 +11,16 @@
 // replayed 20 ms late only (the ctest run). Defaults: 1000 episodes of 2 s, sensitivity
 // 1,0.75,0.5,0.4,0.3,0.2,0.1 (the real deceleration as a fraction of the configured one).
 // --csv: one line per episode and run. Exit 1 when an episode with the monitor and a real
-// deceleration of at least the configured one over the safety factor touches anything, or
-// when the run proves nothing (no contact without the monitor, or no stop); 2 on an input
-// error.
+// deceleration of at least the configured one over the safety factor touches anything,
+// when the drive accelerated beyond the braking model's latency acceleration, or when the
+// run proves nothing (no contact without the monitor, or no stop); 2 on an input error or
+// when the judge or the two models fail their checks.
 //
 // The judge of contact is MuJoCo's own collision on the scene's geoms (make_mjcf.py), run on
-// a second copy of the model with contacts on and every geom's margin at kJudgeMarginM, so
-// that mj_collision reports every candidate pair nearer than that with its distance. It
-// never calls kinsweep.
+// a copy of the model with contacts on and every geom's margin raised (kContactMarginM every
+// step, kJudgeMarginM for reported clearances), so that mj_collision reports every candidate
+// pair nearer than that with its distance. It never calls kinsweep; before the episodes it
+// is checked against closed forms, and kinsweep's static distances against it.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -28,7 +30,9 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -110,6 +114,19 @@ class Judge {
   /// The judge against closed forms on this scene at the given postures: every candidate
   /// capsule-box and capsule-capsule pair's distance from its capsule's segment, by a
   /// golden-section search along it (the distance from a point to a convex set is convex).
+  /// The link pairs the judge compares ("world" for the scene), sorted by name.
+  std::set<std::pair<std::string, std::string>> link_pairs() const {
+    std::set<std::pair<std::string, std::string>> out;
+    for (int g1 = 0; g1 < m_->ngeom; ++g1)
+      for (int g2 = g1 + 1; g2 < m_->ngeom; ++g2)
+        if (candidate(g1, g2)) {
+          std::string a = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[g1]);
+          std::string b = mj_id2name(m_, mjOBJ_BODY, m_->geom_bodyid[g2]);
+          out.insert(std::minmax(a, b));
+        }
+    return out;
+  }
+
   Check self_check(const std::vector<std::vector<double>>& qpos) {
     Check out;
     std::vector<double> best(static_cast<std::size_t>(m_->ngeom * m_->ngeom));
@@ -589,6 +606,26 @@ int main(int argc, char** argv) {
   }
 
   Loop loop(model, sim, limits);
+  {
+    // The judge compares the pairs kinsweep checks, no more and no fewer (the scene's
+    // frame is MuJoCo's world body).
+    std::set<std::pair<std::string, std::string>> checked;
+    for (const kinsweep::BodyPair& p : model.pairs()) {
+      auto link = [&](int body) {
+        const std::string& f = model.frames()[model.bodies()[body].frame].name;
+        return f == "scene" ? std::string("world") : f;
+      };
+      checked.insert(std::minmax(link(p.a), link(p.b)));
+    }
+    const auto judged = loop.judge().link_pairs();
+    int differ = 0;
+    for (const auto& p : judged)
+      if (!checked.count(p)) std::fprintf(stderr, "judged, not checked by kinsweep: %s %s\n", p.first.c_str(), p.second.c_str()), ++differ;
+    for (const auto& p : checked)
+      if (!judged.count(p)) std::fprintf(stderr, "checked by kinsweep, not judged: %s %s\n", p.first.c_str(), p.second.c_str()), ++differ;
+    std::printf("pairs: %zu link pairs, the same in kinsweep and the judge: %s\n", judged.size(), differ ? "no" : "yes");
+    if (differ) fail("the judge and kinsweep compare different pairs");
+  }
   {
     std::mt19937_64 rng(seed);
     std::vector<std::vector<double>> postures;
