@@ -86,7 +86,7 @@ struct Robot {
 
 std::vector<Robot> robots() {
   return {
-      {"panda", "bench/ompl_panda.yaml", "panda_link0", "panda_hand", 0.45, 0.45, 0.0, true, 0.36},
+      {"panda", "bench/ompl_panda.yaml", "scene", "panda_hand", 0.45, 0.45, 0.0, true, 0.36},
       // The vehicle input is held at the origin (yaw 0): the arms and torso plan, the base
       // stays, as justin_like_fixed of bench/false_stops.cpp.
       {"justin_like_fixed", "models/justin_like/justin_like.yaml", "world", "right_hand", 0.6, 1.1, 0.75, false, 0.44},

@@ -9,7 +9,7 @@
 namespace kinsweep {
 
 void SrdfDisabledCollisions::add_to(PairFilter& filter) const {
-  for (const SrdfDisabledPair& p : pairs) filter.disabled.emplace_back(p.link1, p.link2);
+  for (const SrdfDisabledPair& p : pairs) filter.disabled_links.emplace_back(p.link1, p.link2);
 }
 
 SrdfDisabledCollisions read_srdf_disabled_collisions(const std::string& path,

@@ -112,6 +112,7 @@ int ModelBuilder::add_input(const std::string& name, InputKind kind, const std::
   require(std::isfinite(braking.safety_factor) && braking.safety_factor >= 1, where + ": braking safety_factor must be >= 1");
   nonneg(braking.position_uncertainty, "position_uncertainty");
   nonneg(braking.velocity_uncertainty, "velocity_uncertainty");
+  nonneg(braking.latency_acceleration, "latency_acceleration");
   nonneg(vehicle_braking.latency, "latency");
   positive(vehicle_braking.linear_deceleration, "linear_deceleration");
   positive(vehicle_braking.angular_deceleration, "angular_deceleration");
@@ -206,10 +207,18 @@ Model ModelBuilder::build() {
             std::string(list) + ": '" + name + "' is neither a body nor a frame");
   };
   for (const auto& [a, b] : filter_.allowed) check_name(a, "allowed pair"), check_name(b, "allowed pair");
-  auto listed = [&](const std::vector<std::pair<std::string, std::string>>& list, int i, int k) {
+  // A link's own collision bodies: "<link>" and "<link>#k" (urdf_import's names).
+  auto own = [&](const std::string& link, int body) {
+    const std::string& name = m.bodies_[body].name;
+    return name == link || (name.size() > link.size() && name.compare(0, link.size(), link) == 0 && name[link.size()] == '#');
+  };
+  auto listed_with = [&](const std::vector<std::pair<std::string, std::string>>& list, int i, int k, const auto& match) {
     for (const auto& [a, b] : list)
-      if ((matches(a, i) && matches(b, k)) || (matches(a, k) && matches(b, i))) return true;
+      if ((match(a, i) && match(b, k)) || (match(a, k) && match(b, i))) return true;
     return false;
+  };
+  auto listed = [&](const std::vector<std::pair<std::string, std::string>>& list, int i, int k) {
+    return listed_with(list, i, k, matches);
   };
 
   // Whether a frame reaches `ancestor` through fixed joints only.
@@ -226,7 +235,7 @@ Model ModelBuilder::build() {
       const int fa = m.bodies_[i].frame, fb = m.bodies_[k].frame;
       bool check = fa != fb;
       if (check && filter_.skip_adjacent && (m.parent_link(fa) == fb || m.parent_link(fb) == fa)) check = false;
-      if (check && listed(filter_.disabled, i, k)) check = false;
+      if (check && (listed(filter_.disabled, i, k) || listed_with(filter_.disabled_links, i, k, own))) check = false;
       const int common = m.common_frame(fa, fb);
       if (check && filter_.skip_rigid && fixed_up_to(fa, common) && fixed_up_to(fb, common)) {
         m.rigid_pairs_.push_back(BodyPair{i, k, common});

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/srdf.hpp"
 #include "kinsweep/io/urdf_import.hpp"
@@ -44,7 +47,7 @@ TEST(Srdf, EveryPairLoadsAndLeavesTheCheckedPairs) {
     const std::size_t unfiltered = import_urdf(data(r.urdf)).build().pairs().size();
     PairFilter filter;
     known.add_to(filter);
-    EXPECT_EQ(filter.disabled.size(), r.pairs);
+    EXPECT_EQ(filter.disabled_links.size(), r.pairs);
     builder.set_pair_filter(filter);
     const Model model = builder.build();
     EXPECT_LT(model.pairs().size(), unfiltered);
@@ -72,6 +75,44 @@ struct TempFile {
   }
   ~TempFile() { fs::remove(path); }
 };
+
+// An SRDF disables a link's own collision bodies. A body a model file hangs on that link's
+// frame (a table on the Panda's base link) is not the link's geometry, and is checked
+// against the links the SRDF pairs with the base ("Never": links 2 to 4; link 1 is
+// adjacent by frame, which PairFilter::skip_adjacent leaves out).
+TEST(Srdf, DisablesTheLinksOwnBodiesNotBodiesAddedToThem) {
+  ModelBuilder builder = import_urdf(data("panda/panda_primitives.urdf"));
+  builder.add_body("table", "panda_link0", Ssch{{Vec3(0.5, 0, -0.1), Vec3(0.9, 0, -0.1)}, 0.05});
+  PairFilter filter;
+  read_srdf_disabled_collisions(data("panda/panda.srdf"), builder.peek()).add_to(filter);
+  builder.set_pair_filter(filter);
+  const Model model = builder.build();
+  const auto checked = [&](const std::string& a, const std::string& b) {
+    const int ia = model.find_body(a), ib = model.find_body(b);
+    for (const BodyPair& p : model.pairs())
+      if ((p.a == ia && p.b == ib) || (p.a == ib && p.b == ia)) return true;
+    return false;
+  };
+  int table_pairs = 0;
+  for (const std::string link : {"panda_link2", "panda_link3", "panda_link4"})
+    for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
+      const std::string& name = model.bodies()[static_cast<std::size_t>(b)].name;
+      if (name != link && name.rfind(link + "#", 0) != 0) continue;
+      EXPECT_TRUE(checked("table", name)) << name;  // the SRDF disables panda_link0 with these links
+      ++table_pairs;
+    }
+  EXPECT_GT(table_pairs, 0);
+  // The links' own bodies stay disabled (panda_link0 and panda_link2: "Never").
+  const auto own = [&](const std::string& link) {
+    std::vector<std::string> out;
+    for (const Body& b : model.bodies())
+      if (b.name == link || b.name.rfind(link + "#", 0) == 0) out.push_back(b.name);
+    return out;
+  };
+  ASSERT_FALSE(own("panda_link0").empty());
+  for (const std::string& a : own("panda_link0"))
+    for (const std::string& b : own("panda_link2")) EXPECT_FALSE(checked(a, b)) << a << " " << b;
+}
 
 TEST(Srdf, UnknownLinksWarnAndAreDropped) {
   const TempFile f("kinsweep_srdf_unknown.srdf", R"(<robot name="panda">

@@ -21,7 +21,8 @@ struct SrdfDisabledCollisions {
   /// One line per pair dropped because a link is unknown, naming file and link.
   std::vector<std::string> warnings;
 
-  /// Appends the pairs to filter.disabled.
+  /// Appends the pairs to filter.disabled_links: they disable the links' own collision
+  /// bodies, not bodies added to the links' frames.
   void add_to(PairFilter& filter) const;
 };
 

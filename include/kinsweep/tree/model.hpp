@@ -126,8 +126,14 @@ struct PairFilter {
   /// gripper and its flange, two bodies of the room. They would stop the robot forever
   /// if they touch, and can never come closer if they do not.
   bool skip_rigid = true;
-  /// Pairs never checked (SRDF disable_collisions, user deny list).
+  /// Pairs never checked (user deny list): each name is a body, or a frame standing for
+  /// every body on it.
   std::vector<std::pair<std::string, std::string>> disabled;
+  /// Pairs of links never checked (SRDF disable_collisions): each name stands for the
+  /// link's own collision bodies only ("<link>", "<link>#k" as the URDF import names
+  /// them), never for bodies a model file hangs on that link's frame, such as a table on
+  /// a robot's base link, which must still be checked.
+  std::vector<std::pair<std::string, std::string>> disabled_links;
   /// Pairs always checked, even when adjacent or disabled (user allow list).
   std::vector<std::pair<std::string, std::string>> allowed;
 };
