@@ -95,6 +95,13 @@ Interval braking_interval(double q, double v, const JointBraking& braking, const
     if (limits->lo > limits->hi) fail(fn, "limits.lo", "<= limits.hi", limits->lo);
   }
 
+  Interval x;
+  if (!try_braking_interval(q, v, braking, limits, x)) fail(fn, "velocity", "small enough for a finite braking distance", v);
+  return x;
+}
+
+bool try_braking_interval(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits,
+                          Interval& out) noexcept {
   const double a = braking.deceleration / braking.safety_factor;
   const double dq = braking.position_uncertainty;
   const double u_hi = v + braking.velocity_uncertainty;
@@ -102,8 +109,7 @@ Interval braking_interval(double q, double v, const JointBraking& braking, const
   // Motion in the negative direction is the mirror image: negate the velocity.
   const double d_hi = max_displacement(u_hi, braking.latency, braking.latency_acceleration, a);
   const double d_lo = max_displacement(-u_lo, braking.latency, braking.latency_acceleration, a);
-  if (!std::isfinite(d_hi)) fail(fn, "velocity", "small enough for a finite braking distance", v);
-  if (!std::isfinite(d_lo)) fail(fn, "velocity", "small enough for a finite braking distance", v);
+  if (!std::isfinite(d_hi) || !std::isfinite(d_lo)) return false;
 
   Interval x{q - dq - d_lo, q + dq + d_hi};
   // Nothing is rounded when there is nothing to add (joint at rest, exact state).
@@ -123,7 +129,8 @@ Interval braking_interval(double q, double v, const JointBraking& braking, const
       x.hi = std::min(x.hi, limits->hi);
     }
   }
-  return x;
+  out = x;
+  return true;
 }
 
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking) {
@@ -132,6 +139,17 @@ VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const 
   require_finite(omega, fn, "angular_velocity");
   require_valid(braking, fn);
 
+  VehicleBrakingIntervals out;
+  if (!try_vehicle_braking_intervals(v, omega, braking, out)) {
+    if (!std::isfinite(out.s.lo) || !std::isfinite(out.s.hi))
+      fail(fn, "linear_velocity", "small enough for a finite braking distance", v);
+    fail(fn, "angular_velocity", "small enough for a finite braking angle", omega);
+  }
+  return out;
+}
+
+bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking,
+                                   VehicleBrakingIntervals& out) noexcept {
   const double a_lin = braking.linear_deceleration / braking.safety_factor;
   const double a_ang = braking.angular_deceleration / braking.safety_factor;
 
@@ -142,7 +160,7 @@ VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const 
   const int nw = (ws[0] < 0.0 && ws[1] > 0.0) ? 3 : 2;
 
   constexpr double inf = std::numeric_limits<double>::infinity();
-  VehicleBrakingIntervals out{{inf, -inf}, {inf, -inf}};
+  out = VehicleBrakingIntervals{{inf, -inf}, {inf, -inf}};
   for (int i = 0; i < nv; ++i) {
     for (int j = 0; j < nw; ++j) {
       const double t_b = std::max(std::abs(vs[i]) / a_lin, std::abs(ws[j]) / a_ang);
@@ -155,17 +173,15 @@ VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const 
       out.alpha.hi = std::max(out.alpha.hi, alpha);
     }
   }
-  if (!std::isfinite(out.s.lo) || !std::isfinite(out.s.hi))
-    fail(fn, "linear_velocity", "small enough for a finite braking distance", v);
-  if (!std::isfinite(out.alpha.lo) || !std::isfinite(out.alpha.hi))
-    fail(fn, "angular_velocity", "small enough for a finite braking angle", omega);
+  if (!std::isfinite(out.s.lo) || !std::isfinite(out.s.hi) || !std::isfinite(out.alpha.lo) || !std::isfinite(out.alpha.hi))
+    return false;
 
   // s and α are products of a few rounded terms: widen each end by its own magnitude.
   out.s.lo -= kRoundingMargin * std::abs(out.s.lo);
   out.s.hi += kRoundingMargin * std::abs(out.s.hi);
   out.alpha.lo -= kRoundingMargin * std::abs(out.alpha.lo);
   out.alpha.hi += kRoundingMargin * std::abs(out.alpha.hi);
-  return out;
+  return true;
 }
 
 double stop_time(double v, const JointBraking& braking) {

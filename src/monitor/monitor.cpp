@@ -85,11 +85,10 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       if (s.mode == InputState::Mode::Interval) {
         x = s.interval;
       } else if (s.mode == InputState::Mode::PositionVelocity) {
-        try {
-          x = braking_interval(s.position, s.velocity, input.braking, input.limits);
-        } catch (...) {
+        // The model's braking parameters are valid (ModelBuilder), the state finite (validate).
+        if (!try_braking_interval(s.position, s.velocity, input.braking, input.limits, x)) {
           if (error_input) *error_input = static_cast<int>(i);
-          return StateError::InvalidParameter;
+          return StateError::InvalidParameter;  // a velocity too large for a finite braking distance
         }
       }
       for (int j : input.joints) {
@@ -113,15 +112,13 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
     if (!null && planar) {
       phi = s.phi;
       if (s.from_velocity) {
-        try {
-          const VehicleBrakingIntervals vb =
-              vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking);
-          sv = vb.s;
-          av = vb.alpha;
-        } catch (...) {
+        VehicleBrakingIntervals vb;
+        if (!try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb)) {
           if (error_input) *error_input = static_cast<int>(i);
           return StateError::InvalidParameter;
         }
+        sv = vb.s;
+        av = vb.alpha;
       } else {
         sv = s.s;
         av = s.alpha;

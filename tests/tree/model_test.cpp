@@ -1,7 +1,10 @@
 // Tree structure: frames, lowest common frames, pair filtering, workspace sizing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_factory.hpp"
@@ -81,6 +84,34 @@ TEST(Model, BadSpecificationsNameTheInput) {
                                  make_operation(OperationSpec{"circ1"}, Vec3::UnitZ(), std::nullopt)};
   b.add_joint(orphan);
   EXPECT_THROW(b.build(), Error);  // no input drives joint 'o'
+}
+
+// Every braking parameter the cycle reads is checked when the input is added, so a built
+// Model's cycle needs no error path for them (latency_acceleration included).
+TEST(Model, InvalidBrakingIsRefusedNamingTheInputAndParameter) {
+  const double nan = std::nan("");
+  const std::vector<std::pair<const char*, JointBraking>> bad = {
+      {"latency", JointBraking{.latency = -0.1}},
+      {"deceleration", JointBraking{.deceleration = 0.0}},
+      {"safety_factor", JointBraking{.safety_factor = 0.5}},
+      {"position_uncertainty", JointBraking{.position_uncertainty = nan}},
+      {"velocity_uncertainty", JointBraking{.velocity_uncertainty = -1.0}},
+      {"latency_acceleration", JointBraking{.latency_acceleration = nan}},
+      {"latency_acceleration", JointBraking{.latency_acceleration = -2.0}},
+  };
+  for (const auto& [parameter, braking] : bad) {
+    ModelBuilder b("world");
+    ModelBuilder::JointSpec j{"j", JointKind::Revolute, "world", "c", Isometry::Identity(), Vec3::UnitZ(), std::nullopt,
+                              make_operation(OperationSpec{"circ1"}, Vec3::UnitZ(), std::nullopt)};
+    b.add_joint(j);
+    try {
+      b.add_input("j", InputKind::OneDof, {{"j"}}, std::nullopt, braking);
+      ADD_FAILURE() << parameter << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("input 'j'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(parameter), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Workspace, PointExplosionIsRefusedUpFront) {

@@ -57,6 +57,15 @@ struct VehicleBrakingIntervals {
 };
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking);
 
+/// The same two computations for the real-time cycle, which never throws: the braking
+/// parameters must be valid (ModelBuilder refuses a model whose are not, so a built
+/// Model's are), and q, v, omega finite (the cycle's state validation). False when the
+/// result is not finite (a velocity too large for a finite braking distance).
+bool try_braking_interval(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits,
+                          Interval& out) noexcept;
+bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking,
+                                   VehicleBrakingIntervals& out) noexcept;
+
 /// Certified bound on the time from the measurement until the joint stands still [s],
 /// for any true velocity within v ± velocity_uncertainty: the latency, then the largest
 /// speed reachable by then, (|v| + velocity_uncertainty + latency_acceleration·latency),
