@@ -165,6 +165,7 @@ ParsedUrdf parse_urdf(const std::string& path) {
   static const std::set<std::string> known_types = {"revolute", "continuous", "prismatic",
                                                     "fixed",    "floating",   "planar"};
   std::map<std::string, std::string> parent_of;  // child link -> parent link, by the joints
+  std::map<std::string, std::string> joint_of;   // child link -> "<file>: joint 'name' (line N)"
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag != "link" && tag != "joint") continue;
@@ -173,6 +174,9 @@ ParsedUrdf parse_urdf(const std::string& path) {
     require(name_attr != nullptr && *name_attr != '\0', path + ": <" + tag + "> without a name" + line);
     const std::string name = name_attr;
     const std::string where = path + ": " + tag + " '" + name + "'";
+    // '&' is where XML readers part ways (urdfdom's drops an invalid entity that tinyxml2
+    // keeps), so the tree checked here could differ from the one urdfdom builds.
+    require(name.find('&') == std::string::npos, where + ": a name with '&'" + line);
     check_element_numbers(*e, where);
     if (tag == "link") {
       out.link_order.push_back(name);
@@ -186,13 +190,22 @@ ParsedUrdf parse_urdf(const std::string& path) {
     for (const char* role : {"parent", "child"}) {
       const tinyxml2::XMLElement* r = e->FirstChildElement(role);
       require(r != nullptr && r->Attribute("link") != nullptr, where + ": missing <" + role + " link=...>" + line);
+      require(std::string(r->Attribute("link")).find('&') == std::string::npos,
+              where + ": <" + role + "> names a link with '&'" + line);
     }
     const std::string child = e->FirstChildElement("child")->Attribute("link");
     require(parent_of.emplace(child, e->FirstChildElement("parent")->Attribute("link")).second,
             where + ": link '" + child + "' is already the child of another joint" + line);
+    joint_of[child] = where + line;
     out.joint_order.push_back(name);
   }
-  // urdfdom leaks the links of a kinematic loop when it rejects the file: refuse loops here.
+  // urdfdom leaks the links of a kinematic loop when it rejects the file: refuse loops here,
+  // and joints naming links the file does not have.
+  const std::set<std::string> links(out.link_order.begin(), out.link_order.end());
+  for (const auto& [child, parent] : parent_of) {
+    require(links.count(parent) > 0, joint_of[child] + ": <parent> names link '" + parent + "', which the file does not define");
+    require(links.count(child) > 0, joint_of[child] + ": <child> names link '" + child + "', which the file does not define");
+  }
   for (const auto& entry : parent_of) {
     std::string link = entry.first;
     for (std::size_t steps = 0; parent_of.count(link); ++steps) {

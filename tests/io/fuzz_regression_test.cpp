@@ -34,5 +34,31 @@ TEST(FuzzRegression, UrdfKinematicLoopIsRefused) {
       << message2;
 }
 
+// fuzz/corpus/urdf/entity_loop.urdf: tinyxml2 keeps "b&&&" where urdfdom's reader reads
+// "b", so a loop urdfdom builds (and leaks) passed the loop check. Names with '&' and
+// joints naming links the file lacks are refused before urdfdom sees the file.
+TEST(FuzzRegression, UrdfNamesTheXmlReadersReadApartAreRefused) {
+  const testing::TempDir dir("fuzz_regression_entity");
+  const std::string loop = dir.write("entity_loop.urdf", R"(<robot name="loop">
+  <link name="a"/><link name="b"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="ba" type="fixed"><parent link="b&&&&"/><child link="a"/></joint>
+</robot>)");
+  EXPECT_NE(error_of([&] { (void)load_urdf(loop); }).find("'&'"), std::string::npos);
+  const std::string named = dir.write("entity_link.urdf", R"(<robot name="loop">
+  <link name="a"/><link name="b&&"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b&&"/></joint>
+</robot>)");
+  EXPECT_NE(error_of([&] { (void)load_urdf(named); }).find("'&'"), std::string::npos);
+  const std::string unknown = dir.write("unknown_link.urdf", R"(<robot name="u">
+  <link name="a"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="nowhere"/></joint>
+</robot>)");
+  const std::string message = error_of([&] { (void)load_urdf(unknown); });
+  EXPECT_NE(message.find("joint 'ab' (line 3): <child> names link 'nowhere', which the file does not define"),
+            std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace kinsweep

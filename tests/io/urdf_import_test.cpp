@@ -493,7 +493,7 @@ TEST(UrdfImport, ErrorsNameFileAndElement) {
        {"hand", "nope.stl", "not found"}},
       {"unknown_parent",
        tiny_urdf(R"(<joint name="j" type="fixed"><parent link="ghost"/><child link="arm"/></joint>)"),
-       {"urdfdom"}},
+       {"joint 'j'", "<parent> names link 'ghost'"}},
   };
   for (const Case& c : cases) {
     const std::string file = dir.write(std::string(c.label) + ".urdf", c.urdf);
