@@ -189,6 +189,7 @@ SschView FrameVolumes::cluster_coarse(const Model& model, const Workspace& ws, i
   }
   return SschView{std::span<const Vec3>(coarse_points_).subspan(cluster_offset_[u], cluster_count_[u]), cluster_radius_[u]};
 }
+
 SschView FrameVolumes::full(const Model& model, const Workspace& ws, int k) {
   const auto u = static_cast<std::size_t>(k);
   const Entry& e = entries_[u];
