@@ -153,6 +153,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
 
   WorkspaceOptions wo;
   wo.max_points_per_volume = options.max_points;
+  wo.reduction_hull_queries = options.reduction_queries;
   wo.lift_fixed_bodies = options.lift;
   Workspace ws(model, wo);
   CycleOptions co;
@@ -457,6 +458,7 @@ json run_cloud_section(const fs::path& model_path, const json& bench, const json
     const Loaded loaded = load_row(model_path, bench, state_doc, row, path + ": row '" + name + "'");
     WorkspaceOptions wo;
     wo.max_points_per_volume = options.max_points;
+    wo.reduction_hull_queries = options.reduction_queries;
     wo.lift_fixed_bodies = options.lift;
     CloudBenchOptions co;
     co.frames = options.cloud_frames;
@@ -546,6 +548,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
     out["model"] = model_path.string();
     out["cycles"] = cycles;
     out["max_points_per_volume"] = options.max_points;
+    out["reduction_hull_queries"] = options.reduction_queries;
     out["rows"] = json::array();
     for (const Row& r : rows) {
       json j = {{"name", r.name},
@@ -716,6 +719,9 @@ const RegisterCommand registration{[](CLI::App& app) {
   sub->add_option("--row", o.rows, "Run only this row (repeatable)");
   sub->add_flag("--no-baselines", command->no_baselines, "Skip the Bullet and FCL distance baselines");
   sub->add_option("--max-points", o.max_points, "Point cap per swept volume (0: none)");
+  sub->add_option("--reduction-queries", o.reduction_queries,
+                  "Exact hull queries per point reduction (0: the triangle bound only; docs/point-reduction.md)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--refine-below", o.refine_below, "Refine only pairs whose lower bound is below this [m]");
   sub->add_flag("!--no-verdict", o.verdict, "Skip the verdict-cycle timings");
   sub->add_flag("!--no-lift", o.lift, "Check every pair in its common frame (no environment lifted through the mobile base)");

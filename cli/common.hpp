@@ -60,6 +60,7 @@ struct BenchOptions {
   std::vector<std::string> rows;  ///< run only these rows (all when empty)
   bool baselines = true;          ///< time Bullet and FCL
   std::size_t max_points = WorkspaceOptions{}.max_points_per_volume;  ///< per-volume point cap
+  int reduction_queries = WorkspaceOptions{}.reduction_hull_queries;  ///< hull queries per reduction
   double refine_below = CycleOptions{}.refine_below;  ///< [m] pairs bounded above this are not refined
   double budget_us = 0.0;  ///< > 0: also time budgeted cycles and report their p99.9
   bool verdict = true;     ///< also time the verdict cycle

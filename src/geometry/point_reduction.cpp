@@ -74,6 +74,31 @@ void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, c
 
 }  // namespace
 
+// The distance from p to the triangle of its three nearest points of kept[0..n) (segment
+// or point for fewer): an upper bound of its distance to their hull. Fills d2_.
+double PointReducer::triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n) {
+  double* d2 = d2_.data();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double ex = kx_[k] - p.x(), ey = ky_[k] - p.y(), ez = kz_[k] - p.z();
+    d2[k] = ex * ex + ey * ey + ez * ez;
+  }
+  std::size_t n0 = 0, n1 = 0, n2 = 0;
+  double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2b = d0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = d2[k];
+    if (d < d0) {
+      d2b = d1, n2 = n1, d1 = d0, n1 = n0, d0 = d, n0 = k;
+    } else if (d < d1) {
+      d2b = d1, n2 = n1, d1 = d, n1 = k;
+    } else if (d < d2b) {
+      d2b = d, n2 = k;
+    }
+  }
+  if (n >= 3) return std::min(std::sqrt(d0), point_triangle_distance(p, kept[n0], kept[n1], kept[n2]));
+  if (n == 2) return std::min(std::sqrt(d0), point_segment_distance(p, kept[n0], kept[n1]));
+  return std::sqrt(d0);
+}
+
 std::vector<Vec3> reduction_directions(std::size_t count) {
   // Fibonacci sphere: near-uniform and deterministic.
   std::vector<Vec3> d;
@@ -95,37 +120,24 @@ PointReducer::PointReducer(std::size_t cap, std::size_t max_count) : cap_(cap) {
   index_.assign(cap, 0);
   kx_.assign(cap, 0.0), ky_.assign(cap, 0.0), kz_.assign(cap, 0.0), d2_.assign(cap, 0.0);
   keep_.assign(max_count, 0);
+  score_.assign(max_count, 0.0);
+  order_.assign(max_count, 0);
 }
 
-std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius_growth) {
-  const std::size_t cap = cap_;
-  *radius_growth = 0.0;
-  if (count <= cap || cap == 0) return count;
-  std::fill(keep_.begin(), keep_.begin() + static_cast<std::ptrdiff_t>(count), 0);
-  // Extreme point per direction, points outer and directions inner over contiguous
-  // arrays, so the inner loop vectorises. Scores are relative to the first point, which
-  // keeps the argmax precise far from the origin; ties go to the lowest index.
-  const Vec3 origin = points[0];
-  double* best = best_.data();
-  double* index = index_.data();  // doubles: same lane width as the scores, so the select vectorises
-  const double *dx = dx_.data(), *dy = dy_.data(), *dz = dz_.data();
-  std::fill(best, best + cap, 0.0);
-  std::fill(index, index + cap, 0.0);
-  extreme_points(points, count, origin, dx, dy, dz, cap, best, index);
-  for (std::size_t k = 0; k < cap; ++k) keep_[static_cast<std::size_t>(index[k])] = 1;
-  // Move kept points to the front (stable), dropped ones behind them.
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    if (keep_[i]) std::swap(points[kept++], points[i]);
-  for (std::size_t k = 0; k < kept; ++k) kx_[k] = points[k].x(), ky_[k] = points[k].y(), kz_[k] = points[k].z();
-  // e bounds max over dropped p of dist(p, conv(kept)) from above by the distance to
-  // the triangle of its three nearest kept points (the triangle lies in the hull):
-  // O(n·cap), no hull query in the cycle.
+PointReducer::PointReducer(std::size_t cap, std::size_t max_count, HullBound tighten, int max_tighten)
+    : PointReducer(cap, max_count) {
+  tighten_ = tighten;
+  max_tighten_ = tighten ? max_tighten : 0;
+}
+
+// e bounds max over dropped p of dist(p, conv(kept)) from above by the distance to the
+// triangle of its three nearest kept points (the triangle lies in the hull): O(n·cap), no
+// hull query. Neighbouring points are usually close (an operation writes each input's
+// outputs together), so the last point's triangle often already bounds this one within
+// e: any triangle of kept points lies in their hull, so this only skips work.
+double PointReducer::triangle_pass(const Vec3* points, std::size_t kept, std::size_t count) {
   double e = 0.0;
   double* d2 = d2_.data();
-  // Neighbouring points are usually close (an operation writes each input's outputs
-  // together), so the last point's triangle often already bounds this one within e: any
-  // triangle of kept points lies in their hull, so this only skips work, never tightness.
   bool have_last = false;
   std::size_t l0 = 0, l1 = 0, l2 = 0;
   for (std::size_t i = kept; i < count; ++i) {
@@ -153,9 +165,96 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
     if (kept >= 3) {
       bound = std::min(bound, point_triangle_distance(p, points[n0], points[n1], points[n2]));
       have_last = true, l0 = n0, l1 = n1, l2 = n2;
+    } else if (kept == 2) {
+      bound = std::min(bound, point_segment_distance(p, points[n0], points[n1]));
     }
-    else if (kept == 2) bound = std::min(bound, point_segment_distance(p, points[n0], points[n1]));
     e = std::max(e, bound);
+  }
+  return e;
+}
+
+// Every dropped point's triangle bound into score_, and order_ = the dropped positions.
+void PointReducer::score_dropped(const Vec3* points, std::size_t kept, std::size_t count) {
+  for (std::size_t i = kept; i < count; ++i) {
+    score_[i] = triangle_bound(points[i], points, kept);
+    order_[i - kept] = static_cast<int>(i);
+  }
+}
+
+std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius_growth, bool fill) {
+  const std::size_t cap = cap_;
+  *radius_growth = 0.0;
+  if (count <= cap || cap == 0) return count;
+  std::fill(keep_.begin(), keep_.begin() + static_cast<std::ptrdiff_t>(count), 0);
+  // Extreme point per direction, points outer and directions inner over contiguous
+  // arrays, so the inner loop vectorises. Scores are relative to the first point, which
+  // keeps the argmax precise far from the origin; ties go to the lowest index.
+  const Vec3 origin = points[0];
+  double* best = best_.data();
+  double* index = index_.data();  // doubles: same lane width as the scores, so the select vectorises
+  const double *dx = dx_.data(), *dy = dy_.data(), *dz = dz_.data();
+  std::fill(best, best + cap, 0.0);
+  std::fill(index, index + cap, 0.0);
+  extreme_points(points, count, origin, dx, dy, dz, cap, best, index);
+  for (std::size_t k = 0; k < cap; ++k) keep_[static_cast<std::size_t>(index[k])] = 1;
+  // Move kept points to the front (stable), dropped ones behind them.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (keep_[i]) std::swap(points[kept++], points[i]);
+  const auto load_kept = [&] {
+    for (std::size_t k = 0; k < kept; ++k) kx_[k] = points[k].x(), ky_[k] = points[k].y(), kz_[k] = points[k].z();
+  };
+  load_kept();
+  double e = triangle_pass(points, kept, count);
+  const auto worse = [&](int x, int y) { return score_[x] > score_[y] || (score_[x] == score_[y] && x < y); };
+
+  // Directions often share an extreme point, leaving slots under the cap. When the growth
+  // is large against the kept points' extent (kFillShare), those slots keep the dropped
+  // points the kept hull bounds worst, and the rest is measured against the larger hull.
+  // Only then: more points cost every later joint and distance query. Ties by index.
+  const std::size_t fill_to = cap;
+  if (fill && kept < fill_to && e > 0.0 && count <= kFillCount * cap) {
+    Vec3 lo = points[0], hi = points[0];
+    for (std::size_t k = 1; k < kept; ++k) lo = lo.cwiseMin(points[k]), hi = hi.cwiseMax(points[k]);
+    const double enough = kFillShare * (hi - lo).maxCoeff();
+    if (e > enough) {
+      score_dropped(points, kept, count);
+      int* order = order_.data();
+      const std::size_t dropped = count - kept;
+      std::size_t more = std::min(fill_to - kept, dropped);
+      std::nth_element(order, order + more - 1, order + dropped, worse);
+      // Only points bounded worse than `enough`: each kept point costs later work.
+      std::sort(order, order + more, worse);
+      while (more > 0 && !(score_[static_cast<std::size_t>(order[more - 1])] > enough)) --more;
+      // keep_ is indexed by position now: the partition above moved the points.
+      std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(kept), keep_.begin() + static_cast<std::ptrdiff_t>(count), 0);
+      for (std::size_t k = 0; k < more; ++k) keep_[static_cast<std::size_t>(order[k])] = 1;
+      for (std::size_t i = kept; i < count; ++i)
+        if (keep_[i]) std::swap(points[kept++], points[i]);
+      load_kept();
+      e = triangle_pass(points, kept, count);
+    }
+  }
+
+  // Hull queries for the max_tighten points with the worst triangle bounds: e becomes the
+  // largest of their tightened bounds and the other points' triangle bounds.
+  if (max_tighten_ > 0 && kept < count && e > 0.0) {
+    score_dropped(points, kept, count);
+    int* order = order_.data();
+    const std::size_t dropped = count - kept;
+    const std::size_t queried = std::min(static_cast<std::size_t>(max_tighten_), dropped);
+    e = 0.0;
+    if (queried < dropped) {
+      std::nth_element(order, order + queried, order + dropped, worse);
+      e = score_[static_cast<std::size_t>(order[queried])];  // the worst point not queried
+    }
+    tighten_state_ = Vec3::Zero();
+    const std::span<const Vec3> kept_points(points, kept);
+    for (std::size_t k = 0; k < queried; ++k) {
+      const auto i = static_cast<std::size_t>(order[k]);
+      if (score_[i] <= e) continue;
+      e = std::max(e, std::min(score_[i], tighten_(&tighten_state_, points[i], kept_points)));
+    }
   }
   // Slack for rounding in the distances: relative to e and to the coordinates' size.
   double scale = 0.0;

@@ -14,7 +14,17 @@ const JointOperation& swept_operation(const JointOperation& op, std::size_t coun
   return one && cap != 0 && count * static_cast<std::size_t>(op.max_points()) > cap ? *one : op;
 }
 
-ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap) : cap_(cap), reducer_(cap, capacity) {
+double reduction_hull_bound(void* state, const Vec3& x, std::span<const Vec3> kept) {
+  DistanceCache cache{*static_cast<Vec3*>(state)};
+  const DistanceResult d = ssch_distance(SschView{std::span<const Vec3>(&x, 1), 0.0}, SschView{kept, 0.0}, DistanceOptions{}, &cache);
+  *static_cast<Vec3*>(state) = cache.direction;
+  // witness_b is Σλ·kept: inside the hull to a few ulps of the coordinates.
+  const double scale = std::max(x.cwiseAbs().maxCoeff(), d.witness_b.cwiseAbs().maxCoeff());
+  return (x - d.witness_b).norm() * (1.0 + 1e-12) + 1e-14 * scale;
+}
+
+ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap, int hull_queries, bool fill)
+    : cap_(cap), fill_(fill), reducer_(cap, capacity, reduction_hull_bound, hull_queries) {
   for (auto& side : buffer_)
     for (auto& b : side) b.assign(capacity, Vec3::Zero());
 }
@@ -65,7 +75,8 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
     }
     if (spread) spread[l] = s;
     double growth = 0.0;
-    count = reducer_.reduce(out, static_cast<std::size_t>(r.count), &growth);
+    // Filled at the last level only: a filled volume would cost every joint after it.
+    count = reducer_.reduce(out, static_cast<std::size_t>(r.count), &growth, fill_ && l + 1 == to_level);
     radius = radius + r.radius + growth;  // summed as sweep() does: bit-identical volumes
     cur = 1 - cur;
   }

@@ -7,10 +7,10 @@
 
 namespace kinsweep {
 
-void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra) {
+void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra, bool fill) {
   Vec3* dst = pool_.data() + to.offset;
   double growth = 0.0;
-  to.count = reducer_.reduce(dst, count, &growth);
+  to.count = reducer_.reduce(dst, count, &growth, fill);
   to.radius = from.radius + extra + growth;
   if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
 }
@@ -77,27 +77,31 @@ void sweep(const Model& model, Workspace& ws) {
     if (one) run(*one, ws.variant_tasks_, ws.variant_steps_, n_one);
   }
 
-  // Lifted volumes (WorkspaceOptions::lift_fixed_bodies): X(q)^-1 = M(q)^-1·X_joint_parent
-  // for a joint X(q) = X_parent_joint·M(q), so a point of the parent frame is taken into
-  // the joint frame and swept by the operation under the inverse motion set.
-  Vec3* in = ws.lift_input_.data();
-  for (const Workspace::LiftStep& s : ws.lift_steps_) {
-    const Joint& joint = joints[static_cast<std::size_t>(s.joint)];
-    const Workspace::Slot& from = slots[static_cast<std::size_t>(s.from)];
-    Workspace::Slot& to = slots[static_cast<std::size_t>(s.to)];
-    const Vec3* src = pool + from.offset;
-    Vec3* dst = pool + to.offset;
-    PointSweep r{static_cast<int>(from.count), 0.0};
-    if (joint.op) {
-      for (std::size_t k = 0; k < from.count; ++k) in[k] = s.X_joint_parent * src[k];
-      JointMotion inverse = ws.motions_[static_cast<std::size_t>(s.joint)];
-      joint.op->invert(inverse);  // true: checked when the lift was planned
-      r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
-    } else {
-      for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
-    }
-    ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius);
+  for (const Workspace::LiftStep& s : ws.lift_steps_) ws.lift(model, s);
+}
+
+// Lifted volumes (WorkspaceOptions::lift_fixed_bodies): X(q)^-1 = M(q)^-1·X_joint_parent
+// for a joint X(q) = X_parent_joint·M(q), so a point of the parent frame is taken into
+// the joint frame and swept by the operation under the inverse motion set.
+void Workspace::lift(const Model& model, const LiftStep& s) {
+  const Joint& joint = model.joints()[static_cast<std::size_t>(s.joint)];
+  const Slot& from = slots_[static_cast<std::size_t>(s.from)];
+  Slot& to = slots_[static_cast<std::size_t>(s.to)];
+  const Vec3* src = pool_.data() + from.offset;
+  Vec3* dst = pool_.data() + to.offset;
+  PointSweep r{static_cast<int>(from.count), 0.0};
+  if (joint.op) {
+    Vec3* in = lift_input_.data();
+    for (std::size_t k = 0; k < from.count; ++k) in[k] = s.X_joint_parent * src[k];
+    JointMotion inverse = motions_[static_cast<std::size_t>(s.joint)];
+    joint.op->invert(inverse);  // true: checked when the lift was planned
+    r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
+  } else {
+    for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
   }
+  // A lifted volume is a few clusters (each point's arc through the vehicle's inverse
+  // motion) far apart: the reduction fills the cap, which tightens it many times.
+  finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
 }
 
 std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair) {
@@ -130,7 +134,8 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];
     }
-    ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius);
+    // Filled at the common frame only: a filled volume would cost every joint after it.
+    ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, ws.fill_on_demand_ && slot + 1 == target);
     to.epoch = ws.epoch_;
   }
   return {ws.slot_view(ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]),

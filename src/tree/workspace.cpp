@@ -32,6 +32,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   const auto joints = model.joints();
   const auto pairs = model.pairs();
   const bool every = options.volumes == VolumeSet::Every;
+  fill_on_demand_ = options.fill_on_demand;
   const auto joint_below = [&](int body, std::size_t level) {  // joint between levels level and level + 1
     return frames[static_cast<std::size_t>(model.body_path(body)[level])].parent_joint;
   };
@@ -168,7 +169,8 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   }
   pool_.assign(total, Vec3::Zero());
   lift_input_.assign(largest_lift_input, Vec3::Zero());
-  reducer_ = PointReducer(cap, largest);
+  if (options.reduction_hull_queries < 0) throw Error("reduction_hull_queries must be >= 0");
+  reducer_ = PointReducer(cap, largest, reduction_hull_bound, options.reduction_hull_queries);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
     int sa = slot_begin_[static_cast<std::size_t>(bp.a)] + check_level_a[p];
@@ -242,7 +244,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   // Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
   // its buffers would be as large as the largest uncapped volume.
   if (options.subdivision_boxes > 0 && cap != 0) {
-    chain_ = ChainSweep(largest, cap);
+    chain_ = ChainSweep(largest, cap, options.reduction_hull_queries, options.fill_on_demand);
     SubdivisionScratch& d = subdivision_;
     std::size_t longest = 1;
     for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());

@@ -1,10 +1,12 @@
-// reduce_points: every dropped point lies within the radius growth of the kept hull.
+// reduce_points: every dropped point lies within the radius growth of the kept hull, with
+// the triangle bound alone and with exact hull queries (PointReducer's tightener).
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/tree/chain_sweep.hpp"
 
 namespace kinsweep {
 namespace {
@@ -13,7 +15,7 @@ TEST(PointReduction, ConservativeOnRandomClouds) {
   std::mt19937_64 rng(99);
   std::normal_distribution<double> n;
   std::uniform_real_distribution<double> u(0, 1);
-  long checks = 0;
+  long checks = 0, filled = 0;
   double worst = -1.0;
   for (int trial = 0; trial < 300; ++trial) {
     const std::size_t cap = 4 + rng() % 40;
@@ -29,11 +31,14 @@ TEST(PointReduction, ConservativeOnRandomClouds) {
       pts.push_back(offset + p);
     }
     const std::vector<Vec3> original = pts;
-    const auto dirs = reduction_directions(cap);
-    std::vector<unsigned char> flags(count);
+    // Odd trials fill the cap's free slots (reduce(..., fill = true), as lifted volumes do).
+    const bool fill = trial % 2 == 1;
+    PointReducer reducer(cap, count);
     double e = -1;
-    const std::size_t kept = reduce_points(pts.data(), count, dirs, flags.data(), &e);
+    const std::size_t kept = reducer.reduce(pts.data(), count, &e, fill);
+    filled += fill && kept > std::min<std::size_t>(cap, count) / 2;
     ASSERT_LE(kept, std::max(cap, std::size_t(0)) < count ? cap : count);
+
     ASSERT_GE(e, 0.0);
     const std::span<const Vec3> hull(pts.data(), kept);
     for (const Vec3& p : original) {
@@ -43,7 +48,54 @@ TEST(PointReduction, ConservativeOnRandomClouds) {
       ++checks;
     }
   }
-  std::printf("point reduction: %ld points checked, worst d - e = %.3e\n", checks, worst);
+  std::printf("point reduction: %ld points checked, worst d - e = %.3e, %ld filled sets\n", checks, worst, filled);
+  EXPECT_GT(filled, 20);  // the fill ran
+}
+
+// Hull queries (WorkspaceOptions::reduction_hull_queries) on the points the triangle
+// bound covers worst: still conservative for every point, never looser than the worst
+// triangle bound, exact once every dropped point is queried, and tighter on clusters
+// (the sets Circ2 and the vehicle operations write).
+TEST(PointReduction, HullQueriesStayConservativeAndTighten) {
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> n;
+  long checks = 0, tightened = 0, clustered = 0;
+  double worst = -1.0, sum_plain = 0.0, sum_queried = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t cap = 8 + rng() % 40;
+    const std::size_t count = cap + 1 + rng() % 200;
+    const bool clusters = trial % 2 == 0;
+    std::vector<Vec3> pts;
+    for (std::size_t i = 0; i < count; ++i) {
+      Vec3 p(n(rng), n(rng), n(rng));
+      if (clusters) p = Vec3(double(i % 2), double(i % 3), double(i % 5 == 0)) + 0.05 * p;
+      pts.push_back(Vec3(1, 2, 3) + p);
+    }
+    const std::vector<Vec3> original = pts;
+    double plain = 0.0;
+    for (const int queries : {0, 1, 4, 1000}) {
+      std::vector<Vec3> work = original;
+      PointReducer reducer(cap, count, reduction_hull_bound, queries);
+      double e = -1;
+      const std::size_t kept = reducer.reduce(work.data(), count, &e, trial % 4 < 2);
+      const std::span<const Vec3> hull(work.data(), kept);
+      double exact = 0.0;
+      for (const Vec3& p : original) {
+        const double d = reference_point_hull_distance(hull, p).distance;
+        ASSERT_LE(d, e + 1e-12 * 10) << "trial " << trial << " queries " << queries;
+        worst = std::max(worst, d - e);
+        exact = std::max(exact, d);
+        ++checks;
+      }
+      if (queries == 1000) EXPECT_NEAR(e, exact, 1e-9) << "trial " << trial;  // every point queried
+      if (queries == 0) plain = e;
+      if (clusters && queries == 4) sum_plain += plain, sum_queried += e, tightened += e < plain, ++clustered;
+    }
+  }
+  std::printf("hull queries: %ld points checked, worst d - e = %.3e; clustered sets: mean growth %.4f plain, "
+              "%.4f with 4 queries, tighter in %ld of %ld\n",
+              checks, worst, sum_plain / clustered, sum_queried / clustered, tightened, clustered);
+  EXPECT_LT(sum_queried, 0.8 * sum_plain);  // not vacuous: the queries tighten
 }
 
 TEST(PointReduction, NoReductionBelowTheCap) {

@@ -38,7 +38,8 @@ TEST(ChainSweep, ReproducesTheCycleSweep) {
   int compared = 0;
   for (int trial = 0; trial < 40; ++trial) {
     RandomTree t = make_tree(rng, 2 + trial % 6, trial % 2 == 1);
-    Workspace ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
+    // Without the on-demand fill, the chain sweep is the cycle's composition bit for bit.
+    Workspace ws(t.model, WorkspaceOptions{.fill_on_demand = false, .volumes = VolumeSet::Every, .lift_fixed_bodies = false});
     ASSERT_EQ(run_cycle(t.model, t.state, ws).error, StateError::None);
     for (int body = 0; body < static_cast<int>(t.model.bodies().size()); ++body)
       for (int level = 0; level < ws.levels(body); ++level) {

@@ -75,7 +75,8 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
   const int per_pair = scaled(100, 10);  // KINSWEEP_TEST_SCALE
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 1 + trial % 4, true);
-    Workspace ws(t.model);
+    // The common-frame re-check without the on-demand fill: the forward sweep's volumes.
+    Workspace ws(t.model, WorkspaceOptions{.fill_on_demand = false});
     Workspace forward_ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
     const CycleResult r = run_cycle(t.model, t.state, ws);
     ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
@@ -151,7 +152,8 @@ TEST(RandomTree, EveryStoppingLiftedPairIsRecheckedOnRequest) {
   long stopping = 0, extra = 0, raised = 0;
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 1 + trial % 4, true);
-    Workspace until(t.model), every(t.model);
+    const WorkspaceOptions same{.fill_on_demand = false};  // re-checks with the forward sweep's volumes
+    Workspace until(t.model, same), every(t.model, same);
     Workspace forward_ws(t.model, WorkspaceOptions{.volumes = VolumeSet::Every, .lift_fixed_bodies = false});
     CycleOptions all;
     all.recheck_every_lifted_pair = true;

@@ -21,15 +21,47 @@ namespace kinsweep {
 /// max_count. One reducer per thread (it owns scratch).
 class PointReducer {
  public:
+  /// reduce(..., fill = true) fills the cap's free slots when the growth exceeds this share
+  /// of the kept points' largest extent.
+  static constexpr double kFillShare = 0.02;
+  /// ... and the set has at most this many times the cap: the fill scores every dropped
+  /// point, so larger sets would cost more than the cycle should spend.
+  static constexpr std::size_t kFillCount = 4;
+
+  /// An upper bound of the distance from x to conv(kept), e.g. an exact point-to-hull
+  /// query from a higher layer (tree/workspace.hpp), which must not allocate. `state`
+  /// is the reducer's (tighten_state()): a warm start carried from one point to the next.
+  using HullBound = double (*)(void* state, const Vec3& x, std::span<const Vec3> kept);
+
   PointReducer(std::size_t cap, std::size_t max_count);
+  /// With `tighten`: a dropped point whose triangle bound exceeds e so far gets the
+  /// smaller of that bound and tighten()'s, for at most `max_tighten` points per reduce();
+  /// e is then often many times smaller (the triangle of a point's three nearest kept
+  /// points rarely holds its nearest hull point). Still an upper bound either way.
+  PointReducer(std::size_t cap, std::size_t max_count, HullBound tighten, int max_tighten);
   std::size_t cap() const { return cap_; }
-  std::size_t reduce(Vec3* points, std::size_t count, double* radius_growth);
+  /// With `fill`, the cap's slots that the directions leave free keep the dropped points
+  /// the kept hull bounds worst, when the growth exceeds kFillShare of the kept extent.
+  /// That tightens sets of a few far clusters (a box swept through a vehicle's inverse
+  /// motion) many times, but every kept point costs the joints after it: the sweep asks
+  /// for it on lifted volumes only (docs/point-reduction.md).
+  std::size_t reduce(Vec3* points, std::size_t count, double* radius_growth, bool fill = false);
+  /// Scratch tighten() receives (the warm start of a hull query), reset per reduce().
+  Vec3& tighten_state() { return tighten_state_; }
 
  private:
   std::size_t cap_;
+  HullBound tighten_ = nullptr;
+  int max_tighten_ = 0;
+  Vec3 tighten_state_ = Vec3::Zero();
   std::vector<double> dx_, dy_, dz_, best_, kx_, ky_, kz_, d2_;  // directions, scores, kept points (SoA)
   std::vector<double> index_;
   std::vector<unsigned char> keep_;
+  std::vector<double> score_;  // per point: its triangle bound (filling the cap)
+  std::vector<int> order_;
+  double triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n);
+  double triangle_pass(const Vec3* points, std::size_t kept, std::size_t count);
+  void score_dropped(const Vec3* points, std::size_t kept, std::size_t count);
 };
 
 /// PointReducer(directions.size(), count).reduce(...), for set-up code and tests (it

@@ -23,11 +23,18 @@ class Workspace;
 /// tightness than dropping points after.
 const JointOperation& swept_operation(const JointOperation& op, std::size_t count, std::size_t cap);
 
+/// PointReducer::HullBound for the sweep's reductions: |x − y| for the nearest point y of
+/// conv(kept) that GJK finds (a convex combination of kept points, so an upper bound
+/// whatever GJK's status), padded for rounding; `state` is the warm-start direction.
+double reduction_hull_bound(void* state, const Vec3& x, std::span<const Vec3> kept);
+
 class ChainSweep {
  public:
   ChainSweep() = default;
   /// Buffers for volumes of up to `capacity` points (before reduction), reduced to `cap`.
-  ChainSweep(std::size_t capacity, std::size_t cap);
+  /// `hull_queries` and `fill` as the Workspace's (WorkspaceOptions::reduction_hull_queries,
+  /// fill_on_demand).
+  ChainSweep(std::size_t capacity, std::size_t cap, int hull_queries = 0, bool fill = false);
 
   /// Body `body`'s volume at `level` of its path (its frame is path[level]), swept from
   /// its level-0 volume in `ws` under `motions` (one per joint of the model), into buffer
@@ -47,6 +54,7 @@ class ChainSweep {
 
  private:
   std::size_t cap_ = 0;
+  bool fill_ = false;
   std::vector<Vec3> buffer_[2][2];  // per side, ping-pong
   PointReducer reducer_{0, 0};
 };

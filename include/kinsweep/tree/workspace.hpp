@@ -59,6 +59,17 @@ struct WorkspaceOptions {
   /// Most points a swept volume keeps. Larger sets are reduced conservatively
   /// (reduce_points: extreme points kept, radius grown to cover the rest). 0: no cap.
   std::size_t max_points_per_volume = 64;
+  /// Exact point-to-hull queries (GJK) per reduction, for the dropped points whose cheap
+  /// bound (the triangle of their three nearest kept points) would grow the radius most:
+  /// the radius then grows by at most their true distance to the kept hull, which can be
+  /// many times less (docs/point-reduction.md). Bounds a reduction's extra cost. 0: none.
+  int reduction_hull_queries = 0;
+  /// Volumes swept on demand in stopping cycles (subdivision sub-boxes, the common-frame
+  /// re-check of lifted pairs) fill the point cap's free slots in their last reduction,
+  /// where that tightens them (PointReducer::reduce, docs/point-reduction.md), as lifted
+  /// volumes always do. The cycle's own sweep does not: a filled volume costs every joint
+  /// after it. false: the on-demand volumes are bit-identical to the sweep's.
+  bool fill_on_demand = true;
   /// Refuse models whose worst case needs more points than this in total.
   std::size_t max_total_points = 20'000'000;
   VolumeSet volumes = VolumeSet::Checked;
@@ -164,12 +175,15 @@ class Workspace {
     int epoch = -1;        // on-demand volumes (swept == false): the cycle that computed it
   };
   SschView slot_view(int slot) const;
-  // The `count` points just written into `to` from `from`: reduced to the cap, the
-  // radius grown by the operation's `extra` and the reduction, bounds kept if needed.
-  void finish_slot(const Slot& from, Slot& to, std::size_t count, double extra);
+  // The `count` points just written into `to` from `from`: reduced to the cap (`fill`:
+  // PointReducer's), the radius grown by the operation's `extra` and the reduction,
+  // bounds kept if needed.
+  void finish_slot(const Slot& from, Slot& to, std::size_t count, double extra, bool fill = false);
   // What the sweep applies to `count` points: over the cap, the operation's one-point
   // variant (Circ1 for Circ2), which costs less tightness than dropping points after.
   const JointOperation& swept_operation(const JointOperation& op, std::size_t count) const;
+  // One step of a lift: the volume in s.from carried through the joint's inverse motion.
+  void lift(const Model& model, const LiftStep& s);
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
@@ -181,6 +195,7 @@ class Workspace {
   std::vector<int> pair_frame_, pair_common_frame_, pair_lifted_body_;
   std::vector<int> pair_common_slot_a_, pair_common_slot_b_;  // lifted pairs: the common-frame volumes
   int epoch_ = 0;  // sweep() count: the on-demand volumes of this cycle carry it
+  bool fill_on_demand_ = true;
   std::vector<int> pair_order_;
   std::vector<double> pair_lower_;
 
