@@ -48,6 +48,8 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const W
       entry["lifted"] = {{"body", model.bodies()[static_cast<std::size_t>(lifted)].name},
                          {"radius", v.radius},
                          {"points", std::move(points)}};
+      // Checked as pieces (docs/realtime.md#lifted-pieces): the distance is their least.
+      if (ws.pairs()[p].lifted_pieces > 0) entry["lifted"]["pieces"] = ws.pairs()[p].lifted_pieces;
     }
     pairs.push_back(std::move(entry));
   }

@@ -194,6 +194,31 @@ double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
   return lb > 0.0 ? lb : 0.0;
 }
 
+// Pair `pair`'s lifted body as pieces (WorkspaceOptions::lift_piece_extent) against the
+// moving body's volume in the pair frame. The pieces cover the body, so the least of
+// their distances is a certified bound of the pair's; it is returned only when it beats
+// `beat` (else null: the first piece at or below `beat` ends the check, as the pair's
+// bound could not rise). `runs` counts the GJK runs.
+bool piece_distance(const Model& model, Workspace& ws, int pair, double beat, DistanceResult& out, int& runs) {
+  const auto pieces = lifted_pieces(model, ws, pair);
+  if (pieces.empty()) return false;
+  const bool lifted_a = ws.pair_lifted_body(pair) == model.pairs()[static_cast<std::size_t>(pair)].a;
+  const SschView moving = lifted_a ? ws.pair_volume_b(pair) : ws.pair_volume_a(pair);
+  const BoundingSphere& sphere = lifted_a ? ws.pair_bounds_b(pair) : ws.pair_bounds_a(pair);
+  const BoundingBox& box = lifted_a ? ws.pair_box_b(pair) : ws.pair_box_a(pair);
+  double least = std::numeric_limits<double>::infinity();
+  for (const Workspace::LiftedPiece& piece : pieces) {
+    // A piece whose O(1) bound is already above the least found cannot lower it.
+    if (std::max(sphere_lower_bound(piece.bounds, sphere), box_lower_bound(piece.box, box)) >= least) continue;
+    const DistanceResult d = lifted_a ? ssch_distance(piece.volume, moving, DistanceOptions{}, nullptr)
+                                      : ssch_distance(moving, piece.volume, DistanceOptions{}, nullptr);
+    ++runs;
+    if (!(d.lower_bound > beat)) return false;  // NaN too
+    if (d.lower_bound < least) least = d.lower_bound, out = d;
+  }
+  return true;
+}
+
 }  // namespace
 
 CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options) {
@@ -215,6 +240,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   int candidates = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const int pi = static_cast<int>(p);
+    results[p].lifted_pieces = 0;
     lower[p] = std::max(sphere_lower_bound(ws.pair_bounds_a(pi), ws.pair_bounds_b(pi)),
                         box_lower_bound(ws.pair_box_a(pi), ws.pair_box_b(pi)));
     // A finite refine_below: the last separating direction often clears the pair for the
@@ -287,6 +313,14 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
       pr.distance = common;
       pr.in_common_frame = true;
     }
+    // Still stopping: the lifted body as pieces, each lifted with its own radius.
+    DistanceResult by_pieces;
+    if (!(pr.distance.lower_bound > safety) && ws.pair_pieces(pi) > 0 && !budget_spent() &&
+        piece_distance(model, ws, pi, pr.distance.lower_bound, by_pieces, refined)) {
+      pr.distance = by_pieces;
+      pr.in_common_frame = false;
+      pr.lifted_pieces = ws.pair_pieces(pi);
+    }
     other_stop = !(pr.distance.lower_bound > safety);  // confirmed: the verdict is STOP
   }
 
@@ -323,6 +357,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
           pr.distance.status = DistanceStatus::LowerBoundOnly;
         }
         pr.in_common_frame = true;
+        pr.lifted_pieces = 0;
       }
       if (!sub.certified) break;
     }

@@ -104,6 +104,23 @@ void Workspace::lift(const Model& model, const LiftStep& s) {
   finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
 }
 
+std::span<const Workspace::LiftedPiece> lifted_pieces(const Model& model, Workspace& ws, int pair) {
+  const int index = ws.pair_piece_set_[static_cast<std::size_t>(pair)];
+  if (index < 0) return {};
+  Workspace::PieceSet& set = ws.piece_sets_[static_cast<std::size_t>(index)];
+  if (set.epoch != ws.epoch_) {
+    for (int k = 0; k < set.steps; ++k) ws.lift(model, ws.piece_steps_[static_cast<std::size_t>(set.first_step + k)]);
+    for (int k = 0; k < set.pieces; ++k) {
+      const int slot = ws.piece_slot_[static_cast<std::size_t>(set.first_piece + k)];
+      const Workspace::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
+      ws.piece_views_[static_cast<std::size_t>(set.first_piece + k)] = {ws.slot_view(slot), s.bounds, s.box};
+    }
+    set.epoch = ws.epoch_;
+  }
+  return std::span<const Workspace::LiftedPiece>(ws.piece_views_)
+      .subspan(static_cast<std::size_t>(set.first_piece), static_cast<std::size_t>(set.pieces));
+}
+
 std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair) {
   const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
   const int moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;

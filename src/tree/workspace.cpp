@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/geometry/pieces.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/tree/model.hpp"
 
@@ -167,6 +168,50 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     }
     lift_slot[i] = from;
   }
+  // Pieces of large lifted bodies (WorkspaceOptions::lift_piece_extent): each piece a
+  // constant volume in the common frame, carried up the lift's joints on demand.
+  if (options.lift_max_pieces < 0) throw Error("lift_max_pieces must be >= 0");
+  std::vector<int> lift_piece_set(lifts.size(), -1);
+  std::vector<std::pair<int, Ssch>> piece_bases;  // (slot, piece): filled once the pool exists
+  for (std::size_t i = 0; i < lifts.size(); ++i) {
+    const Lift& l = lifts[i];
+    const std::string& name = bodies[static_cast<std::size_t>(l.body)].name;
+    // The body's own shape in the common frame (its fixed joints' transforms in sweep()'s
+    // order): the pieces cover the body itself, not its reduced volume.
+    Ssch shape = bodies[static_cast<std::size_t>(l.body)].shape;
+    for (int level = 0; level < l.level_from; ++level) {
+      const Isometry& X = joints[static_cast<std::size_t>(joint_below(l.body, static_cast<std::size_t>(level)))].X_parent_joint;
+      for (Vec3& p : shape.points) p = X * p;
+    }
+    std::vector<Ssch> pieces = split_into_pieces(shape.view(), options.lift_piece_extent, options.lift_max_pieces);
+    if (pieces.empty()) continue;
+    PieceSet set;
+    set.first_piece = static_cast<int>(piece_slot_.size());
+    set.pieces = static_cast<int>(pieces.size());
+    set.first_step = static_cast<int>(piece_steps_.size());
+    for (Ssch& piece : pieces) {
+      std::size_t capacity = piece.points.size();
+      add_slot(capacity, true, name, frames[static_cast<std::size_t>(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)])].name);
+      int from = static_cast<int>(slots_.size()) - 1;
+      piece_bases.emplace_back(from, std::move(piece));
+      for (const int j : l.joints) {
+        const Joint& joint = joints[static_cast<std::size_t>(j)];
+        largest_lift_input = std::max(largest_lift_input, capacity);
+        const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
+        capacity = grown(capacity, joint, name, frame);
+        add_slot(capacity, false, name, frame);  // on demand: lifted_pieces()
+        const int to = static_cast<int>(slots_.size()) - 1;
+        piece_steps_.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
+        from = to;
+      }
+      slots_[static_cast<std::size_t>(from)].bounded = true;
+      piece_slot_.push_back(from);
+    }
+    set.steps = static_cast<int>(piece_steps_.size()) - set.first_step;
+    lift_piece_set[i] = static_cast<int>(piece_sets_.size());
+    piece_sets_.push_back(set);
+  }
+  piece_views_.assign(piece_slot_.size(), LiftedPiece{});
   pool_.assign(total, Vec3::Zero());
   lift_input_.assign(largest_lift_input, Vec3::Zero());
   if (options.reduction_hull_queries < 0) throw Error("reduction_hull_queries must be >= 0");
@@ -191,6 +236,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     pair_frame_.push_back(frame);
     pair_common_frame_.push_back(bp.frame);
     pair_lifted_body_.push_back(lifted);
+    pair_piece_set_.push_back(pair_lift[p] >= 0 ? lift_piece_set[static_cast<std::size_t>(pair_lift[p])] : -1);
   }
 
   for (const auto& [body, level] : extra_levels) slots_[static_cast<std::size_t>(slot_begin_[body] + level)].bounded = true;
@@ -206,6 +252,13 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     s.radius = shape.radius + growth;
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius}, &s.box);
     s.bounded = true;  // constant: computed once here anyway
+  }
+  for (const auto& [slot, piece] : piece_bases) {  // constant too
+    Slot& s = slots_[static_cast<std::size_t>(slot)];
+    std::copy(piece.points.begin(), piece.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
+    double growth = 0.0;
+    s.count = cap == 0 ? piece.points.size() : reducer_.reduce(pool_.data() + s.offset, piece.points.size(), &growth);
+    s.radius = piece.radius + growth;
   }
   // Schedule: a frame at depth k (joints between it and the root) is crossed by its
   // parent joint only after every joint below it, so sort groups by depth, deepest first.
@@ -263,6 +316,11 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     d.spread_a.assign(longest, 0.0);
     d.spread_b.assign(longest, 0.0);
   }
+}
+
+int Workspace::pair_pieces(int pair) const {
+  const int set = pair_piece_set_[static_cast<std::size_t>(pair)];
+  return set < 0 ? 0 : piece_sets_[static_cast<std::size_t>(set)].pieces;
 }
 
 SschView Workspace::shape_volume(int body) const { return slot_view(slot_begin_[body]); }

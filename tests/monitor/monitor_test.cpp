@@ -127,5 +127,34 @@ TEST_F(Fixture, CycleAllocatesNothing) {
   EXPECT_EQ(testing::allocations.load() - before, 0);
 }
 
+// The lifted-pieces check (WorkspaceOptions::lift_piece_extent) in the cycle: random
+// mobile bases whose stopping lifted pairs the pieces raise; those cycles allocate
+// nothing and give bit-identical results in a second workspace.
+TEST(LiftedPieces, CycleAllocatesNothingAndIsDeterministic) {
+  testing::Rng rng(20261222);
+  CycleOptions options;
+  options.recheck_every_lifted_pair = true;
+  int used = 0;
+  for (int trial = 0; trial < 400 && used < 4; ++trial) {
+    testing::RandomTree t = testing::make_tree(rng, 1 + trial % 4, true);
+    const WorkspaceOptions wo{.lift_piece_extent = 0.1};
+    Workspace ws(t.model, wo), other(t.model, wo);
+    run_cycle(t.model, t.state, ws, options);  // warm-up
+    bool pieces = false;
+    for (const PairResult& p : ws.pairs()) pieces = pieces || p.lifted_pieces > 0;
+    if (!pieces) continue;
+    ++used;
+    const long before = testing::allocations.load();
+    for (int i = 0; i < 20; ++i) run_cycle(t.model, t.state, ws, options);
+    EXPECT_EQ(testing::allocations.load() - before, 0) << "trial " << trial;
+    for (int i = 0; i < 21; ++i) run_cycle(t.model, t.state, other, options);  // the same warm starts
+    for (std::size_t p = 0; p < ws.pairs().size(); ++p) {
+      EXPECT_EQ(std::memcmp(&ws.pairs()[p].distance.lower_bound, &other.pairs()[p].distance.lower_bound, sizeof(double)), 0);
+      EXPECT_EQ(ws.pairs()[p].lifted_pieces, other.pairs()[p].lifted_pieces);
+    }
+  }
+  EXPECT_EQ(used, 4);  // not vacuous: the pieces decided some pairs
+}
+
 }  // namespace
 }  // namespace kinsweep

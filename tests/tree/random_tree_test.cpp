@@ -13,6 +13,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
+#include "support/containment.hpp"
 #include "support/random_tree.hpp"
 #include "support/sampling.hpp"
 #include "support/scale.hpp"
@@ -144,6 +145,71 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
   EXPECT_GT(near_boundary, samples / 100);
 }
 
+// Lifted bodies split into pieces (WorkspaceOptions::lift_piece_extent): every sampled
+// inverse motion of an obstacle point lies in some lifted piece, and no sampled
+// configuration brings the pair closer than the least piece distance, which the cycle
+// reports for stopping pairs the pieces raise.
+TEST(RandomTree, LiftedPiecesContainEveryInverseMotion) {
+  Rng rng(20261221);
+  long split = 0, samples = 0, near_boundary = 0, raised = 0, tighter = 0;
+  double worst = -1e9;
+  const int per_pair = scaled(100, 10);  // KINSWEEP_TEST_SCALE
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomTree t = make_tree(rng, 1 + trial % 4, true);
+    Workspace ws(t.model, WorkspaceOptions{.lift_piece_extent = uniform(rng, 0.1, 0.4)});
+    CycleOptions all;
+    all.recheck_every_lifted_pair = true;
+    const CycleResult r = run_cycle(t.model, t.state, ws, all);
+    ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
+    const auto joints = t.model.joints();
+    const auto pairs = t.model.pairs();
+    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+      if (ws.pair_pieces(p) == 0) continue;
+      ++split;
+      const int fixed = ws.pair_lifted_body(p), frame = ws.pair_frame(p);
+      const bool lifted_a = fixed == pairs[p].a;
+      const auto pieces = lifted_pieces(t.model, ws, p);
+      ASSERT_EQ(static_cast<int>(pieces.size()), ws.pair_pieces(p));
+      const SschView moving = lifted_a ? ws.pair_volume_b(p) : ws.pair_volume_a(p);
+      double least = INFINITY;
+      for (const auto& piece : pieces) least = std::min(least, ssch_distance(piece.volume, moving).lower_bound);
+      const double whole = ssch_distance(ws.pair_volume_a(p), ws.pair_volume_b(p)).lower_bound;
+      tighter += least > whole + 1e-9;
+      const PairResult& pr = ws.pairs()[p];
+      if (pr.lifted_pieces > 0) {
+        ++raised;
+        EXPECT_NEAR(pr.distance.lower_bound, least, 1e-9 * (1 + least)) << "trial " << trial << " pair " << p;
+      }
+      const double reported = pr.distance.lower_bound;
+      for (int k = 0; k < per_pair; ++k) {
+        std::vector<Isometry> config(joints.size(), Isometry::Identity());
+        for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
+        const Vec3 p_root = X_root(t.model, t.model.bodies()[fixed].frame, config) *
+                            sample_body_point(rng, t.model.bodies()[fixed].shape);
+        const Vec3 p_frame = X_root(t.model, frame, config).inverse() * p_root;
+        // The least excess over the pieces; exact where it is above −2 % of the scale.
+        const double scale = 1.0 + bounding_sphere(pieces[0].volume).radius;
+        double excess = INFINITY;
+        for (const auto& piece : pieces) excess = std::min(excess, ssch_excess_banded(piece.volume, p_frame, 0.02 * scale));
+        ASSERT_LE(excess, 1e-9 * scale) << "trial " << trial << " pair " << p;
+        worst = std::max(worst, excess);
+        ++samples;
+        if (excess > -0.02 * scale) ++near_boundary;
+        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
+        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        ASSERT_GE(exact, std::max(least, reported) - 1e-9 * scale) << "trial " << trial << " pair " << p;
+      }
+    }
+  }
+  std::printf("lifted pieces: %ld split pairs, %ld samples, worst excess %.3e m, %.1f%% within 2%% of the boundary; "
+              "pieces nearer the truth than the whole lifted body in %ld pairs, the cycle's bound raised in %ld\n",
+              split, samples, worst, 100.0 * near_boundary / std::max(samples, 1L), tighter, raised);
+  EXPECT_GE(split, 40);
+  EXPECT_GT(tighter, 0);
+  EXPECT_GT(raised, 0);
+  EXPECT_GT(near_boundary, samples / 1000);  // not vacuous: samples reach the pieces' boundary (0.2 % within 2 %)
+}
+
 // CycleOptions::recheck_every_lifted_pair: every lifted pair at or below the safety
 // distance gets the larger of its lifted and common-frame bounds, not only those checked
 // until a pair confirms STOP; the verdict is the same.
@@ -170,7 +236,11 @@ TEST(RandomTree, EveryStoppingLiftedPairIsRecheckedOnRequest) {
       if (lifted > safety) continue;
       ++stopping;
       const double reported = every.pairs()[p].distance.lower_bound;
-      EXPECT_NEAR(reported, std::max(lifted, forward_ws.pairs()[p].distance.lower_bound), 1e-9) << "trial " << trial << " pair " << p;
+      const double larger = std::max(lifted, forward_ws.pairs()[p].distance.lower_bound);
+      if (every.pairs()[p].lifted_pieces > 0)  // the pieces raised it further
+        EXPECT_GT(reported, larger) << "trial " << trial << " pair " << p;
+      else
+        EXPECT_NEAR(reported, larger, 1e-9) << "trial " << trial << " pair " << p;
       extra += every.pairs()[p].in_common_frame && !until.pairs()[p].in_common_frame;
       raised += reported > lifted;
     }

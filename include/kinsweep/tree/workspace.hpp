@@ -33,6 +33,9 @@ struct PairResult {
   /// deepest halving; `distance` is then the subdivision's, in the common frame.
   int subdivision_boxes = 0;
   int subdivision_depth = 0;
+  /// Pieces the lifted body was checked as this cycle (WorkspaceOptions::lift_piece_extent;
+  /// 0: none). `distance` is then the least over the pieces, in pair_frame().
+  int lifted_pieces = 0;
 };
 
 /// A sphere containing a whole swept volume (broadphase).
@@ -80,6 +83,15 @@ struct WorkspaceOptions {
   /// same; the points are far fewer where many bodies ride on one mobile base.
   /// docs/realtime.md#lifted-pairs.
   bool lift_fixed_bodies = true;
+  /// A lifted body longer than this [m] along any axis is also split into pieces no
+  /// longer (geometry/pieces.hpp), each lifted on its own. A lifted volume takes the
+  /// radius of the body's farthest point from the moving joints; a piece's, of its own.
+  /// A lifted pair the whole lifted body and its common frame both leave at or below
+  /// the safety distance is checked against the pieces (docs/realtime.md#lifted-pieces).
+  /// 0: no pieces.
+  double lift_piece_extent = 0.5;
+  /// Most pieces per lifted body (the edge grows until they fit): bounds the check's cost.
+  int lift_max_pieces = 16;
   /// Frames (indices) every body whose path contains one of them is also swept down to,
   /// every cycle, with its bounding volumes kept (sensed clouds and tracked objects sweep
   /// their check frames on demand instead: tree/frame_volumes.hpp). Through the same schedule, so each joint is still planned
@@ -156,6 +168,15 @@ class Workspace {
   /// The volume in a LiftStep slot, valid after sweep().
   SschView lifted_volume(int slot) const { return slot_view(slot); }
 
+  /// One piece of a lifted body (WorkspaceOptions::lift_piece_extent) in pair_frame().
+  struct LiftedPiece {
+    SschView volume;
+    BoundingSphere bounds;
+    BoundingBox box;
+  };
+  /// How many pieces pair `pair`'s lifted body is split into (0: not split, or not lifted).
+  int pair_pieces(int pair) const;
+
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
   std::span<int> pair_order() { return pair_order_; }
   std::span<double> pair_lower_bounds() { return pair_lower_; }
@@ -163,6 +184,7 @@ class Workspace {
  private:
   friend void sweep(const Model&, Workspace&);
   friend std::pair<SschView, SschView> common_frame_volumes(const Model&, Workspace&, int);
+  friend std::span<const LiftedPiece> lifted_pieces(const Model&, Workspace&, int);
   struct Slot {
     std::size_t offset = 0;
     std::size_t capacity = 0;
@@ -218,6 +240,19 @@ class Workspace {
   std::vector<LiftStep> lift_steps_;
   std::vector<Vec3> lift_input_;  // a lifted volume's points in the joint frame
 
+  // Pieces of lifted bodies, lifted on demand: per (body, frame) lift that is split, its
+  // pieces' steps (each piece's chain in turn) and views.
+  struct PieceSet {
+    int first_piece = 0, pieces = 0;
+    int first_step = 0, steps = 0;
+    int epoch = -1;  // the cycle that lifted them
+  };
+  std::vector<PieceSet> piece_sets_;
+  std::vector<int> pair_piece_set_;  // per pair, -1: none
+  std::vector<LiftStep> piece_steps_;
+  std::vector<int> piece_slot_;  // per piece: its volume in the lift's frame
+  std::vector<LiftedPiece> piece_views_;
+
   ChainSweep chain_;
   SubdivisionScratch subdivision_;
 };
@@ -235,5 +270,11 @@ void sweep(const Model& model, Workspace& ws);
 /// body's are swept on demand up to that frame (preallocated; at most once per cycle).
 /// Never allocates.
 std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair);
+
+/// Pair `pair`'s lifted body as pieces in pair_frame(pair), lifted on demand (at most once
+/// per cycle for every pair sharing the lift), valid after sweep() until the next; empty
+/// when the body is not split. Their union contains every inverse motion of the body, as
+/// the whole lifted volume does. Never allocates.
+std::span<const Workspace::LiftedPiece> lifted_pieces(const Model& model, Workspace& ws, int pair);
 
 }  // namespace kinsweep
