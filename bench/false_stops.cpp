@@ -527,7 +527,13 @@ PairSearch search_pair(int p, const Sample& s, const std::vector<int>& vars, con
 struct Verdicts {
   bool stop = false;
   std::vector<int> stop_pairs;  ///< pairs at or below the safety distance
+  std::vector<double> stop_distances;  ///< their reported distances
+  std::vector<bool> stop_lifted;       ///< whether each is a lifted pair
 };
+
+// A stopping pair is loose when the search finds it more than this farther apart in every
+// sampled configuration than the monitor reports.
+constexpr double kLooseBy = 0.05;
 
 struct StateTruth {
   bool contact = false;                 ///< a configuration at or below the safety distance found
@@ -603,6 +609,7 @@ struct Variant {
 struct ModeStats {
   bool refined = false;
   int stops = 0, missed = 0, false_stops = 0, pair_misses = 0;
+  int stop_pairs = 0, loose = 0, loose_lifted = 0;  ///< stopping pairs searched; loose by kLooseBy, of them lifted
   std::vector<double> clearances = {};  ///< least distance found, per false stop [m]
   double cycle_us = 0.0;           ///< median over the states
   double stop_cycle_us = 0.0;      ///< median over the states the one-shot cycle stops
@@ -693,7 +700,11 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
       for (std::size_t p = 0; p < m.pairs().size(); ++p) {
         const double d = run.ws.pairs()[p].distance.distance;
         least_monitor[p] = std::min(least_monitor[p], d);
-        if (d <= m.safety_distance()) verdicts[k].stop_pairs.push_back(static_cast<int>(p));
+        if (d <= m.safety_distance()) {
+          verdicts[k].stop_pairs.push_back(static_cast<int>(p));
+          verdicts[k].stop_distances.push_back(d);
+          verdicts[k].stop_lifted.push_back(run.ws.pair_lifted(static_cast<int>(p)));
+        }
       }
       constexpr int kRepeat = 5;
       const auto t0 = Clock::now();
@@ -728,6 +739,12 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
         std::fprintf(stderr, "MISSED PAIR: %s %s %s state %d (seed %u): pair %d reaches contact, its distance is above "
                      "the safety distance\n", robot.name.c_str(), variant_label(row).c_str(), mode, n, seed,
                      truth.contact_pair);
+      }
+      for (std::size_t i = 0; i < verdict.stop_pairs.size(); ++i) {
+        const double found = searched_distance(truth, verdict.stop_pairs[i]);
+        if (std::isnan(found)) continue;  // not searched: the search ended at a contact
+        ++stats.stop_pairs;
+        if (found - verdict.stop_distances[i] > kLooseBy) ++stats.loose, stats.loose_lifted += verdict.stop_lifted[i];
       }
       if (verdict.stop && !truth.contact) {
         ++stats.false_stops;
@@ -770,22 +787,24 @@ void print_table(const std::vector<RobotResult>& results) {
   const std::size_t modes = results.front().rows.front().modes.size();
   std::printf("%-20s %-26s %6s", "robot", "operations", "states");
   for (std::size_t m = 0; m < modes; ++m)
-    std::printf(" | %-8s %5s %6s %5s %6s %7s %7s %7s %8s %8s", mode_name(m == 1), "stops", "missed", "false", "false%",
-                "clr_min", "clr_med", "clr_max", "cycle_us", "stop_us");
+    std::printf(" | %-8s %5s %6s %5s %6s %7s %7s %7s %8s %8s %11s", mode_name(m == 1), "stops", "missed", "false", "false%",
+                "clr_min", "clr_med", "clr_max", "cycle_us", "stop_us", "loose/pairs");
   std::printf("\n");
   for (const RobotResult& r : results)
     for (const Row& row : r.rows) {
       std::printf("%-20s %-26s %6d", r.robot.name.c_str(), variant_label(row).c_str(), row.states);
       for (const ModeStats& m : row.modes) {
         const Spread c = spread(m.clearances);
-        std::printf(" | %-8s %5d %6d %5d %5.1f%% %7.1f %7.1f %7.1f %8.1f %8.1f", "", m.stops, m.missed + m.pair_misses,
-                    m.false_stops, 100.0 * rate(m), 1e3 * c.min, 1e3 * c.median, 1e3 * c.max, m.cycle_us, m.stop_cycle_us);
+        std::printf(" | %-8s %5d %6d %5d %5.1f%% %7.1f %7.1f %7.1f %8.1f %8.1f %5d/%-5d", "", m.stops, m.missed + m.pair_misses,
+                    m.false_stops, 100.0 * rate(m), 1e3 * c.min, 1e3 * c.median, 1e3 * c.max, m.cycle_us, m.stop_cycle_us,
+                    m.loose, m.stop_pairs);
       }
       std::printf("\n");
     }
   std::printf("(false%%: false stops / stops; clr: least distance the search found in a falsely stopping state's motion\n"
               " set, over the pairs that stopped it [mm]; cycle_us: median run_cycle wall time over the states;\n"
-              " stop_us: the same over the states the one-shot cycle stops)\n\n");
+              " stop_us: the same over the states the one-shot cycle stops; loose/pairs: stopping pairs the search\n"
+              " finds more than 5 cm farther apart than reported, of the stopping pairs searched)\n\n");
   std::printf("%-20s %6s %6s %8s %6s %8s %7s %8s %10s %10s\n", "robot", "inputs", "pairs", "touching", "safety",
               "attempts", "contact", "truth_ms", "rest_dev", "rest_pairs");
   for (const RobotResult& r : results)
@@ -841,10 +860,12 @@ void write_json(const char* path, const std::vector<RobotResult>& results, unsig
         std::fprintf(out,
                      "%s{\"mode\": \"%s\", \"stops\": %d, \"missed\": %d, \"pair_misses\": %d, \"false_stops\": %d, "
                      "\"false_rate\": %s, \"clearance_min\": %s, \"clearance_median\": %s, \"clearance_max\": %s, "
-                     "\"cycle_us_median\": %s, \"stop_cycle_us_median\": %s, \"clearances\": [%s]}",
+                     "\"cycle_us_median\": %s, \"stop_cycle_us_median\": %s, \"stop_pairs_searched\": %d, "
+                     "\"loose_pairs\": %d, \"loose_lifted_pairs\": %d, \"clearances\": [%s]}",
                      m ? ", " : "", mode_name(st.refined), st.stops, st.missed, st.pair_misses, st.false_stops,
                      number(rate(st)).c_str(), number(c.min).c_str(), number(c.median).c_str(), number(c.max).c_str(),
-                     number(st.cycle_us).c_str(), number(st.stop_cycle_us).c_str(), list.c_str());
+                     number(st.cycle_us).c_str(), number(st.stop_cycle_us).c_str(), st.stop_pairs, st.loose,
+                     st.loose_lifted, list.c_str());
       }
       std::fprintf(out, "]}%s\n", k + 1 < r.rows.size() ? "," : "");
     }
