@@ -74,29 +74,45 @@ void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, c
 
 }  // namespace
 
-// The distance from p to the triangle of its three nearest points of kept[0..n) (segment
-// or point for fewer): an upper bound of its distance to their hull. Fills d2_.
-double PointReducer::triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n) {
+// The indices of the three points of kept[0..n) nearest to p (fewer when n < 3), nearest
+// first; returns the squared distance to the nearest. Reads kx_ and fills d2_.
+double PointReducer::nearest_three(const Vec3& p, std::size_t n, std::size_t nearest[3]) {
   double* d2 = d2_.data();
   for (std::size_t k = 0; k < n; ++k) {
     const double ex = kx_[k] - p.x(), ey = ky_[k] - p.y(), ez = kz_[k] - p.z();
     d2[k] = ex * ex + ey * ey + ez * ez;
   }
-  std::size_t n0 = 0, n1 = 0, n2 = 0;
+  nearest[0] = nearest[1] = nearest[2] = 0;
   double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2b = d0;
   for (std::size_t k = 0; k < n; ++k) {
     const double d = d2[k];
     if (d < d0) {
-      d2b = d1, n2 = n1, d1 = d0, n1 = n0, d0 = d, n0 = k;
+      d2b = d1, nearest[2] = nearest[1], d1 = d0, nearest[1] = nearest[0], d0 = d, nearest[0] = k;
     } else if (d < d1) {
-      d2b = d1, n2 = n1, d1 = d, n1 = k;
+      d2b = d1, nearest[2] = nearest[1], d1 = d, nearest[1] = k;
     } else if (d < d2b) {
-      d2b = d, n2 = k;
+      d2b = d, nearest[2] = k;
     }
   }
-  if (n >= 3) return std::min(std::sqrt(d0), point_triangle_distance(p, kept[n0], kept[n1], kept[n2]));
-  if (n == 2) return std::min(std::sqrt(d0), point_segment_distance(p, kept[n0], kept[n1]));
+  return d0;
+}
+
+namespace {
+
+// The distance from p to the triangle of those three points (segment or point for fewer),
+// at most sqrt(d0): an upper bound of its distance to their hull.
+double nearest_triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n, const std::size_t nearest[3], double d0) {
+  if (n >= 3) return std::min(std::sqrt(d0), point_triangle_distance(p, kept[nearest[0]], kept[nearest[1]], kept[nearest[2]]));
+  if (n == 2) return std::min(std::sqrt(d0), point_segment_distance(p, kept[nearest[0]], kept[nearest[1]]));
   return std::sqrt(d0);
+}
+
+}  // namespace
+
+double PointReducer::triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n) {
+  std::size_t nearest[3];
+  const double d0 = nearest_three(p, n, nearest);
+  return nearest_triangle_bound(p, kept, n, nearest, d0);
 }
 
 std::vector<Vec3> reduction_directions(std::size_t count) {
@@ -137,38 +153,16 @@ PointReducer::PointReducer(std::size_t cap, std::size_t max_count, HullBound tig
 // e: any triangle of kept points lies in their hull, so this only skips work.
 double PointReducer::triangle_pass(const Vec3* points, std::size_t kept, std::size_t count) {
   double e = 0.0;
-  double* d2 = d2_.data();
   bool have_last = false;
-  std::size_t l0 = 0, l1 = 0, l2 = 0;
+  std::size_t last[3] = {0, 0, 0};
   for (std::size_t i = kept; i < count; ++i) {
     const Vec3& p = points[i];
-    if (have_last && e > 0.0 && point_triangle_distance(p, points[l0], points[l1], points[l2]) <= e) continue;
-    const double x = p.x(), y = p.y(), z = p.z();
-    for (std::size_t k = 0; k < kept; ++k) {
-      const double ex = kx_[k] - x, ey = ky_[k] - y, ez = kz_[k] - z;
-      d2[k] = ex * ex + ey * ey + ez * ez;
-    }
-    std::size_t n0 = 0, n1 = 0, n2 = 0;
-    double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2b = d0;
-    for (std::size_t k = 0; k < kept; ++k) {
-      const double d = d2[k];
-      if (d < d0) {
-        d2b = d1, n2 = n1, d1 = d0, n1 = n0, d0 = d, n0 = k;
-      } else if (d < d1) {
-        d2b = d1, n2 = n1, d1 = d, n1 = k;
-      } else if (d < d2b) {
-        d2b = d, n2 = k;
-      }
-    }
+    if (have_last && e > 0.0 && point_triangle_distance(p, points[last[0]], points[last[1]], points[last[2]]) <= e) continue;
+    std::size_t nearest[3];
+    const double d0 = nearest_three(p, kept, nearest);
     if (d0 <= e * e) continue;  // the nearest vertex is close enough already
-    double bound = std::sqrt(d0);
-    if (kept >= 3) {
-      bound = std::min(bound, point_triangle_distance(p, points[n0], points[n1], points[n2]));
-      have_last = true, l0 = n0, l1 = n1, l2 = n2;
-    } else if (kept == 2) {
-      bound = std::min(bound, point_segment_distance(p, points[n0], points[n1]));
-    }
-    e = std::max(e, bound);
+    if (kept >= 3) std::copy(nearest, nearest + 3, last), have_last = true;
+    e = std::max(e, nearest_triangle_bound(p, points, kept, nearest, d0));
   }
   return e;
 }

@@ -1,6 +1,7 @@
 // The monitor cycle: fail-safe verdicts on hostile states, determinism, zero allocation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -151,6 +152,15 @@ TEST(LiftedPieces, CycleAllocatesNothingAndIsDeterministic) {
     for (std::size_t p = 0; p < ws.pairs().size(); ++p) {
       EXPECT_EQ(std::memcmp(&ws.pairs()[p].distance.lower_bound, &other.pairs()[p].distance.lower_bound, sizeof(double)), 0);
       EXPECT_EQ(ws.pairs()[p].lifted_pieces, other.pairs()[p].lifted_pieces);
+      if (ws.pairs()[p].lifted_pieces == 0) continue;
+      // The reported bound is the least piece distance, above both other bounds.
+      const int pi = static_cast<int>(p);
+      const bool lifted_a = ws.pair_lifted_body(pi) == t.model.pairs()[p].a;
+      const SschView moving = lifted_a ? ws.pair_volume_b(pi) : ws.pair_volume_a(pi);
+      double least = INFINITY;
+      for (const auto& piece : lifted_pieces(t.model, ws, pi)) least = std::min(least, ssch_distance(piece.volume, moving).lower_bound);
+      EXPECT_NEAR(ws.pairs()[p].distance.lower_bound, least, 1e-9 * (1 + least)) << "trial " << trial << " pair " << p;
+      EXPECT_GT(least, ssch_distance(ws.pair_volume_a(pi), ws.pair_volume_b(pi)).lower_bound);
     }
   }
   EXPECT_EQ(used, 4);  // not vacuous: the pieces decided some pairs

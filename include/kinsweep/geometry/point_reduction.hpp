@@ -59,6 +59,7 @@ class PointReducer {
   std::vector<unsigned char> keep_;
   std::vector<double> score_;  // per point: its triangle bound (filling the cap)
   std::vector<int> order_;
+  double nearest_three(const Vec3& p, std::size_t n, std::size_t nearest[3]);
   double triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n);
   double triangle_pass(const Vec3* points, std::size_t kept, std::size_t count);
   void score_dropped(const Vec3* points, std::size_t kept, std::size_t count);
