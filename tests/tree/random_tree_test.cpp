@@ -35,6 +35,12 @@ Vec3 sampled_obstacle_point(Rng& rng, const Model& model, const Workspace& ws, i
   return X_root(model, frame, config).inverse() * p_root;
 }
 
+// The exact distance of a pair's two bodies placed at one configuration (reference hulls).
+double placed_distance(const Model& model, const BodyPair& pair, std::span<const Isometry> config) {
+  const Ssch a = placed(model, pair.a, config), b = placed(model, pair.b, config);
+  return std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+}
+
 TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
   Rng rng(20261213);
   long samples = 0, near_boundary = 0, checks_level1 = 0, near_level1 = 0;
@@ -134,8 +140,7 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
         worst = std::max(worst, excess);
         ++samples;
         if (excess > -0.02 * scale) ++near_boundary;
-        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
-        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        const double exact = placed_distance(t.model, pairs[p], config);
         ASSERT_GE(exact, reported - 1e-9 * scale) << "trial " << trial << " pair " << p;
         ++distance_checks;
       }
@@ -201,8 +206,7 @@ TEST(RandomTree, LiftedPiecesContainEveryInverseMotion) {
         worst = std::max(worst, excess);
         ++samples;
         if (excess > -0.02 * scale) ++near_boundary;
-        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
-        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        const double exact = placed_distance(t.model, pairs[p], config);
         ASSERT_GE(exact, std::max(least, reported) - 1e-9 * scale) << "trial " << trial << " pair " << p;
       }
     }
