@@ -196,9 +196,9 @@ double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
 
 // Pair `pair`'s lifted body as pieces (WorkspaceOptions::lift_piece_extent) against the
 // moving body's volume in the pair frame. The pieces cover the body, so the least of
-// their distances is a certified bound of the pair's; it is returned only when it beats
-// `beat` (else null: the first piece at or below `beat` ends the check, as the pair's
-// bound could not rise). `runs` counts the GJK runs.
+// their distances is a certified bound of the pair's. It is written to `out` (true) only
+// when it beats `beat`; the first piece at or below `beat` ends the check (false), as the
+// pair's bound could not rise. `runs` counts the GJK runs.
 bool piece_distance(const Model& model, Workspace& ws, int pair, double beat, DistanceResult& out, int& runs) {
   const auto pieces = lifted_pieces(model, ws, pair);
   if (pieces.empty()) return false;
