@@ -4,6 +4,8 @@
 // configurations, no allocation.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -253,6 +255,47 @@ TEST(DistanceJacobian, ClosedFormOfTwoBalls) {
     EXPECT_NEAR((r.p_root_a - r.p_root_b).norm(), r.distance, 1e-14);
     EXPECT_NEAR(r.n_root_ba.norm(), 1.0, 1e-15);
   }
+}
+
+// Flat hulls (4 points in a plane, a lozenge with a large radius, as the fitter makes) and
+// boxes at random poses: where the gradient is Defined, its distance is GJK's. A witness
+// projected onto a face's plane outside the face would come out nearer.
+TEST(DistanceJacobian, DefinedDistancesAreGjksOnFlatHulls) {
+  ModelBuilder b("world", "flat");
+  b.add_joint({"turn", JointKind::Revolute, "world", "arm", Isometry::Identity(), Vec3::UnitZ(), std::nullopt,
+               make_operation(OperationSpec{"circ2"}, Vec3::UnitZ(), std::nullopt)});
+  b.add_input("turn", InputKind::OneDof, {{"turn"}});
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Ssch lozenge;
+  for (const Vec3& p : {Vec3(0.6, 0.05, 0.2), Vec3(0.9, 0.05, 0.2), Vec3(0.9, -0.05, 0.2), Vec3(0.6, -0.05, 0.2)})
+    lozenge.points.push_back(p);
+  lozenge.radius = 0.064;
+  b.add_body("lozenge", "arm", lozenge);
+  Ssch box;
+  for (int i = 0; i < 8; ++i) box.points.emplace_back(i & 1 ? 0.83 : 0.77, i & 2 ? 0.03 : -0.03, i & 4 ? 0.55 : 0.45);
+  b.add_body("box", "world", box);
+  PairFilter filter;
+  filter.skip_adjacent = false;
+  b.set_pair_filter(filter);
+  const Model model = b.build();
+  JacobianWorkspace jws(model);
+  int defined = 0, not_unique = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const std::vector<double> q = {0.2 * u(rng)};
+    ASSERT_EQ(distance_jacobians(model, q, jws).error, StateError::None);
+    const PairJacobian& r = jws.pairs()[0];
+    const std::vector<Isometry> X = frame_poses(model, configuration_state(model, q));
+    const Ssch sa = transformed(X[model.bodies()[0].frame], model.bodies()[0].shape);
+    const Ssch sb = transformed(X[model.bodies()[1].frame], model.bodies()[1].shape);
+    const double gjk = ssch_distance(sa.view(), sb.view()).distance;
+    if (r.status == JacobianStatus::NotUnique) ++not_unique;
+    if (r.status != JacobianStatus::Defined) continue;
+    ++defined;
+    ASSERT_NEAR(r.distance, gjk, 1e-10) << "q " << q[0];
+  }
+  std::printf("flat hulls: %d defined, %d not unique\n", defined, not_unique);
+  EXPECT_GT(defined, 1000);
 }
 
 // A box on a slide and a turn, and a wall: face to face the closest points are a whole face
