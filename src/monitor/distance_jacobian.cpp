@@ -363,19 +363,12 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
       continue;
     }
     Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-    if (!refine(points_a, points_b, d.direction, tol, jws.feature_a_, jws.feature_b_, a, b)) {
-      out.status = JacobianStatus::NotUnique;
-      out.distance = d.distance;
-      out.n_root_ba = -d.direction;
-      out.p_root_a = d.witness_a;
-      out.p_root_b = d.witness_b;
-      continue;
-    }
+    const bool refined = refine(points_a, points_b, d.direction, tol, jws.feature_a_, jws.feature_b_, a, b);
     const double core = (a - b).norm();
     // The features' closest points must be GJK's distance apart. They are nearer when a
     // point was projected onto a face's plane outside the face (the face the tolerance
     // gathered is not where the hull is nearest): then no unique feature pair is known.
-    if (!(std::abs(core - d.core_distance) <= 1e-9 * (1.0 + d.core_distance))) {
+    if (!refined || !(std::abs(core - d.core_distance) <= 1e-9 * (1.0 + d.core_distance))) {
       out.status = JacobianStatus::NotUnique;
       out.distance = d.distance;
       out.n_root_ba = -d.direction;
