@@ -206,8 +206,7 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
   // is large against the kept points' extent (kFillShare), those slots keep the dropped
   // points the kept hull bounds worst, and the rest is measured against the larger hull.
   // Only then: more points cost every later joint and distance query. Ties by index.
-  const std::size_t fill_to = cap;
-  if (fill && kept < fill_to && e > 0.0 && count <= kFillCount * cap) {
+  if (fill && kept < cap && e > 0.0 && count <= kFillCount * cap) {
     Vec3 lo = points[0], hi = points[0];
     for (std::size_t k = 1; k < kept; ++k) lo = lo.cwiseMin(points[k]), hi = hi.cwiseMax(points[k]);
     const double enough = kFillShare * (hi - lo).maxCoeff();
@@ -215,7 +214,7 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
       score_dropped(points, kept, count);
       int* order = order_.data();
       const std::size_t dropped = count - kept;
-      std::size_t more = std::min(fill_to - kept, dropped);
+      std::size_t more = std::min(cap - kept, dropped);
       std::nth_element(order, order + more - 1, order + dropped, worse);
       // Only points bounded worse than `enough`: each kept point costs later work.
       std::sort(order, order + more, worse);

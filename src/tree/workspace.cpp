@@ -150,23 +150,27 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     }
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
-  std::vector<int> lift_slot(lifts.size());
+  // The slots and steps (into `steps`) that carry a volume of `capacity` points in slot
+  // `from` up lift l's joints; returns the last slot. `swept`: by sweep(), else on demand.
   std::size_t largest_lift_input = 0;
-  for (std::size_t i = 0; i < lifts.size(); ++i) {
-    const Lift& l = lifts[i];
-    int from = slot_begin_[static_cast<std::size_t>(l.body)] + l.level_from;
-    std::size_t capacity = slots_[static_cast<std::size_t>(from)].capacity;
+  const auto lift_chain = [&](const Lift& l, int from, std::size_t capacity, bool swept, std::vector<LiftStep>& steps) {
+    const std::string& body = bodies[static_cast<std::size_t>(l.body)].name;
     for (const int j : l.joints) {
       const Joint& joint = joints[static_cast<std::size_t>(j)];
       largest_lift_input = std::max(largest_lift_input, capacity);
       const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
-      capacity = grown(capacity, joint, bodies[static_cast<std::size_t>(l.body)].name, frame);
-      add_slot(capacity, true, bodies[static_cast<std::size_t>(l.body)].name, frame);
+      capacity = grown(capacity, joint, body, frame);
+      add_slot(capacity, swept, body, frame);
       const int to = static_cast<int>(slots_.size()) - 1;
-      lift_steps_.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
+      steps.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
       from = to;
     }
-    lift_slot[i] = from;
+    return from;
+  };
+  std::vector<int> lift_slot(lifts.size());
+  for (std::size_t i = 0; i < lifts.size(); ++i) {
+    const int from = slot_begin_[static_cast<std::size_t>(lifts[i].body)] + lifts[i].level_from;
+    lift_slot[i] = lift_chain(lifts[i], from, slots_[static_cast<std::size_t>(from)].capacity, true, lift_steps_);
   }
   // Pieces of large lifted bodies (WorkspaceOptions::lift_piece_extent): each piece a
   // constant volume in the common frame, carried up the lift's joints on demand.
@@ -190,22 +194,13 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     set.pieces = static_cast<int>(pieces.size());
     set.first_step = static_cast<int>(piece_steps_.size());
     for (Ssch& piece : pieces) {
-      std::size_t capacity = piece.points.size();
+      const std::size_t capacity = piece.points.size();
       add_slot(capacity, true, name, frames[static_cast<std::size_t>(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)])].name);
-      int from = static_cast<int>(slots_.size()) - 1;
-      piece_bases.emplace_back(from, std::move(piece));
-      for (const int j : l.joints) {
-        const Joint& joint = joints[static_cast<std::size_t>(j)];
-        largest_lift_input = std::max(largest_lift_input, capacity);
-        const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
-        capacity = grown(capacity, joint, name, frame);
-        add_slot(capacity, false, name, frame);  // on demand: lifted_pieces()
-        const int to = static_cast<int>(slots_.size()) - 1;
-        piece_steps_.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
-        from = to;
-      }
-      slots_[static_cast<std::size_t>(from)].bounded = true;
-      piece_slot_.push_back(from);
+      const int base = static_cast<int>(slots_.size()) - 1;
+      piece_bases.emplace_back(base, std::move(piece));
+      const int last = lift_chain(l, base, capacity, false, piece_steps_);  // on demand: lifted_pieces()
+      slots_[static_cast<std::size_t>(last)].bounded = true;
+      piece_slot_.push_back(last);
     }
     set.steps = static_cast<int>(piece_steps_.size()) - set.first_step;
     lift_piece_set[i] = static_cast<int>(piece_sets_.size());

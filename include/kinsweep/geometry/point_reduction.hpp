@@ -29,15 +29,16 @@ class PointReducer {
   static constexpr std::size_t kFillCount = 4;
 
   /// An upper bound of the distance from x to conv(kept), e.g. an exact point-to-hull
-  /// query from a higher layer (tree/workspace.hpp), which must not allocate. `state`
-  /// is the reducer's (tighten_state()): a warm start carried from one point to the next.
+  /// query from a higher layer (tree/chain_sweep.hpp), which must not allocate. `state`
+  /// is the reducer's scratch, reset per reduce(): a warm start carried between points.
   using HullBound = double (*)(void* state, const Vec3& x, std::span<const Vec3> kept);
 
   PointReducer(std::size_t cap, std::size_t max_count);
-  /// With `tighten`: a dropped point whose triangle bound exceeds e so far gets the
-  /// smaller of that bound and tighten()'s, for at most `max_tighten` points per reduce();
-  /// e is then often many times smaller (the triangle of a point's three nearest kept
-  /// points rarely holds its nearest hull point). Still an upper bound either way.
+  /// With `tighten`: the `max_tighten` dropped points with the largest triangle bounds
+  /// get the smaller of that bound and tighten()'s, and e is the largest of those and of
+  /// the other points' triangle bounds: often many times smaller (the triangle of a
+  /// point's three nearest kept points rarely holds its nearest hull point), still an
+  /// upper bound either way.
   PointReducer(std::size_t cap, std::size_t max_count, HullBound tighten, int max_tighten);
   std::size_t cap() const { return cap_; }
   /// With `fill`, the cap's slots that the directions leave free keep the dropped points
@@ -46,8 +47,6 @@ class PointReducer {
   /// motion) many times, but every kept point costs the joints after it: the sweep asks
   /// for it on lifted volumes only (docs/point-reduction.md).
   std::size_t reduce(Vec3* points, std::size_t count, double* radius_growth, bool fill = false);
-  /// Scratch tighten() receives (the warm start of a hull query), reset per reduce().
-  Vec3& tighten_state() { return tighten_state_; }
 
  private:
   std::size_t cap_;
