@@ -24,7 +24,7 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/primitives.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"

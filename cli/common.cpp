@@ -8,6 +8,7 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 
 namespace kinsweep::cli {
 
@@ -17,9 +18,11 @@ void add_model_options(CLI::App& app, ModelOptions& o, bool model_positional) {
   else
     app.add_option("--model", o.model, "Robot model (default: the bundled justin_like)");
   app.add_option("--srdf", o.srdf, "SRDF whose disable_collisions pairs are skipped");
-  app.add_option("--revolute-op", o.revolute_op, "Operation for every revolute joint: circ1, circ2, circn:N");
-  app.add_option("--joint-op", o.joint_ops, "Per-joint operation, JOINT=OP (repeatable)");
-  app.add_option("--vehicle-op", o.vehicle_op, "Planar joints: vehicle_circ:L, vehicle_x, vehicle_x_omni, vehicle_circ_omni:L");
+  app.add_option("--revolute-op", o.revolute_op,
+                 "Operation for every revolute joint: " + operation_type_list(JointKind::Revolute));
+  app.add_option("--joint-op", o.joint_ops,
+                 "Per-joint operation, JOINT=OP (repeatable): " + operation_type_list());
+  app.add_option("--vehicle-op", o.vehicle_op, "Planar joints: " + operation_type_list(JointKind::Vehicle));
   app.add_option("--package-path", o.package_paths,
                  "Folder of a package for package:// mesh URIs, NAME=DIR (repeatable; before ROS_PACKAGE_PATH, "
                  "AMENT_PREFIX_PATH and the package.xml above the URDF)");

@@ -25,23 +25,6 @@ namespace fs = std::filesystem;
 // ---------------------------------------------------------------------------------
 // Operations
 
-JointKind operation_joint_kind(const std::string& type) {
-  static const std::unordered_map<std::string, JointKind> kinds = {
-      {"circ1", JointKind::Revolute},          {"circ2", JointKind::Revolute},
-      {"circn", JointKind::Revolute},          {"trans1", JointKind::Prismatic},
-      {"trans2", JointKind::Prismatic},        {"trans3d1", JointKind::Location},
-      {"rot3d1", JointKind::Orientation},      {"rot3d4", JointKind::Orientation},
-      {"vehicle_x", JointKind::Vehicle},       {"vehicle_circ", JointKind::Vehicle},
-      {"vehicle_x_omni", JointKind::Vehicle},  {"vehicle_circ_omni", JointKind::Vehicle},
-  };
-  const auto it = kinds.find(type);
-  if (it == kinds.end())
-    throw Error("unknown operation type '" + type +
-                "' (known: circ1, circ2, circn, trans1, trans2, trans3d1, rot3d1, rot3d4, vehicle_x, "
-                "vehicle_circ, vehicle_x_omni, vehicle_circ_omni)");
-  return it->second;
-}
-
 JointOperationPtr make_joint_operation(const std::string& joint, JointKind kind, const OperationSpec& spec,
                                        const Vec3& axis, std::optional<Interval> limits) {
   const std::string where = "joint '" + joint + "' (" + to_string(kind) + ")";

@@ -11,7 +11,7 @@
 #include "kinsweep/io/collision_matrix.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "support/scratch.hpp"
 
 #include <nlohmann/json.hpp>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "kinsweep/joints/location.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/joints/orientation.hpp"
 #include "kinsweep/joints/prismatic.hpp"
 #include "kinsweep/joints/revolute.hpp"

@@ -15,7 +15,7 @@
 
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/batch.hpp"
 #include "kinsweep/monitor/distance_jacobian.hpp"
 #include "kinsweep/monitor/frame_poses.hpp"

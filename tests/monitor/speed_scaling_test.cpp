@@ -8,7 +8,7 @@
 #include <limits>
 #include <random>
 
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/speed_scaling.hpp"
 #include "support/allocation_count.hpp"
 

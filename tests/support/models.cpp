@@ -1,7 +1,7 @@
 #include "support/models.hpp"
 
 #include "kinsweep/io/load_model.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 
 namespace kinsweep::testing {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 
 namespace kinsweep::testing {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"

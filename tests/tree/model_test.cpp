@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 #include "support/models.hpp"

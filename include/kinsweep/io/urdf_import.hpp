@@ -11,7 +11,7 @@
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/primitives.hpp"
-#include "kinsweep/joints/operation_factory.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/braking.hpp"
 #include "kinsweep/tree/model.hpp"
 
@@ -127,11 +127,6 @@ std::vector<std::string> add_floating_joints(ModelBuilder& builder, const std::s
                                              const std::string& parent, const std::string& child,
                                              const Isometry& X_parent_joint, const FloatingOptions& options,
                                              const std::map<std::string, OperationSpec>& joint_ops = {});
-
-/// Which joint kind an operation type serves: circ1/circ2/circn -> Revolute,
-/// trans1/trans2 -> Prismatic, trans3d1 -> Location, rot3d1/rot3d4 -> Orientation,
-/// vehicle_* -> Vehicle. Throws Error for an unknown type.
-JointKind operation_joint_kind(const std::string& type);
 
 /// make_operation with the checks a loader needs: the type must serve `kind`; errors
 /// name `joint`.
