@@ -5,50 +5,17 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
-#include <numbers>
 #include <vector>
 
-#include "kinsweep/joints/location.hpp"
-#include "kinsweep/joints/operation_registry.hpp"
-#include "kinsweep/joints/orientation.hpp"
-#include "kinsweep/joints/prismatic.hpp"
-#include "kinsweep/joints/revolute.hpp"
-#include "kinsweep/joints/vehicle.hpp"
+#include "kinsweep/joints/joint_operation.hpp"
 #include "support/allocation_counter.hpp"
-
+#include "support/operations.hpp"
 
 namespace kinsweep {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
-std::vector<JointOperationPtr> every_operation() {
-  std::vector<JointOperationPtr> ops;
-  for (const std::string& type : operation_types())
-    if (type != "fixed") ops.push_back(make_operation(parse_operation_spec(type), Vec3(0, 0.6, 0.8)));
-  ops.push_back(std::make_shared<CircN>(Vec3::UnitX(), 8, 1));
-  ops.push_back(std::make_shared<VehicleCirc>(3, 3));
-  ops.push_back(std::make_shared<VehicleCircOmni>(2, 3));
-  ops.push_back(std::make_shared<VehicleXOmni>(2));
-  return ops;
-}
-
-std::vector<JointMotion> every_regime() {
-  std::vector<JointMotion> motions;
-  for (const double w : {0.0, 1e-9, 1.0, kPi, 4.0, 2 * kPi, 20.0}) {
-    JointMotion m;
-    m.q = {-0.3, -0.3 + w};
-    m.s = {-0.5 * w, w};
-    m.alpha = {-0.2 * w, w};
-    m.phi = {0.1, 0.1 + 0.5 * w};
-    m.rotation = Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-    m.angle_error = 0.3 * w;
-    m.translation = Vec3(1, -1, 0.5);
-    m.position_error = 0.1 * w;
-    motions.push_back(m);
-  }
-  return motions;
-}
+using testing::every_operation;
+using testing::every_regime;
 
 TEST(JointOperations, ApplyDoesNotAllocate) {
   const std::vector<JointOperationPtr> ops = every_operation();
