@@ -1,7 +1,9 @@
 // reduce_points: every dropped point lies within the radius growth of the kept hull, with
-// the triangle bound alone and with exact hull queries (PointReducer's tightener).
+// the triangle bound alone and with exact hull queries (PointReducer's tightener), and
+// the growth is no more than the farthest point's distance to its nearest kept point.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "kinsweep/distance/reference_distance.hpp"
@@ -16,7 +18,7 @@ TEST(PointReduction, ConservativeOnRandomClouds) {
   std::normal_distribution<double> n;
   std::uniform_real_distribution<double> u(0, 1);
   long checks = 0, filled = 0;
-  double worst = -1.0;
+  double worst = -1.0, sum_e = 0.0, sum_exact = 0.0, sum_nearest = 0.0;
   for (int trial = 0; trial < 300; ++trial) {
     const std::size_t cap = 4 + rng() % 40;
     const std::size_t count = 1 + rng() % 200;
@@ -41,15 +43,27 @@ TEST(PointReduction, ConservativeOnRandomClouds) {
 
     ASSERT_GE(e, 0.0);
     const std::span<const Vec3> hull(pts.data(), kept);
+    double exact = 0.0, nearest = 0.0;
     for (const Vec3& p : original) {
       const double d = reference_point_hull_distance(hull, p).distance;
       ASSERT_LE(d, e + 1e-12 * (1 + offset.norm())) << "trial " << trial;
       worst = std::max(worst, d - e);
+      exact = std::max(exact, d);
+      double to_kept = std::numeric_limits<double>::infinity();
+      for (const Vec3& k : hull) to_kept = std::min(to_kept, (p - k).norm());
+      nearest = std::max(nearest, to_kept);
       ++checks;
     }
+    // From above: each dropped point's bound is at most its distance to its nearest kept
+    // point (the triangle's vertex), so e cannot exceed the largest such distance.
+    ASSERT_LE(e, nearest * (1 + 1e-12) + 1e-12 * (1 + offset.norm())) << "trial " << trial;
+    sum_e += e, sum_exact += exact, sum_nearest += nearest;
   }
-  std::printf("point reduction: %ld points checked, worst d - e = %.3e, %ld filled sets\n", checks, worst, filled);
+  std::printf("point reduction: %ld points checked, worst d - e = %.3e, %ld filled sets; sums of e %.3f, "
+              "of the exact growth %.3f, of the nearest-kept bound %.3f\n",
+              checks, worst, filled, sum_e, sum_exact, sum_nearest);
   EXPECT_GT(filled, 20);  // the fill ran
+  EXPECT_LT(sum_e, sum_nearest);  // the triangles tighten the nearest-point bound
 }
 
 // Hull queries (WorkspaceOptions::reduction_hull_queries) on the points the triangle
