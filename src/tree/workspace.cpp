@@ -104,20 +104,6 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     }
   }
 
-  // Extra frames (sensed clouds' check frames): every body below one is swept down to it.
-  std::vector<std::pair<int, int>> extra_levels;  // (body, level) whose bounds are kept
-  for (const int f : options.extra_frames) {
-    if (f < 0 || f >= static_cast<int>(frames.size()))
-      throw Error("WorkspaceOptions::extra_frames: frame index " + std::to_string(f) + " out of range for model '" +
-                  model.name() + "'");
-    for (std::size_t b = 0; b < bodies.size(); ++b) {
-      const int level = level_of(static_cast<int>(b), f);
-      if (level >= static_cast<int>(model.body_path(static_cast<int>(b)).size())) continue;  // not on its path
-      needed[b] = std::max(needed[b], level);
-      extra_levels.emplace_back(static_cast<int>(b), level);
-    }
-  }
-
   // Slots: each body's levels up to the last one needed, then the lifted volumes.
   std::size_t largest = 0, total = 0;
   const auto add_slot = [&](std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
@@ -233,8 +219,6 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     pair_lifted_body_.push_back(lifted);
     pair_piece_set_.push_back(pair_lift[p] >= 0 ? lift_piece_set[static_cast<std::size_t>(pair_lift[p])] : -1);
   }
-
-  for (const auto& [body, level] : extra_levels) slots_[static_cast<std::size_t>(slot_begin_[body] + level)].bounded = true;
 
   // Level 0 is the static shape: constant, so stored (and reduced) once here.
   for (std::size_t b = 0; b < bodies.size(); ++b) {

@@ -92,11 +92,6 @@ struct WorkspaceOptions {
   double lift_piece_extent = 0.5;
   /// Most pieces per lifted body (the edge grows until they fit): bounds the check's cost.
   int lift_max_pieces = 16;
-  /// Frames (indices) every body whose path contains one of them is also swept down to,
-  /// every cycle, with its bounding volumes kept (sensed clouds and tracked objects sweep
-  /// their check frames on demand instead: tree/frame_volumes.hpp). Through the same schedule, so each joint is still planned
-  /// once per cycle. Throws Error in the constructor for an index out of range.
-  std::vector<int> extra_frames = {};
   /// Most sub-boxes one stopping pair may be split into by CycleOptions::subdivision
   /// (docs/subdivision.md): sizes its buffers. 0, or no point cap
   /// (max_points_per_volume = 0): none, and no subdivision.
