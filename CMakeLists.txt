@@ -44,20 +44,43 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(assimp REQUIRED)
 
-# The core library: what a control loop links. Visualisation (src/viz) is apart, so the
-# real-time core never depends on OpenCV.
-file(GLOB_RECURSE KINSWEEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER KINSWEEP_SOURCES EXCLUDE REGEX "/src/(viz|sensor_io|ompl)/")
-add_library(kinsweep ${KINSWEEP_SOURCES})
-add_library(kinsweep::kinsweep ALIAS kinsweep)
-target_include_directories(kinsweep PUBLIC
+# Three layers (docs/architecture.md), each linking only the ones below it:
+# - kinsweep::core: geometry, distance, joints, tree, sensing, monitor. Eigen only: what a
+#   control loop links.
+# - kinsweep::io: model, state and SRDF files (urdfdom, yaml-cpp, tinyxml2, nlohmann-json)
+#   and fitting bodies to meshes (assimp, Qhull).
+# - kinsweep::viz: camera pose, overlays and exports (OpenCV).
+# kinsweep::kinsweep is core + io. cmake/check_layers.cmake fails the build when a core
+# file includes a header of a layer above, or core links anything but Eigen.
+set(KINSWEEP_CORE_MODULES core geometry distance joints tree sensing monitor)
+set(KINSWEEP_CORE_SOURCES "")
+foreach(module IN LISTS KINSWEEP_CORE_MODULES)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.cpp)
+  list(APPEND KINSWEEP_CORE_SOURCES ${sources})
+endforeach()
+add_library(kinsweep_core ${KINSWEEP_CORE_SOURCES})
+add_library(kinsweep::core ALIAS kinsweep_core)
+target_include_directories(kinsweep_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_options(kinsweep PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(kinsweep
-  PUBLIC Eigen3::Eigen
+target_compile_options(kinsweep_core PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(kinsweep_core PUBLIC Eigen3::Eigen)
+set_target_properties(kinsweep_core PROPERTIES EXPORT_NAME core)
+
+file(GLOB_RECURSE KINSWEEP_IO_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${PROJECT_SOURCE_DIR}/src/fitting/*.cpp)
+add_library(kinsweep_io ${KINSWEEP_IO_SOURCES})
+add_library(kinsweep::io ALIAS kinsweep_io)
+target_compile_options(kinsweep_io PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(kinsweep_io
+  PUBLIC kinsweep_core
   PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp nlohmann_json::nlohmann_json
           Qhull::qhull_r assimp::assimp)
+set_target_properties(kinsweep_io PROPERTIES EXPORT_NAME io)
+
+add_library(kinsweep INTERFACE)
+add_library(kinsweep::kinsweep ALIAS kinsweep)
+target_link_libraries(kinsweep INTERFACE kinsweep_core kinsweep_io)
 set_target_properties(kinsweep PROPERTIES EXPORT_NAME kinsweep)
 
 # Visualisation and camera tools: meshes of volumes, exports, camera pose, overlays.
@@ -66,7 +89,7 @@ file(GLOB_RECURSE KINSWEEP_VIZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/s
 add_library(kinsweep_viz ${KINSWEEP_VIZ_SOURCES})
 add_library(kinsweep::viz ALIAS kinsweep_viz)
 target_compile_options(kinsweep_viz PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(kinsweep_viz PUBLIC kinsweep ${OpenCV_LIBS}
+target_link_libraries(kinsweep_viz PUBLIC kinsweep_io ${OpenCV_LIBS}
   PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r)
 target_include_directories(kinsweep_viz SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
@@ -79,7 +102,7 @@ add_library(kinsweep_sensor_io ${KINSWEEP_SENSOR_IO_SOURCES} ${PROJECT_SOURCE_DI
 set_target_properties(kinsweep_sensor_io PROPERTIES LINKER_LANGUAGE CXX)
 add_library(kinsweep::sensor_io ALIAS kinsweep_sensor_io)
 target_compile_options(kinsweep_sensor_io PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(kinsweep_sensor_io PUBLIC kinsweep
+target_link_libraries(kinsweep_sensor_io PUBLIC kinsweep_core
   PRIVATE liblzf::liblzf ${OCTOMAP_LIBRARIES} opencv_core opencv_imgcodecs opencv_calib3d)
 target_include_directories(kinsweep_sensor_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
@@ -101,7 +124,7 @@ if(OMPL_FOUND AND NOT KINSWEEP_SANITIZE)
       list(APPEND KINSWEEP_OMPL_LIBRARIES "${lib}")
     endif()
   endforeach()
-  target_link_libraries(kinsweep_ompl PUBLIC kinsweep ${KINSWEEP_OMPL_LIBRARIES})
+  target_link_libraries(kinsweep_ompl PUBLIC kinsweep_core ${KINSWEEP_OMPL_LIBRARIES})
 endif()
 if(TARGET kinsweep_ompl)
   message(STATUS "kinsweep OMPL integration: on (OMPL ${OMPL_VERSION})")
@@ -130,10 +153,19 @@ if(KINSWEEP_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Installed CMake package: find_package(kinsweep) gives kinsweep::kinsweep.
+# The layers: core includes nothing of the layers above it and links Eigen alone.
+set(KINSWEEP_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+include(cmake/check_layers.cmake)
+get_target_property(KINSWEEP_CORE_LINKS kinsweep_core LINK_LIBRARIES)
+if(NOT KINSWEEP_CORE_LINKS STREQUAL "Eigen3::Eigen")
+  message(FATAL_ERROR "kinsweep::core must link Eigen3::Eigen alone, links: ${KINSWEEP_CORE_LINKS}")
+endif()
+
+# Installed CMake package: find_package(kinsweep) gives kinsweep::core, kinsweep::io,
+# kinsweep::kinsweep (the two) and kinsweep::sensor_io.
 include(CMakePackageConfigHelpers)
 set_target_properties(kinsweep_sensor_io PROPERTIES EXPORT_NAME sensor_io)
-install(TARGETS kinsweep kinsweep_sensor_io EXPORT kinsweepTargets
+install(TARGETS kinsweep kinsweep_core kinsweep_io kinsweep_sensor_io EXPORT kinsweepTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/kinsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

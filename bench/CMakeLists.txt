@@ -92,7 +92,7 @@ endif()
 # kinsweep accepted.
 if(TARGET kinsweep_ompl)
   add_executable(kinsweep_ompl_motions ompl_motions.cpp)
-  target_link_libraries(kinsweep_ompl_motions PRIVATE kinsweep::ompl)
+  target_link_libraries(kinsweep_ompl_motions PRIVATE kinsweep::ompl kinsweep::io)
   target_compile_options(kinsweep_ompl_motions PRIVATE -Wall -Wextra)
   if(KINSWEEP_BUILD_TESTS)
     add_test(NAME ompl_motions_small COMMAND kinsweep_ompl_motions --small WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -13,7 +13,7 @@
 // (SubdivisionOptions; default 64 and 32).
 //
 // A state is a collision-free posture at rest plus random velocities; the braking model
-// (monitor/braking.hpp) turns them into the motion set: a box of input intervals, and for
+// (joints/braking.hpp) turns them into the motion set: a box of input intervals, and for
 // a vehicle the circular-braking set {X_veh(λs', λα') : λ ∈ [0,1], s' ∈ s, α' ∈ alpha}.
 // The truth is searched with a forward kinematics of its own (from each joint's
 // X_parent_joint and axis; the library's sweep is not called) and the exact distance of
@@ -41,7 +41,7 @@
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/io/load_model.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"

@@ -13,7 +13,7 @@
 #include "common.hpp"
 #include "registry.hpp"
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/fit.hpp"
+#include "kinsweep/fitting/fit.hpp"
 
 namespace kinsweep::cli {
 namespace {

@@ -5,14 +5,14 @@
 add_executable(example_custom_joint
   custom_joint/main.cpp
   custom_joint/screw_joint.cpp)
-target_link_libraries(example_custom_joint PRIVATE kinsweep::kinsweep)
+target_link_libraries(example_custom_joint PRIVATE kinsweep::core)  # the core alone: Eigen, no parser
 target_compile_options(example_custom_joint PRIVATE -Wall -Wextra -Wpedantic)
 add_test(NAME example_custom_joint COMMAND example_custom_joint)
 
 # Planning with OMPL through certified motions (docs/ompl.md); only when OMPL is found.
 if(TARGET kinsweep_ompl)
   add_executable(example_ompl_panda ompl_panda/main.cpp)
-  target_link_libraries(example_ompl_panda PRIVATE kinsweep::ompl)
+  target_link_libraries(example_ompl_panda PRIVATE kinsweep::ompl kinsweep::io)
   target_compile_options(example_ompl_panda PRIVATE -Wall -Wextra)
   target_compile_definitions(example_ompl_panda PRIVATE KINSWEEP_EXAMPLE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/ompl_panda")
   add_test(NAME example_ompl_panda COMMAND example_ompl_panda)

@@ -11,7 +11,7 @@ target_compile_definitions(kinsweep_test_support PUBLIC
   KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One executable per source module, mirroring src/.
-foreach(module core geometry joints tree distance monitor sensing sensor_io io viz cli)
+foreach(module core geometry joints tree distance monitor sensing sensor_io fitting io viz cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   # The CLI tests run the kinsweep executable: none without it (KINSWEEP_BUILD_CLI=OFF).
   if(sources AND NOT (module STREQUAL "cli" AND NOT TARGET kinsweep_cli))
@@ -49,4 +49,8 @@ if(TARGET kinsweep_ompl)
   target_link_libraries(test_ompl PRIVATE kinsweep_test_support kinsweep::ompl GTest::gtest_main)
   gtest_discover_tests(test_ompl DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+# Layers that only look down: the configure step checks them, and this test again, so a
+# header that reaches up fails the test command even in a tree configured before it.
+add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DKINSWEEP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 add_subdirectory(web)  # browser test of `kinsweep serve` (node + chromium, not gtest)

@@ -9,8 +9,8 @@
 #include "bindings.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
-#include "kinsweep/geometry/fit.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/fitting/fit.hpp"
+#include "kinsweep/joints/braking.hpp"
 
 namespace kinsweep::python {
 

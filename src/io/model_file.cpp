@@ -10,7 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/geometry/primitives.hpp"
 #include "kinsweep/io/srdf.hpp"
 #include "kinsweep/io/urdf_import.hpp"

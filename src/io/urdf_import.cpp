@@ -16,7 +16,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 
 namespace kinsweep {
 

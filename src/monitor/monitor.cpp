@@ -6,7 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 
 namespace kinsweep {
 

@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/monitor/frame_poses.hpp"
 
 namespace kinsweep {

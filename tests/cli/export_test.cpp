@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/io/load_model.hpp"
 
 namespace kinsweep {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/io/urdf_import.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "support/scratch.hpp"

@@ -18,7 +18,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/monitor/frame_poses.hpp"
 #include "support/allocation_count.hpp"
 #include "support/containment.hpp"

@@ -11,8 +11,8 @@
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/primitives.hpp"
+#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
-#include "kinsweep/monitor/braking.hpp"
 #include "kinsweep/tree/model.hpp"
 
 namespace kinsweep {

@@ -13,7 +13,7 @@
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_kind.hpp"
 #include "kinsweep/joints/joint_operation.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 
 namespace kinsweep {
 

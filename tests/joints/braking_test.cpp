@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 
 namespace kinsweep {
 namespace {

@@ -1,4 +1,4 @@
-#include "kinsweep/geometry/fit.hpp"
+#include "kinsweep/fitting/fit.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
-#include "kinsweep/geometry/ssch_volume.hpp"
+#include "kinsweep/fitting/ssch_volume.hpp"
 
 namespace kinsweep {
 

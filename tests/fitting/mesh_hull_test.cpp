@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "support/scratch.hpp"
 

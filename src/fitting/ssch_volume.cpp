@@ -1,4 +1,4 @@
-#include "kinsweep/geometry/ssch_volume.hpp"
+#include "kinsweep/fitting/ssch_volume.hpp"
 
 #include <algorithm>
 #include <cmath>

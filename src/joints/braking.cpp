@@ -17,7 +17,7 @@
 // (nonincreasing for v <= 0); α likewise with the roles swapped. So the extremes over
 // the uncertainty box are among the corners, with ω = 0 (v = 0) added when the
 // interval straddles 0. Proof: docs/braking.md.
-#include "kinsweep/monitor/braking.hpp"
+#include "kinsweep/joints/braking.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,9 +5,9 @@
 #include <limits>
 #include <numbers>
 
-#include "kinsweep/geometry/fit.hpp"
+#include "kinsweep/fitting/fit.hpp"
 #include "kinsweep/geometry/principal_axes.hpp"
-#include "kinsweep/geometry/ssch_volume.hpp"
+#include "kinsweep/fitting/ssch_volume.hpp"
 
 namespace kinsweep::detail {
 namespace {

@@ -13,10 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "kinsweep/core/error.hpp"
-#include "kinsweep/geometry/fit.hpp"
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/fit.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/geometry/primitives.hpp"
-#include "kinsweep/geometry/ssch_volume.hpp"
+#include "kinsweep/fitting/ssch_volume.hpp"
 #include "kinsweep/io/urdf_import.hpp"
 #include "support/containment.hpp"
 #include "support/sampling.hpp"

@@ -1,4 +1,4 @@
-#include "kinsweep/geometry/mesh_hull.hpp"
+#include "kinsweep/fitting/mesh_hull.hpp"
 
 #include <algorithm>
 #include <cmath>
