@@ -161,6 +161,33 @@ if(NOT KINSWEEP_CORE_LINKS STREQUAL "Eigen3::Eigen")
   message(FATAL_ERROR "kinsweep::core must link Eigen3::Eigen alone, links: ${KINSWEEP_CORE_LINKS}")
 endif()
 
+# Which optional parts this tree builds: scripts/hardening (CI) fails when one is missing,
+# so that no stage of CI passes by skipping its tests.
+set(KINSWEEP_OPTIONAL_PARTS "")
+macro(kinsweep_optional_part name)  # the rest: the condition, as if() takes it
+  if(${ARGN})
+    string(APPEND KINSWEEP_OPTIONAL_PARTS "${name}=ON\n")
+  else()
+    string(APPEND KINSWEEP_OPTIONAL_PARTS "${name}=OFF\n")
+  endif()
+endmacro()
+if(TARGET kinsweep_baselines)
+  get_target_property(KINSWEEP_BASELINE_DEFS kinsweep_baselines COMPILE_DEFINITIONS)
+else()
+  set(KINSWEEP_BASELINE_DEFS "")
+endif()
+set(KINSWEEP_CHROMIUM "$ENV{CHROMIUM}")
+if(NOT KINSWEEP_CHROMIUM)
+  set(KINSWEEP_CHROMIUM /usr/bin/chromium)
+endif()
+kinsweep_optional_part(python TARGET kinsweep_python)
+kinsweep_optional_part(bullet KINSWEEP_HAVE_BULLET IN_LIST KINSWEEP_BASELINE_DEFS)
+kinsweep_optional_part(fcl KINSWEEP_HAVE_FCL IN_LIST KINSWEEP_BASELINE_DEFS)
+kinsweep_optional_part(ompl TARGET kinsweep_ompl)
+kinsweep_optional_part(mujoco TARGET kinsweep_closed_loop)
+kinsweep_optional_part(chromium EXISTS ${KINSWEEP_CHROMIUM})
+file(WRITE ${PROJECT_BINARY_DIR}/kinsweep-optional-parts.txt "${KINSWEEP_OPTIONAL_PARTS}")
+
 # Installed CMake package: find_package(kinsweep) gives kinsweep::core, kinsweep::io,
 # kinsweep::kinsweep (the two) and kinsweep::sensor_io.
 include(CMakePackageConfigHelpers)
