@@ -68,6 +68,19 @@ std::vector<Vec3> points_of(const json& volume) {
   return p;
 }
 
+Vec3 centroid(const std::vector<Vec3>& points) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& x : points) c += x;
+  return c / static_cast<double>(points.size());
+}
+
+// The diagonal of the points' bounding box.
+double extent(const std::vector<Vec3>& points) {
+  Vec3 lo = points.front(), hi = points.front();
+  for (const Vec3& x : points) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  return (hi - lo).norm();
+}
+
 class SweepCheck : public ::testing::TestWithParam<Robot> {};
 
 TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
@@ -78,7 +91,7 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
   options.warnings = &warnings;
   const Model model = load_model(data(robot.urdf), options);
   Rng rng(7 + std::hash<std::string>{}(robot.urdf) % 1000);
-  long point_checks = 0, pair_checks = 0;
+  long point_checks = 0, pair_checks = 0, near = 0, caught = 0;
   for (int trial = 0; trial < 2; ++trial) {
     const json state_doc = random_state(rng, model);
     const std::string state_path = write_temp("state.json", state_doc.dump());
@@ -114,6 +127,13 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
             const double d = reference_point_hull_distance(hull, p).distance;
             ASSERT_LE(d - radius, 1e-9 * (1 + radius)) << robot.urdf << " body " << body.name << " frame "
                                                        << volumes[level]["frame"];
+            // Within 2 % of the volume's size (its radius and its hull's extent) of the boundary.
+            const double size = radius + extent(hull);
+            near += d - radius > -0.02 * size;
+            // Negative control: the volume scaled by 0.9 about its centroid must miss some
+            // samples, or the check could not fail (p is in it iff c + (p − c)/0.9 is in V).
+            const Vec3 c = centroid(hull);
+            caught += reference_point_hull_distance(hull, c + (p - c) / 0.9).distance > radius;
             ++point_checks;
           }
         }
@@ -156,7 +176,18 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
       ++pair_checks;
     }
   }
-  std::printf("%s: %ld point checks, %ld pair checks\n", robot.urdf, point_checks, pair_checks);
+  std::printf("%s: %ld point checks (%.1f %% within 2 %% of the boundary, %.1f %% outside the shrunk volume), %ld pair "
+              "checks\n",
+              robot.urdf, point_checks, 100.0 * double(near) / double(point_checks),
+              100.0 * double(caught) / double(point_checks), pair_checks);
+  // Not vacuous: every body in every frame was sampled, and the samples reach the boundary.
+  long levels = 0;
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) levels += long(model.body_path(static_cast<int>(b)).size());
+  EXPECT_EQ(point_checks, 2 * 6 * 4 * levels);
+  EXPECT_EQ(pair_checks, model.pairs().empty() ? 0 : 2 * 25);
+  // Measured on the ten robots: 10–63 % near the boundary, 11–56 % outside the shrunk volume.
+  EXPECT_GE(double(near), 0.05 * double(point_checks));
+  EXPECT_GE(double(caught), 0.05 * double(point_checks));
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, SweepCheck, ::testing::ValuesIn(kRobots), [](const auto& info) {

@@ -26,6 +26,12 @@ double braking_position(double q0, double v0, double latency, double decel, doub
   return q1 + v0 * tb - std::copysign(0.5 * decel * tb * tb, v0);
 }
 
+// Measured shares (full sample counts): of the body points within 1 cm of their volume's
+// boundary, and of the weak-brake configurations that leave the intervals. The guards
+// ask for half of each.
+constexpr double kNearShare = 0.207;
+constexpr double kWeakOutsideShare = 1.0;
+
 TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
   const std::string data = KINSWEEP_TEST_DATA;
   LoadOptions options;
@@ -36,9 +42,10 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
   const Model model = load_model(data + "/panda/panda_primitives.urdf", options);
   Workspace ws(model, WorkspaceOptions{.volumes = VolumeSet::Every});  // every root volume is checked
   Rng rng(2026);
-  long configurations = 0, point_checks = 0;
+  long configurations = 0, point_checks = 0, near = 0, weak = 0, weak_outside = 0;
   const int per_trial = scaled(40, 4);  // configurations per braking state; KINSWEEP_TEST_SCALE
-  for (int trial = 0; trial < 25; ++trial) {
+  constexpr int kTrials = 25;
+  for (int trial = 0; trial < kTrials; ++trial) {
     State state = State::null(model);
     for (std::size_t i = 0; i < model.inputs().size(); ++i) {
       const Input& in = model.inputs()[i];
@@ -60,12 +67,25 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
         const auto edge = [&](double u) { return (rng() % 3 == 0) ? ((rng() % 2) ? u : -u) : uniform(rng, -u, u); };
         const double q0 = s.position + edge(b.position_uncertainty);
         const double v0 = s.velocity + edge(b.velocity_uncertainty);
-        const double decel = b.deceleration / b.safety_factor * ((rng() % 2) ? 1.0 : uniform(rng, 1, 3));
+        // Every 4th configuration brakes weaker than assumed (a third of the deceleration):
+        // the negative control, whose positions must leave the intervals.
+        const double decel = b.deceleration / b.safety_factor * (k % 4 == 3 ? 1.0 / 3.0 : (rng() % 2) ? 1.0 : uniform(rng, 1, 3));
         const double t = uniform(rng, 0, b.latency + std::abs(v0) / decel + 0.01);
         x[i] = braking_position(q0, v0, b.latency, decel, t);
         if (model.inputs()[i].limits) x[i] = std::clamp(x[i], model.inputs()[i].limits->lo, model.inputs()[i].limits->hi);
       }
       std::vector<Isometry> config(joints.size(), Isometry::Identity());
+      if (k % 4 == 3) {
+        ++weak;
+        bool outside = false;
+        for (std::size_t j = 0; j < joints.size(); ++j) {
+          if (joints[j].input < 0) continue;
+          const double q = joints[j].multiplier * x[static_cast<std::size_t>(joints[j].input)] + joints[j].offset;
+          outside |= q < ws.motions()[j].q.lo - 1e-12 || q > ws.motions()[j].q.hi + 1e-12;
+        }
+        weak_outside += outside;
+        continue;
+      }
       for (std::size_t j = 0; j < joints.size(); ++j) {
         if (joints[j].input < 0) continue;
         const double q = joints[j].multiplier * x[static_cast<std::size_t>(joints[j].input)] + joints[j].offset;
@@ -81,14 +101,23 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
         const int level = static_cast<int>(path.size()) - 1;
         const SschView v = ws.volume(b, level);
         const Vec3 p = forward(model, path, level, config, sample_body_point(rng, model.bodies()[b].shape));
-        ASSERT_LE(reference_point_hull_distance(v.points, p).distance - v.radius, 1e-9)
-            << model.bodies()[b].name;
+        const double excess = reference_point_hull_distance(v.points, p).distance - v.radius;
+        ASSERT_LE(excess, 1e-9) << model.bodies()[b].name;
+        near += excess > -0.01;  // within 1 cm of the volume's boundary
         ++point_checks;
       }
     }
   }
-  std::printf("simulated braking: %ld configurations, %ld body points inside their root volumes\n", configurations,
-              point_checks);
+  std::printf("simulated braking: %ld configurations, %ld body points inside their root volumes, %.1f %% within "
+              "1 cm of the boundary; weaker brakes left the intervals in %ld of %ld configurations\n",
+              configurations, point_checks, 100.0 * double(near) / double(point_checks), weak_outside, weak);
+  // Not vacuous: every configuration was checked, points reach the boundary, and brakes a
+  // third as strong as assumed leave the intervals (the check can fail).
+  EXPECT_EQ(configurations + weak, long(kTrials) * per_trial);
+  EXPECT_GE(configurations, 2 * weak);
+  EXPECT_GE(point_checks, configurations * long(model.bodies().size()));
+  EXPECT_GE(double(near), 0.5 * kNearShare * double(point_checks));
+  EXPECT_GE(double(weak_outside), 0.5 * kWeakOutsideShare * double(weak));
 }
 
 }  // namespace
