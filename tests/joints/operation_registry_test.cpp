@@ -18,6 +18,17 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+// The message of the Error that f() throws, or "" if it throws none.
+template <class F>
+std::string message(const F& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(OperationRegistry, EveryTypeBuildsAndRoundTrips) {
   for (const std::string& type : operation_types()) {
     if (type.starts_with("test_")) continue;  // registered by the user-type test below
@@ -74,14 +85,6 @@ TEST(OperationRegistry, UserTypesWorkWhereBuiltInsDo) {
   EXPECT_NE(operation_type_list(JointKind::Custom).find("test_still"), std::string::npos);
   EXPECT_EQ(operation_type_list(JointKind::Revolute).find("test_still"), std::string::npos);
 
-  auto message = [](const auto& f) -> std::string {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
-  };
   const auto still = [](const OperationSpec&, const Vec3&, std::optional<Interval>) -> JointOperationPtr {
     return std::make_shared<Still>(JointKind::Custom);
   };
@@ -115,14 +118,6 @@ TEST(OperationRegistry, ParsesParameters) {
 }
 
 TEST(OperationRegistry, RejectsInvalidSpecsNamingThem) {
-  auto message = [](const auto& f) -> std::string {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
-  };
   EXPECT_NE(message([] { parse_operation_spec("circ3"); }).find("circ3"), std::string::npos);
   EXPECT_NE(message([] { parse_operation_spec("circ2:4"); }).find("circ2"), std::string::npos);
   EXPECT_NE(message([] { parse_operation_spec("circn:1"); }).find("circn"), std::string::npos);
