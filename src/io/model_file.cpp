@@ -4,11 +4,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <set>
-#include <unordered_map>
 
 #include <yaml-cpp/yaml.h>
 
+#include "input_sources.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/fitting/mesh_hull.hpp"
 #include "kinsweep/geometry/primitives.hpp"
@@ -302,20 +301,9 @@ Settings read_settings(const Reader& r, const YAML::Node& root) {
 
 /// The joints the file adds, and how they become inputs.
 struct FileJoints {
-  std::vector<std::string> one_dof;  // file order
-  struct Mimic {
-    std::string joint, target;
-    double multiplier = 1.0, offset = 0.0;
-    YAML::Node node;
-  };
-  std::vector<Mimic> mimics;
-  struct Composite {
-    std::string name;
-    InputKind kind;
-    std::vector<std::string> joints;
-  };
-  std::vector<Composite> composites;
-  std::map<std::string, YAML::Node> loose;  // location/orientation/vehicle joints needing an input
+  InputSources sources;                           // file order
+  std::map<std::string, YAML::Node> mimic_nodes;  // joint -> its 'mimic' node, for errors
+  std::map<std::string, YAML::Node> loose;        // location/orientation/vehicle joints needing an input
 };
 
 void add_file_joint(const Reader& r, const YAML::Node& n, const std::string& key, const Settings& s,
@@ -378,12 +366,13 @@ void add_file_joint(const Reader& r, const YAML::Node& n, const std::string& key
       const std::string mkey = Reader::join(jkey, "mimic");
       r.map(m, mkey, {"joint", "multiplier", "offset"});
       if (!m["joint"]) r.fail(m, mkey, "missing 'joint'");
-      FileJoints::Mimic mimic{name, r.string(m["joint"], Reader::join(mkey, "joint")), 1.0, 0.0, m};
+      MimicLink mimic{name, r.string(m["joint"], Reader::join(mkey, "joint"))};
       if (m["multiplier"]) mimic.multiplier = r.number(m["multiplier"], Reader::join(mkey, "multiplier"));
       if (m["offset"]) mimic.offset = r.number(m["offset"], Reader::join(mkey, "offset"));
-      out.mimics.push_back(std::move(mimic));
+      out.sources.mimics.push_back(std::move(mimic));
+      out.mimic_nodes[name] = m;
     } else {
-      out.one_dof.push_back(name);
+      out.sources.one_dof.push_back(name);
     }
   } else if (type == "fixed") {
     spec.kind = JointKind::Fixed;
@@ -395,12 +384,12 @@ void add_file_joint(const Reader& r, const YAML::Node& n, const std::string& key
         builder.add_joint(spec);
         return;
       }
-      out.composites.push_back(
+      out.sources.composites.push_back(
           {name, InputKind::Planar, add_planar_joints(builder, name, parent, child, X, o.planar, o.joint_ops)});
     });
   } else if (type == "floating") {
     context([&] {
-      out.composites.push_back(
+      out.sources.composites.push_back(
           {name, InputKind::Floating, add_floating_joints(builder, name, parent, child, X, o.floating, o.joint_ops)});
     });
   } else if (type == "location" || type == "orientation" || type == "vehicle") {
@@ -465,40 +454,18 @@ VehicleBraking vehicle_braking_for(const Reader& r, const Settings& s, const std
 
 void add_file_inputs(const Reader& r, const YAML::Node& root, const Settings& s, ModelBuilder& builder,
                      FileJoints& joints) {
-  // Mimics: resolve chains to a joint of this file that owns an input.
-  std::unordered_map<std::string, const FileJoints::Mimic*> mimic_of;
-  for (const auto& m : joints.mimics) mimic_of[m.joint] = &m;
-  const std::set<std::string> masters(joints.one_dof.begin(), joints.one_dof.end());
-  std::unordered_map<std::string, std::vector<ModelBuilder::Drive>> drives_of;
-  for (const auto& m : joints.mimics) {
-    double mult = 1.0, off = 0.0;
-    std::string target = m.joint;
-    std::set<std::string> seen{target};
-    while (mimic_of.count(target)) {
-      const FileJoints::Mimic& step = *mimic_of[target];
-      off += mult * step.offset;
-      mult *= step.multiplier;
-      target = step.target;
-      if (!seen.insert(target).second) r.fail(m.node, "joints." + m.joint + ".mimic", "mimic cycle");
-    }
-    if (!masters.count(target))
-      r.fail(m.node, "joints." + m.joint + ".mimic",
-             "'" + target + "' is not a revolute, continuous or prismatic joint of this file");
-    drives_of[target].push_back({m.joint, mult, off});
-  }
-  for (const std::string& name : joints.one_dof) {
-    std::vector<ModelBuilder::Drive> drives{{name, 1.0, 0.0}};
-    if (const auto it = drives_of.find(name); it != drives_of.end())
-      drives.insert(drives.end(), it->second.begin(), it->second.end());
-    const Joint& joint = builder.peek().joints()[static_cast<std::size_t>(builder.peek().find_joint(name))];
-    builder.add_input(name, InputKind::OneDof, drives, joint.limits, braking_for(r, s, name, joint.kind));
-  }
-  for (const auto& c : joints.composites) {
-    std::vector<ModelBuilder::Drive> drives;
-    for (const std::string& j : c.joints) drives.push_back({j, 1.0, 0.0});
-    builder.add_input(c.name, c.kind, drives, std::nullopt, JointBraking{},
-                      c.kind == InputKind::Planar ? vehicle_braking_for(r, s, c.name) : VehicleBraking{});
-  }
+  InputCallbacks callbacks;
+  callbacks.braking = [&](const std::string& name, JointKind kind) { return braking_for(r, s, name, kind); };
+  callbacks.vehicle_braking = [&](const std::string& name, InputKind kind) {
+    return kind == InputKind::Planar ? vehicle_braking_for(r, s, name) : VehicleBraking{};
+  };
+  callbacks.fail = [&](const MimicLink& m, MimicFault fault, const std::string& target) {
+    const std::string key = "joints." + m.joint + ".mimic";
+    if (fault == MimicFault::Cycle) r.fail(joints.mimic_nodes.at(m.joint), key, "mimic cycle");
+    r.fail(joints.mimic_nodes.at(m.joint), key,
+           "'" + target + "' is not a revolute, continuous or prismatic joint of this file");
+  };
+  add_inputs(builder, joints.sources, callbacks);
 
   // Explicit inputs group loose location/orientation/vehicle joints.
   if (const YAML::Node inputs = root["inputs"]) {

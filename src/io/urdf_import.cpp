@@ -15,6 +15,7 @@
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "input_sources.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/fitting/mesh_hull.hpp"
 
@@ -367,35 +368,6 @@ Ssch collision_ssch_cached(const UrdfCollision& c, const CylinderOptions& cylind
   return transformed(c.X_link_geometry, s_geometry);
 }
 
-/// Follows mimic references to the joint that owns the input; composes
-/// q = m·q_master + o along the chain.
-struct MimicSource {
-  std::string master;
-  double multiplier = 1.0;
-  double offset = 0.0;
-};
-
-MimicSource resolve_mimic(const ParsedUrdf& urdf, const std::string& joint) {
-  MimicSource src{joint, 1.0, 0.0};
-  std::set<std::string> seen{joint};
-  for (urdf::JointConstSharedPtr j = urdf.model->getJoint(joint); j && j->mimic;) {
-    const std::string& target = j->mimic->joint_name;
-    const std::string where = urdf.path + ": joint '" + joint + "' <mimic joint=\"" + target + "\">";
-    require(seen.insert(target).second, where + ": mimic cycle");
-    const urdf::JointConstSharedPtr t = urdf.model->getJoint(target);
-    require(t != nullptr, where + ": unknown joint");
-    require(t->type == urdf::Joint::REVOLUTE || t->type == urdf::Joint::CONTINUOUS ||
-                t->type == urdf::Joint::PRISMATIC,
-            where + ": the mimicked joint must be revolute, continuous or prismatic");
-    // q_joint = m·q_target + o with q_target = m'·q_next + o'.
-    src.offset = src.offset + src.multiplier * j->mimic->offset;
-    src.multiplier = src.multiplier * j->mimic->multiplier;
-    src.master = target;
-    j = t;
-  }
-  return src;
-}
-
 const OperationSpec& op_for(const std::map<std::string, OperationSpec>& joint_ops, const std::string& joint,
                             const OperationSpec& fallback) {
   const auto it = joint_ops.find(joint);
@@ -413,12 +385,7 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
   }
 
   std::vector<std::string> one_dof;  // in depth-first order
-  struct Composite {
-    std::string name;
-    InputKind kind;
-    std::vector<std::string> joints;
-  };
-  std::vector<Composite> composites;
+  std::vector<CompositeInput> composites;
   std::set<std::string> abstract_joints;
 
   auto add = [&](ModelBuilder::JointSpec spec) {
@@ -502,39 +469,37 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
   visit(root);
 
   // Inputs: one per 1-DOF joint that mimics no other, driving its mimics too.
-  std::unordered_map<std::string, std::vector<ModelBuilder::Drive>> mimics;
-  std::vector<std::string> masters;
+  InputSources sources;
   for (const std::string& name : one_dof) {
-    const MimicSource src = resolve_mimic(urdf, name);
-    if (src.master == name) {
-      masters.push_back(name);
-    } else {
-      mimics[src.master].push_back({name, src.multiplier, src.offset});
-    }
+    const urdf::JointConstSharedPtr j = urdf.model->getJoint(name);
+    if (j->mimic)
+      sources.mimics.push_back({name, j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset});
+    else
+      sources.one_dof.push_back(name);
   }
-  std::set<std::string> inputs;
-  for (const std::string& name : masters) {
-    std::vector<ModelBuilder::Drive> drives{{name, 1.0, 0.0}};
-    if (const auto it = mimics.find(name); it != mimics.end())
-      drives.insert(drives.end(), it->second.begin(), it->second.end());
-    const Joint& joint = builder.peek().joints()[static_cast<std::size_t>(builder.peek().find_joint(name))];
-    JointBraking braking =
-        joint.kind == JointKind::Revolute ? options.revolute_braking : options.prismatic_braking;
+  sources.composites = std::move(composites);
+  InputCallbacks callbacks;
+  callbacks.braking = [&](const std::string& name, JointKind kind) {
+    JointBraking braking = kind == JointKind::Revolute ? options.revolute_braking : options.prismatic_braking;
     if (const auto it = options.input_braking.find(name); it != options.input_braking.end()) braking = it->second;
-    if (options.adjust_braking) options.adjust_braking(name, joint.kind, braking);
-    builder.add_input(name, InputKind::OneDof, drives, joint.limits, braking);
-    inputs.insert(name);
-  }
-  for (const Composite& c : composites) {
-    std::vector<ModelBuilder::Drive> drives;
-    for (const std::string& j : c.joints) drives.push_back({j, 1.0, 0.0});
+    if (options.adjust_braking) options.adjust_braking(name, kind, braking);
+    return braking;
+  };
+  callbacks.vehicle_braking = [&](const std::string& name, InputKind kind) {
     VehicleBraking vb = options.vehicle_braking;
-    if (const auto it = options.input_vehicle_braking.find(c.name); it != options.input_vehicle_braking.end())
+    if (const auto it = options.input_vehicle_braking.find(name); it != options.input_vehicle_braking.end())
       vb = it->second;
-    if (c.kind == InputKind::Planar && options.adjust_vehicle_braking) options.adjust_vehicle_braking(c.name, vb);
-    builder.add_input(c.name, c.kind, drives, std::nullopt, JointBraking{}, vb);
-    inputs.insert(c.name);
-  }
+    if (kind == InputKind::Planar && options.adjust_vehicle_braking) options.adjust_vehicle_braking(name, vb);
+    return vb;
+  };
+  callbacks.fail = [&](const MimicLink& link, MimicFault fault, const std::string& target) {
+    const std::string where = urdf.path + ": joint '" + link.joint + "' <mimic joint=\"" + target + "\">";
+    if (fault == MimicFault::Cycle) throw Error(where + ": mimic cycle");
+    if (!urdf.model->getJoint(target)) throw Error(where + ": unknown joint");
+    throw Error(where + ": the mimicked joint must be revolute, continuous or prismatic");
+  };
+  const std::vector<std::string> input_names = add_inputs(builder, sources, callbacks);
+  const std::set<std::string> inputs(input_names.begin(), input_names.end());
 
   if (options.collision) {
     MeshCache cache;

@@ -385,6 +385,56 @@ TEST(ModelFile, ErrorsNameFileLineAndKey) {
   }
 }
 
+// Both loaders turn joints into inputs through one routine (src/io/input_sources.hpp):
+// chains of mimics compose to their master alike, and a broken chain names the joint.
+TEST(ModelFile, MimicChainsComposeAlikeInBothLoadersAndBrokenOnesNameTheJoint) {
+  TempDir dir("mimic_chains");
+  const auto urdf = [](const std::string& mimic_b, const std::string& mimic_c) {
+    const std::string limit = R"(<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>)";
+    return R"(<?xml version="1.0"?><robot name="m"><link name="w"/><link name="a"/><link name="b"/><link name="c"/><link name="f"/>
+      <joint name="ja" type="revolute"><parent link="w"/><child link="a"/>)" + limit + R"(</joint>
+      <joint name="jb" type="revolute"><parent link="a"/><child link="b"/>)" + limit + mimic_b + R"(</joint>
+      <joint name="jc" type="revolute"><parent link="b"/><child link="c"/>)" + limit + mimic_c + R"(</joint>
+      <joint name="jf" type="fixed"><parent link="w"/><child link="f"/></joint></robot>)";
+  };
+  const auto yaml = [](const std::string& mimic_b, const std::string& mimic_c) {
+    return "root: w\njoints:\n"
+           "  - {name: ja, type: revolute, parent: w, child: a, axis: [0, 0, 1], limits: [-1, 1]}\n"
+           "  - {name: jb, type: revolute, parent: a, child: b, axis: [0, 0, 1], limits: [-1, 1]" + mimic_b + "}\n"
+           "  - {name: jc, type: revolute, parent: b, child: c, axis: [0, 0, 1], limits: [-1, 1]" + mimic_c + "}\n"
+           "  - {name: jf, type: fixed, parent: w, child: f}\n";
+  };
+  // jc = 2·jb + 0.1 and jb = 0.5·ja + 0.01, so jc = 1.0·ja + 0.12: one input drives all three.
+  const Model from_urdf = load_model(dir.write("chain.urdf", urdf(R"(<mimic joint="ja" multiplier="0.5" offset="0.01"/>)",
+                                                                  R"(<mimic joint="jb" multiplier="2" offset="0.1"/>)")));
+  const Model from_yaml = load_model(dir.write("chain.yaml", yaml(", mimic: {joint: ja, multiplier: 0.5, offset: 0.01}",
+                                                                  ", mimic: {joint: jb, multiplier: 2, offset: 0.1}")));
+  for (const Model* m : {&from_urdf, &from_yaml}) {
+    ASSERT_EQ(m->inputs().size(), 1u);
+    EXPECT_EQ(input(*m, "ja").joints.size(), 3u);
+    EXPECT_DOUBLE_EQ(joint(*m, "jc").multiplier, 1.0);
+    EXPECT_DOUBLE_EQ(joint(*m, "jc").offset, 0.12);
+    EXPECT_DOUBLE_EQ(joint(*m, "jb").offset, 0.01);
+  }
+
+  struct Case {
+    std::string label, file;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+      {"urdf_cycle", dir.write("cycle.urdf", urdf(R"(<mimic joint="jc"/>)", R"(<mimic joint="jb"/>)")), {"mimic cycle", "joint 'j"}},
+      {"urdf_unknown", dir.write("unknown.urdf", urdf(R"(<mimic joint="ghost"/>)", "")), {"joint 'jb'", "ghost", "unknown joint"}},
+      {"urdf_fixed", dir.write("fixed.urdf", urdf(R"(<mimic joint="jf"/>)", "")), {"joint 'jb'", "jf", "revolute, continuous or prismatic"}},
+      {"yaml_cycle", dir.write("cycle.yaml", yaml(", mimic: {joint: jc}", ", mimic: {joint: jb}")), {"mimic cycle", "joints.j", ":"}},
+      {"yaml_fixed", dir.write("fixed.yaml", yaml(", mimic: {joint: jf}", "")), {"joints.jb.mimic", "'jf'", ":4:"}},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = error_of([&] { load_model(c.file); });
+    EXPECT_NE(msg.find(c.file), std::string::npos) << c.label << ": " << msg;
+    for (const std::string& e : c.expect) EXPECT_NE(msg.find(e), std::string::npos) << c.label << ": " << msg;
+  }
+}
+
 // The Panda's hand is welded to link 7 through two fixed joints, and their primitive
 // volumes overlap: without skipping, that pair alone would stop the robot in every
 // posture. It is left out, and the loader names the two links once.
