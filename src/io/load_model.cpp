@@ -83,7 +83,7 @@ Model load_model(const std::string& path, const LoadOptions& options) {
     try {
       spec = parse_operation_spec(text);
     } catch (const Error& e) {
-      throw Error(what + ": " + e.what());
+      throw Error(ErrorContext::of_joint(j.name), what + ": " + e.what());
     }
     builder.set_operation(j.name, make_joint_operation(j.name, j.kind, spec, j.axis, j.limits));
   };
@@ -95,8 +95,8 @@ Model load_model(const std::string& path, const LoadOptions& options) {
   }
   for (const auto& [name, text] : options.joint_ops) {
     const int index = builder.peek().find_joint(name);
-    require(index >= 0, path + ": operation override for unknown joint '" + name + "'");
-    replace(builder.peek().joints()[static_cast<std::size_t>(index)], text, "operation override for joint '" + name + "'");
+    require(index >= 0, ErrorContext::of_file(path), "operation override for unknown joint '" + name + "'");
+    replace(builder.peek().joints()[static_cast<std::size_t>(index)], text, "operation override");
   }
   if (options.safety_distance) builder.set_safety_distance(*options.safety_distance);
 

@@ -27,15 +27,24 @@ class Reader {
 
   const std::string& file() const { return file_; }
 
-  std::string where(const YAML::Node& n, const std::string& key) const {
+  /// Where node `n` (at key path `key`) is: the file, its line, the key.
+  ErrorContext where(const YAML::Node& n, const std::string& key) const {
     const YAML::Mark mark = n.Mark();
-    std::string out = file_;
-    if (mark.line >= 0) out += ":" + std::to_string(mark.line + 1);
-    return out + ": '" + key + "'";
+    return ErrorContext::of_file(file_, mark.line >= 0 ? mark.line + 1 : 0, key);
   }
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& message) const {
-    throw Error(where(n, key) + ": " + message);
+    throw Error(where(n, key), message);
+  }
+
+  /// An error from below (a builder or a loader) placed at `key`: one this file raised is
+  /// placed already; one without a file keeps its joint; one of another file (a URDF the
+  /// model file names) is nested whole.
+  [[noreturn]] void rethrow_at(const Error& e, const YAML::Node& n, const std::string& key) const {
+    if (e.context().file == file_) throw e;
+    const ErrorContext at = where(n, key);
+    if (e.context().file.empty()) throw e.at(at.file, at.line, at.key);
+    throw Error(at, e.what());
   }
 
   void map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
@@ -339,9 +348,7 @@ void add_file_joint(const Reader& r, const YAML::Node& n, const std::string& key
     try {
       f();
     } catch (const Error& e) {
-      const std::string what = e.what();
-      if (what.rfind(r.file(), 0) == 0) throw;
-      r.fail(n, jkey, what);
+      r.rethrow_at(e, n, jkey);
     }
   };
 
@@ -584,9 +591,7 @@ void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& 
         if (n["radius"]) shape.radius = r.non_negative(n["radius"], Reader::join(bkey, "radius"));
       }
     } catch (const Error& e) {
-      const std::string what = e.what();
-      if (what.rfind(r.file(), 0) == 0) throw;
-      r.fail(n, bkey, what);
+      r.rethrow_at(e, n, bkey);
     }
     if (n["padding"]) shape.radius += r.non_negative(n["padding"], Reader::join(bkey, "padding"));
     try {
@@ -601,16 +606,16 @@ void add_file_bodies(const Reader& r, const YAML::Node& bodies, const Settings& 
 
 ModelFile read_model_file(const std::string& path, const ModelFileOverrides& overrides) {
   std::error_code ec;
-  require(fs::is_regular_file(path, ec), path + ": model file not found");
+  require(fs::is_regular_file(path, ec), ErrorContext::of_file(path), "model file not found");
   YAML::Node loaded;
   try {
     loaded = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
-    throw Error(path + ": malformed YAML: " + e.what());
+    throw Error(ErrorContext::of_file(path), std::string("malformed YAML: ") + e.what());
   }
   const YAML::Node root = loaded;  // const: lookups never insert keys
   const Reader r(path);
-  if (!root.IsMap()) throw Error(path + ": expected a YAML mapping at the top level");
+  if (!root.IsMap()) throw Error(ErrorContext::of_file(path), "expected a YAML mapping at the top level");
 
   try {
     r.map(root, "",
@@ -659,7 +664,8 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
       }
       append_urdf(*builder, urdf, urdf_options);
     } else {
-      if (!root["root"]) throw Error(path + ": needs 'urdf' or 'root' (the root frame of a tree defined here)");
+      if (!root["root"])
+        throw Error(ErrorContext::of_file(path), "needs 'urdf' or 'root' (the root frame of a tree defined here)");
       if (root["mount"]) r.fail(root["mount"], "mount", "'mount' needs 'urdf'");
       const std::string name = name_given.empty() ? fs::path(path).stem().string() : name_given;
       builder.emplace(r.string(root["root"], "root"), name);
@@ -743,11 +749,9 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
     }
     return ModelFile{std::move(*builder), std::move(filter), std::move(warnings), std::move(home)};
   } catch (const Error& e) {
-    const std::string what = e.what();
-    if (what.rfind(path, 0) == 0) throw;
-    throw Error(path + ": " + what);
+    throw e.in_file(path);
   } catch (const YAML::Exception& e) {
-    throw Error(path + ": " + e.what());
+    throw Error(ErrorContext::of_file(path), e.what());
   }
 }
 

@@ -28,22 +28,22 @@ namespace fs = std::filesystem;
 
 JointOperationPtr make_joint_operation(const std::string& joint, JointKind kind, const OperationSpec& spec,
                                        const Vec3& axis, std::optional<Interval> limits) {
-  const std::string where = "joint '" + joint + "' (" + to_string(kind) + ")";
+  const ErrorContext where = ErrorContext::of_joint(joint);
+  const std::string on = std::string(to_string(kind)) + " joint: ";
   JointKind serves;
   try {
     serves = operation_joint_kind(spec.type);
   } catch (const Error& e) {
-    throw Error(where + ": " + e.what());
+    throw Error(where, on + e.what());
   }
-  require(serves == kind,
-          where + ": operation '" + spec.type + "' is for " + to_string(serves) + " joints");
+  require(serves == kind, where, on + "operation '" + spec.type + "' is for " + to_string(serves) + " joints");
   JointOperationPtr op;
   try {
     op = make_operation(spec, axis, limits);
   } catch (const Error& e) {
-    throw Error(where + ": operation '" + spec.type + "': " + e.what());
+    throw Error(where, on + "operation '" + spec.type + "': " + e.what());
   }
-  require(op != nullptr, where + ": operation '" + spec.type + "' could not be created");
+  require(op != nullptr, where, on + "operation '" + spec.type + "' could not be created");
   return op;
 }
 
@@ -62,9 +62,9 @@ struct ParsedUrdf {
 
 std::string read_text(const std::string& path) {
   std::error_code ec;
-  require(fs::is_regular_file(path, ec), path + ": file not found");
+  require(fs::is_regular_file(path, ec), ErrorContext::of_file(path), "file not found");
   std::ifstream in(path, std::ios::binary);
-  require(in.good(), path + ": cannot be opened");
+  require(in.good(), ErrorContext::of_file(path), "cannot be opened");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -72,7 +72,7 @@ std::string read_text(const std::string& path) {
 
 /// Numeric attribute `attr` of `e`: `count` whitespace-separated finite numbers.
 void check_numbers(const tinyxml2::XMLElement& e, const char* attr, int count, bool non_negative,
-                   const std::string& where) {
+                   const ErrorContext& file, const std::string& where) {
   const char* value = e.Attribute(attr);
   if (value == nullptr) return;
   const std::string text(value);
@@ -88,98 +88,99 @@ void check_numbers(const tinyxml2::XMLElement& e, const char* attr, int count, b
     // from_chars rejects a leading '+', which XML number attributes may carry.
     const char* start = (*p == '+') ? p + 1 : p;
     const auto [next, ec] = std::from_chars(start, end, x);
-    require(ec == std::errc() && (next == end || std::isspace(static_cast<unsigned char>(*next))),
+    require(ec == std::errc() && (next == end || std::isspace(static_cast<unsigned char>(*next))), file,
             ctx + ": not a number");
-    require(std::isfinite(x), ctx + ": non-finite value");
-    require(!non_negative || x >= 0.0, ctx + ": must be >= 0");
+    require(std::isfinite(x), file, ctx + ": non-finite value");
+    require(!non_negative || x >= 0.0, file, ctx + ": must be >= 0");
     ++got;
     p = next;
   }
-  require(got == count, ctx + ": expected " + std::to_string(count) + " number" + (count > 1 ? "s" : ""));
+  require(got == count, file, ctx + ": expected " + std::to_string(count) + " number" + (count > 1 ? "s" : ""));
 }
 
 /// Checks every number under a <link> or <joint> element, recursively.
-void check_element_numbers(const tinyxml2::XMLElement& e, const std::string& where) {
+void check_element_numbers(const tinyxml2::XMLElement& e, const ErrorContext& file, const std::string& where) {
   const std::string name = e.Name();
   if (name == "origin") {
-    check_numbers(e, "xyz", 3, false, where);
-    check_numbers(e, "rpy", 3, false, where);
+    check_numbers(e, "xyz", 3, false, file, where);
+    check_numbers(e, "rpy", 3, false, file, where);
   } else if (name == "axis") {
-    check_numbers(e, "xyz", 3, false, where);
+    check_numbers(e, "xyz", 3, false, file, where);
   } else if (name == "limit") {
-    for (const char* a : {"lower", "upper"}) check_numbers(e, a, 1, false, where);
-    for (const char* a : {"effort", "velocity"}) check_numbers(e, a, 1, true, where);
+    for (const char* a : {"lower", "upper"}) check_numbers(e, a, 1, false, file, where);
+    for (const char* a : {"effort", "velocity"}) check_numbers(e, a, 1, true, file, where);
   } else if (name == "mimic") {
-    for (const char* a : {"multiplier", "offset"}) check_numbers(e, a, 1, false, where);
+    for (const char* a : {"multiplier", "offset"}) check_numbers(e, a, 1, false, file, where);
   } else if (name == "box") {
-    check_numbers(e, "size", 3, true, where);
+    check_numbers(e, "size", 3, true, file, where);
   } else if (name == "sphere") {
-    check_numbers(e, "radius", 1, true, where);
+    check_numbers(e, "radius", 1, true, file, where);
   } else if (name == "cylinder") {
-    check_numbers(e, "radius", 1, true, where);
-    check_numbers(e, "length", 1, true, where);
+    check_numbers(e, "radius", 1, true, file, where);
+    check_numbers(e, "length", 1, true, file, where);
   } else if (name == "mesh") {
-    check_numbers(e, "scale", 3, false, where);
+    check_numbers(e, "scale", 3, false, file, where);
   } else if (name == "dynamics") {
-    for (const char* a : {"damping", "friction"}) check_numbers(e, a, 1, false, where);
+    for (const char* a : {"damping", "friction"}) check_numbers(e, a, 1, false, file, where);
   } else if (name == "safety_controller") {
     for (const char* a : {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"})
-      check_numbers(e, a, 1, false, where);
+      check_numbers(e, a, 1, false, file, where);
   } else if (name == "mass") {
-    check_numbers(e, "value", 1, false, where);
+    check_numbers(e, "value", 1, false, file, where);
   } else if (name == "inertia") {
-    for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) check_numbers(e, a, 1, false, where);
+    for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) check_numbers(e, a, 1, false, file, where);
   }
   for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
-    check_element_numbers(*c, where);
+    check_element_numbers(*c, file, where);
 }
 
 ParsedUrdf parse_urdf(const std::string& path) {
   ParsedUrdf out;
   out.path = path;
   out.dir = fs::absolute(fs::path(path)).parent_path();
+  const ErrorContext file = ErrorContext::of_file(path);
   const std::string text = read_text(path);
 
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
-    throw Error(path + ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+    throw Error(file, std::string("malformed XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  require(robot != nullptr, path + ": no <robot> element");
+  require(robot != nullptr, file, "no <robot> element");
 
   static const std::set<std::string> known_types = {"revolute", "continuous", "prismatic",
                                                     "fixed",    "floating",   "planar"};
   std::map<std::string, std::string> parent_of;  // child link -> parent link, by the joints
-  std::map<std::string, std::string> joint_of;   // child link -> "<file>: joint 'name' (line N)"
+  std::map<std::string, std::string> joint_of;   // child link -> "joint 'name' (line N)"
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Name();
     if (tag != "link" && tag != "joint") continue;
     const char* name_attr = e->Attribute("name");
     const std::string line = " (line " + std::to_string(e->GetLineNum()) + ")";
-    require(name_attr != nullptr && *name_attr != '\0', path + ": <" + tag + "> without a name" + line);
+    require(name_attr != nullptr && *name_attr != '\0', file, "<" + tag + "> without a name" + line);
     const std::string name = name_attr;
-    const std::string where = path + ": " + tag + " '" + name + "'";
+    const std::string where = tag + " '" + name + "'";
     // '&' is where XML readers part ways (urdfdom's drops an invalid entity that tinyxml2
     // keeps), so the tree checked here could differ from the one urdfdom builds.
-    require(name.find('&') == std::string::npos, where + ": a name with '&'" + line);
-    check_element_numbers(*e, where);
+    require(name.find('&') == std::string::npos, file, where + ": a name with '&'" + line);
+    check_element_numbers(*e, file, where);
     if (tag == "link") {
       out.link_order.push_back(name);
       continue;
     }
     const char* type_attr = e->Attribute("type");
     const std::string type = type_attr ? type_attr : "";
-    require(known_types.count(type) > 0, where + ": unknown joint type '" + type + "'" + line);
+    require(known_types.count(type) > 0, file, where + ": unknown joint type '" + type + "'" + line);
     if (type == "revolute" || type == "prismatic")
-      require(e->FirstChildElement("limit") != nullptr, where + ": a " + type + " joint needs a <limit>" + line);
+      require(e->FirstChildElement("limit") != nullptr, file, where + ": a " + type + " joint needs a <limit>" + line);
     for (const char* role : {"parent", "child"}) {
       const tinyxml2::XMLElement* r = e->FirstChildElement(role);
-      require(r != nullptr && r->Attribute("link") != nullptr, where + ": missing <" + role + " link=...>" + line);
+      require(r != nullptr && r->Attribute("link") != nullptr, file, where + ": missing <" + role + " link=...>" + line);
       require(std::string(r->Attribute("link")).find('&') == std::string::npos,
-              where + ": <" + role + "> names a link with '&'" + line);
+              file, where + ": <" + role + "> names a link with '&'" + line);
     }
     const std::string child = e->FirstChildElement("child")->Attribute("link");
     require(parent_of.emplace(child, e->FirstChildElement("parent")->Attribute("link")).second,
-            where + ": link '" + child + "' is already the child of another joint" + line);
+            file, where + ": link '" + child + "' is already the child of another joint" + line);
     joint_of[child] = where + line;
     out.joint_order.push_back(name);
   }
@@ -187,21 +188,21 @@ ParsedUrdf parse_urdf(const std::string& path) {
   // and joints naming links the file does not have.
   const std::set<std::string> links(out.link_order.begin(), out.link_order.end());
   for (const auto& [child, parent] : parent_of) {
-    require(links.count(parent) > 0, joint_of[child] + ": <parent> names link '" + parent + "', which the file does not define");
-    require(links.count(child) > 0, joint_of[child] + ": <child> names link '" + child + "', which the file does not define");
+    require(links.count(parent) > 0, file, joint_of[child] + ": <parent> names link '" + parent + "', which the file does not define");
+    require(links.count(child) > 0, file, joint_of[child] + ": <child> names link '" + child + "', which the file does not define");
   }
   for (const auto& entry : parent_of) {
     std::string link = entry.first;
     for (std::size_t steps = 0; parent_of.count(link); ++steps) {
       link = parent_of.at(link);
       require(steps < parent_of.size() && link != entry.first,
-              path + ": kinematic loop through link '" + entry.first + "' (a URDF must be a tree)");
+              file, "kinematic loop through link '" + entry.first + "' (a URDF must be a tree)");
     }
   }
 
   out.model = urdf::parseURDF(text);
   require(out.model != nullptr && out.model->getRoot() != nullptr,
-          path + ": not a valid URDF (urdfdom rejected it; its reason is printed on stderr)");
+          file, "not a valid URDF (urdfdom rejected it; its reason is printed on stderr)");
   return out;
 }
 
@@ -231,7 +232,7 @@ std::string package_xml_name(const fs::path& dir) {
 }
 
 std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& options, const std::string& filename,
-                              const std::string& where) {
+                              const ErrorContext& file, const std::string& where) {
   std::error_code ec;
   if (has_prefix(filename, "file://")) return filename.substr(7);
   if (!has_prefix(filename, "package://")) {
@@ -240,7 +241,7 @@ std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& o
   }
   const std::string rest = filename.substr(10);
   const auto slash = rest.find('/');
-  require(slash != std::string::npos && slash > 0, where + ": malformed package URI '" + filename + "'");
+  require(slash != std::string::npos && slash > 0, file, where + ": malformed package URI '" + filename + "'");
   const std::string package = rest.substr(0, slash);
   const std::string inner = rest.substr(slash + 1);
   // The order of ROS tools and Pinocchio: the caller's map, ROS_PACKAGE_PATH,
@@ -279,7 +280,7 @@ std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& o
     if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
   std::string tried;
   for (const fs::path& c : candidates) tried += "\n  " + c.string();
-  throw Error(where + ": mesh '" + filename + "' not found; tried:" + tried);
+  throw Error(file, where + ": mesh '" + filename + "' not found; tried:" + tried);
 }
 
 std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const UrdfImportOptions& options) {
@@ -293,10 +294,11 @@ std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const Urdf
       UrdfCollision u;
       u.link = link_name;
       u.body = elements.size() == 1 ? link_name : link_name + "#" + std::to_string(k);
-      const std::string where = urdf.path + ": link '" + link_name + "' collision " + std::to_string(k);
-      require(c && c->geometry, where + ": no geometry");
+      const ErrorContext file = ErrorContext::of_file(urdf.path);
+      const std::string where = "link '" + link_name + "' collision " + std::to_string(k);
+      require(c && c->geometry, file, where + ": no geometry");
       u.X_link_geometry = to_isometry(c->origin);
-      require(u.X_link_geometry.matrix().allFinite(), where + ": non-finite <origin>");
+      require(u.X_link_geometry.matrix().allFinite(), file, where + ": non-finite <origin>");
       switch (c->geometry->type) {
         case urdf::Geometry::BOX: {
           const auto& b = static_cast<const urdf::Box&>(*c->geometry);
@@ -318,16 +320,16 @@ std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const Urdf
         case urdf::Geometry::MESH: {
           const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
           u.shape = UrdfCollision::Shape::Mesh;
-          u.mesh_file = resolve_mesh_path(urdf, options, m.filename, where);
+          u.mesh_file = resolve_mesh_path(urdf, options, m.filename, file, where);
           u.mesh_scale = Vec3(m.scale.x, m.scale.y, m.scale.z);
-          require(u.mesh_scale.allFinite(), where + ": non-finite mesh scale");
+          require(u.mesh_scale.allFinite(), file, where + ": non-finite mesh scale");
           std::error_code ec;
           require(fs::is_regular_file(u.mesh_file, ec),
-                  where + ": mesh file '" + u.mesh_file + "' (from '" + m.filename + "') not found");
+                  file, where + ": mesh file '" + u.mesh_file + "' (from '" + m.filename + "') not found");
           break;
         }
         default:
-          throw Error(where + ": unsupported geometry type");
+          throw Error(file, where + ": unsupported geometry type");
       }
       out.push_back(std::move(u));
     }
@@ -376,7 +378,8 @@ const OperationSpec& op_for(const std::map<std::string, OperationSpec>& joint_op
 
 void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImportOptions& options) {
   const std::string root = urdf.model->getRoot()->name;
-  require(builder.has_frame(root), urdf.path + ": the builder has no frame for the root link '" + root + "'");
+  const ErrorContext file = ErrorContext::of_file(urdf.path);
+  require(builder.has_frame(root), file, "the builder has no frame for the root link '" + root + "'");
 
   std::unordered_map<std::string, std::vector<std::string>> children;  // parent link -> joints
   for (const std::string& name : urdf.joint_order) {
@@ -398,9 +401,9 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
     if (it == children.end()) return;
     for (const std::string& name : it->second) {
       const urdf::JointConstSharedPtr j = urdf.model->getJoint(name);
-      const std::string where = urdf.path + ": joint '" + name + "'";
+      const ErrorContext where = ErrorContext::of_joint(name, urdf.path);
       const Isometry X_parent_joint = to_isometry(j->parent_to_joint_origin_transform);
-      require(X_parent_joint.matrix().allFinite(), where + ": non-finite <origin>");
+      require(X_parent_joint.matrix().allFinite(), where, "non-finite <origin>");
       const Vec3 axis_raw(j->axis.x, j->axis.y, j->axis.z);
       const std::string& parent = j->parent_link_name;
       const std::string& child = j->child_link_name;
@@ -414,13 +417,13 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:
         case urdf::Joint::PRISMATIC: {
-          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where + ": zero <axis>");
+          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where, "zero <axis>");
           const bool revolute = j->type != urdf::Joint::PRISMATIC;
           spec.kind = revolute ? JointKind::Revolute : JointKind::Prismatic;
           spec.axis = axis_raw.normalized();
           if (j->type != urdf::Joint::CONTINUOUS && j->limits) {
             require(j->limits->lower <= j->limits->upper,
-                    where + ": <limit> lower " + std::to_string(j->limits->lower) + " > upper " +
+                    where, "<limit> lower " + std::to_string(j->limits->lower) + " > upper " +
                         std::to_string(j->limits->upper));
             spec.limits = Interval{j->limits->lower, j->limits->upper};
           }
@@ -435,10 +438,10 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
           add(spec);
           break;
         case urdf::Joint::PLANAR: {
-          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where + ": zero <axis>");
+          require(axis_raw.allFinite() && axis_raw.norm() > 1e-12, where, "zero <axis>");
           const Vec3 normal = axis_raw.normalized();
           require((normal - Vec3::UnitZ()).norm() < 1e-9,
-                  where + ": planar normal <axis> (" + std::to_string(normal.x()) + ", " + std::to_string(normal.y()) +
+                  where, "planar normal <axis> (" + std::to_string(normal.x()) + ", " + std::to_string(normal.y()) +
                       ", " + std::to_string(normal.z()) +
                       ") is not +z; vehicles move in the x-y plane of the joint frame: rotate the <origin> so "
                       "its z axis is the plane normal and use <axis xyz=\"0 0 1\"/>");
@@ -461,7 +464,7 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
           break;
         }
         default:
-          throw Error(where + ": unknown joint type");
+          throw Error(where, "unknown joint type");
       }
       visit(child);
     }
@@ -493,10 +496,11 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
     return vb;
   };
   callbacks.fail = [&](const MimicLink& link, MimicFault fault, const std::string& target) {
-    const std::string where = urdf.path + ": joint '" + link.joint + "' <mimic joint=\"" + target + "\">";
-    if (fault == MimicFault::Cycle) throw Error(where + ": mimic cycle");
-    if (!urdf.model->getJoint(target)) throw Error(where + ": unknown joint");
-    throw Error(where + ": the mimicked joint must be revolute, continuous or prismatic");
+    const ErrorContext where = ErrorContext::of_joint(link.joint, urdf.path);
+    const std::string mimic = "<mimic joint=\"" + target + "\">: ";
+    if (fault == MimicFault::Cycle) throw Error(where, mimic + "mimic cycle");
+    if (!urdf.model->getJoint(target)) throw Error(where, mimic + "unknown joint");
+    throw Error(where, mimic + "the mimicked joint must be revolute, continuous or prismatic");
   };
   const std::vector<std::string> input_names = add_inputs(builder, sources, callbacks);
   const std::set<std::string> inputs(input_names.begin(), input_names.end());
@@ -508,7 +512,7 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
       try {
         s = collision_ssch_cached(c, options.cylinder, &cache);
       } catch (const Error& e) {
-        throw Error(urdf.path + ": " + e.what());
+        throw e.in_file(urdf.path);
       }
       builder.add_body(c.body, c.link, std::move(s));
     }
@@ -516,11 +520,11 @@ void append_parsed(ModelBuilder& builder, const ParsedUrdf& urdf, const UrdfImpo
 
   if (options.reject_unknown_names) {
     for (const auto& [name, spec] : options.joint_ops)
-      require(abstract_joints.count(name) > 0, urdf.path + ": operation given for unknown joint '" + name + "'");
+      require(abstract_joints.count(name) > 0, file, "operation given for unknown joint '" + name + "'");
     for (const auto& [name, b] : options.input_braking)
-      require(inputs.count(name) > 0, urdf.path + ": braking given for unknown input '" + name + "'");
+      require(inputs.count(name) > 0, file, "braking given for unknown input '" + name + "'");
     for (const auto& [name, b] : options.input_vehicle_braking)
-      require(inputs.count(name) > 0, urdf.path + ": vehicle braking given for unknown input '" + name + "'");
+      require(inputs.count(name) > 0, file, "vehicle braking given for unknown input '" + name + "'");
   }
 }
 
@@ -602,9 +606,7 @@ void append_with_context(ModelBuilder& builder, const ParsedUrdf& urdf, const Ur
   try {
     append_parsed(builder, urdf, options);
   } catch (const Error& e) {
-    const std::string what = e.what();
-    if (what.rfind(urdf.path, 0) == 0) throw;
-    throw Error(urdf.path + ": " + what);
+    throw e.in_file(urdf.path);
   }
 }
 }  // namespace

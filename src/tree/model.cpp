@@ -16,9 +16,9 @@ int lookup(const std::unordered_map<std::string, int>& index, const std::string&
 // An operation reads the motion fields of one joint kind; on a joint of another kind it
 // would read fields that are never set (Circ2 on a location joint sees q = [0, 0] and
 // returns the point unmoved), so the swept volume would miss the motion.
-void require_matching_kind(const std::string& where, JointKind joint_kind, const JointOperation& op) {
-  require(op.motion_kind() == joint_kind,
-          where + ": operation '" + op.name() + "' sweeps " + to_string(op.motion_kind()) + " motion, but the joint is " +
+void require_matching_kind(const ErrorContext& where, JointKind joint_kind, const JointOperation& op) {
+  require(op.motion_kind() == joint_kind, where,
+          "operation '" + op.name() + "' sweeps " + to_string(op.motion_kind()) + " motion, but the joint is " +
               to_string(joint_kind));
 }
 }  // namespace
@@ -60,22 +60,23 @@ ModelBuilder::ModelBuilder(std::string root_frame, std::string model_name) {
 bool ModelBuilder::has_frame(const std::string& name) const { return model_.find_frame(name) >= 0; }
 
 int ModelBuilder::add_joint(const JointSpec& spec) {
-  const std::string where = "joint '" + spec.name + "'";
+  const ErrorContext where = ErrorContext::of_joint(spec.name);
   require(!spec.name.empty(), "joint: empty name (child frame '" + spec.child + "')");
-  require(model_.find_joint(spec.name) < 0, where + ": duplicate joint name");
+  require(model_.find_joint(spec.name) < 0, where, "duplicate joint name");
   const int parent = model_.find_frame(spec.parent);
-  require(parent >= 0, where + ": unknown parent frame '" + spec.parent + "'");
-  require(!spec.child.empty(), where + ": empty child frame name");
-  require(model_.find_frame(spec.child) < 0, where + ": child frame '" + spec.child + "' already exists");
-  require(spec.X_parent_joint.matrix().allFinite(), where + ": non-finite origin");
-  require(spec.kind == JointKind::Fixed || spec.op != nullptr, where + ": a moving joint needs an operation");
+  // Frames come only from joints on frames that exist, so every frame reaches the root.
+  require(parent >= 0, where, "unknown parent frame '" + spec.parent + "'");
+  require(!spec.child.empty(), where, "empty child frame name");
+  require(model_.find_frame(spec.child) < 0, where, "child frame '" + spec.child + "' already exists");
+  require(spec.X_parent_joint.matrix().allFinite(), where, "non-finite origin");
+  require(spec.kind == JointKind::Fixed || spec.op != nullptr, where, "a moving joint needs an operation");
   if (spec.kind != JointKind::Fixed) require_matching_kind(where, spec.kind, *spec.op);
   if (spec.kind == JointKind::Revolute || spec.kind == JointKind::Prismatic) {
-    require(spec.axis.allFinite() && std::abs(spec.axis.norm() - 1.0) < 1e-9, where + ": axis must be a unit vector");
+    require(spec.axis.allFinite() && std::abs(spec.axis.norm() - 1.0) < 1e-9, where, "axis must be a unit vector");
   }
   if (spec.limits) {
     require(std::isfinite(spec.limits->lo) && std::isfinite(spec.limits->hi) && spec.limits->lo <= spec.limits->hi,
-            where + ": invalid limits");
+            where, "invalid limits");
   }
   Joint j;
   j.name = spec.name;
@@ -181,14 +182,14 @@ void ModelBuilder::set_operation(const std::string& joint, JointOperationPtr op)
   require(j >= 0, "set_operation: unknown joint '" + joint + "'");
   require(op != nullptr, "set_operation: null operation for joint '" + joint + "'");
   require(model_.joints_[j].kind != JointKind::Fixed, "set_operation: joint '" + joint + "' is fixed");
-  require_matching_kind("set_operation: joint '" + joint + "'", model_.joints_[j].kind, *op);
+  require_matching_kind(ErrorContext::of_joint(joint), model_.joints_[j].kind, *op);
   model_.joints_[j].op = std::move(op);
 }
 
 Model ModelBuilder::build() {
   Model& m = model_;
   for (const Joint& j : m.joints_)
-    require(j.kind == JointKind::Fixed || j.input >= 0, "joint '" + j.name + "': no input drives it");
+    require(j.kind == JointKind::Fixed || j.input >= 0, ErrorContext::of_joint(j.name), "no input drives it");
 
   // Body paths: own frame down to the root.
   m.path_frames_.clear();

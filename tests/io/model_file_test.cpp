@@ -385,6 +385,42 @@ TEST(ModelFile, ErrorsNameFileLineAndKey) {
   }
 }
 
+// Loader errors carry their place as fields (ErrorContext), not only in the message.
+TEST(ModelFile, ErrorsCarryFileLineKeyAndJointAsFields) {
+  TempDir dir("error_context");
+  const auto error = [](const std::string& path) -> Error {
+    try {
+      load_model(path);
+    } catch (const Error& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no error from " << path;
+    return Error("");
+  };
+  // An operation of another kind: the builder's error, placed at the joint's key.
+  const std::string yaml = dir.write("bad.yaml", "root: w\njoints:\n  - {name: hinge, type: revolute, parent: w, child: c, axis: [0, 0, 1], op: trans2}\n");
+  const Error y = error(yaml);
+  EXPECT_EQ(y.context().file, yaml) << y.what();
+  EXPECT_EQ(y.context().line, 3) << y.what();
+  EXPECT_EQ(y.context().key, "joints.hinge") << y.what();
+  EXPECT_EQ(y.context().joint, "hinge") << y.what();
+  const std::string urdf = dir.write("bad.urdf", R"(<?xml version="1.0"?><robot name="r"><link name="a"/><link name="b"/>
+    <joint name="hinge" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  const Error u = error(urdf);
+  EXPECT_EQ(u.context().file, urdf) << u.what();
+  EXPECT_EQ(u.context().joint, "hinge") << u.what();
+  EXPECT_EQ(std::string(u.what()).find(urdf), 0u) << u.what();
+  EXPECT_EQ(std::string(u.what()).find(urdf, 1), std::string::npos) << "the file named twice: " << u.what();
+  // A URDF that a model file names: the model file's place, the URDF's error inside it.
+  const std::string on_bad = dir.write("on_bad.yaml", "urdf: bad.urdf\n");
+  const Error nested = error(on_bad);
+  EXPECT_EQ(nested.context().file, on_bad) << nested.what();
+  EXPECT_EQ(std::string(nested.what()).find(on_bad), 0u) << nested.what();
+  EXPECT_NE(std::string(nested.what()).find(urdf), std::string::npos) << nested.what();
+  EXPECT_NE(std::string(nested.what()).find("joint 'hinge'"), std::string::npos) << nested.what();
+}
+
 // Both loaders turn joints into inputs through one routine (src/io/input_sources.hpp):
 // chains of mimics compose to their master alike, and a broken chain names the joint.
 TEST(ModelFile, MimicChainsComposeAlikeInBothLoadersAndBrokenOnesNameTheJoint) {

@@ -3,19 +3,84 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace kinsweep {
 
-/// Thrown for invalid input: malformed files, unknown names, NaN or infinite values,
-/// inverted intervals. The message names the input (file, joint, key) that caused it.
-class Error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+/// Where an input error is, as far as the code that throws knows it: empty fields
+/// (line 0) are unknown. Loaders fill what they know as the error passes through them.
+struct ErrorContext {
+  std::string file;   ///< the file being read
+  int line = 0;       ///< 1-based line in it
+  std::string key;    ///< key path in a model or state file, e.g. "joints.elbow.mimic"
+  std::string joint;  ///< the joint the error is about
+
+  static ErrorContext of_file(std::string file, int line = 0, std::string key = {}) {
+    ErrorContext c;
+    c.file = std::move(file), c.line = line, c.key = std::move(key);
+    return c;
+  }
+  static ErrorContext of_joint(std::string joint, std::string file = {}) {
+    ErrorContext c;
+    c.joint = std::move(joint), c.file = std::move(file);
+    return c;
+  }
 };
 
-/// Throws Error(what + ": " + detail) unless `ok`.
+/// Thrown for invalid input: malformed files, unknown names, NaN or infinite values,
+/// inverted intervals. what() names the input that caused it, as
+/// "file:line: 'key': joint 'name': detail" with the unknown parts left out; context()
+/// holds the same parts as fields.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what), detail_(what) {}
+  Error(ErrorContext context, const std::string& detail)
+      : std::runtime_error(format(context, detail)), context_(std::move(context)), detail_(detail) {}
+
+  const ErrorContext& context() const { return context_; }
+  /// The message without its context.
+  const std::string& detail() const { return detail_; }
+
+  /// This error as seen from `file`, as a loader rethrows what its parts raised:
+  /// unchanged if it is in `file` already; with the file filled in if it names none
+  /// (keeping its joint and key); nested whole if it is in another file (a URDF that a
+  /// model file names).
+  Error in_file(const std::string& file) const {
+    if (context_.file == file) return *this;
+    if (!context_.file.empty()) return Error(ErrorContext::of_file(file), what());
+    ErrorContext c = context_;
+    c.file = file;
+    return Error(std::move(c), detail_);
+  }
+
+  /// This error placed at `key` (and `line`) of `file`, keeping the joint it names.
+  Error at(const std::string& file, int line, const std::string& key) const {
+    ErrorContext c = context_;
+    c.file = file, c.line = line, c.key = key;
+    return Error(std::move(c), detail_);
+  }
+
+ private:
+  static std::string format(const ErrorContext& c, const std::string& detail) {
+    std::string out;
+    if (!c.file.empty()) out += c.file + (c.line > 0 ? ":" + std::to_string(c.line) : "") + ": ";
+    if (!c.key.empty()) out += "'" + c.key + "': ";
+    if (!c.joint.empty()) out += "joint '" + c.joint + "': ";
+    return out + detail;
+  }
+
+  ErrorContext context_;
+  std::string detail_;
+};
+
+/// Throws Error(what) unless `ok`.
 inline void require(bool ok, const std::string& what) {
   if (!ok) throw Error(what);
+}
+
+/// Throws Error(context, detail) unless `ok`.
+inline void require(bool ok, const ErrorContext& context, const std::string& detail) {
+  if (!ok) throw Error(context, detail);
 }
 
 }  // namespace kinsweep
