@@ -62,6 +62,17 @@ def test_errors_are_value_errors_naming_the_input(tmp_path):
         kinsweep.load_model(PANDA_URDF, joint_ops={"no_such_joint": "circ1"})
     with pytest.raises(kinsweep.Error):
         kinsweep.load_model(tmp_path / "robot.txt")
+    # The place of the error as attributes (ErrorContext).
+    with pytest.raises(kinsweep.Error) as info:
+        kinsweep.load_model(PANDA_URDF, joint_ops={"panda_joint1": "no_such_op"})
+    assert info.value.joint == "panda_joint1"
+    assert info.value.line == 0 and info.value.key == ""
+    assert "no_such_op" in info.value.detail and "panda_joint1" not in info.value.detail
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("root: w\nsafety_distance: far\n")
+    with pytest.raises(kinsweep.Error) as info:
+        kinsweep.load_model(bad)
+    assert (info.value.file, info.value.line, info.value.key) == (str(bad), 2, "safety_distance")
 
 
 def test_srdf_warnings(tmp_path):
