@@ -21,53 +21,115 @@ bool liftable_kind(JointKind kind) {
   return kind == JointKind::Location || kind == JointKind::Orientation || kind == JointKind::Vehicle;
 }
 
+// The joint between levels `level` and `level + 1` of a body's path.
+int joint_below(const Model& model, int body, std::size_t level) {
+  return model.frames()[static_cast<std::size_t>(model.body_path(body)[level])].parent_joint;
+}
+
+// The level of `frame` in a body's path (the path's size if it is not on it).
+int level_of(const Model& model, int body, int frame) {
+  const auto path = model.body_path(body);
+  return static_cast<int>(std::find(path.begin(), path.end(), frame) - path.begin());
+}
+
 }  // namespace
 
-Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
-  const std::size_t max_total_points = options.max_total_points;
-  const std::size_t cap = options.max_points_per_volume;
-  if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
-  const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
-  const auto bodies = model.bodies();
-  const auto frames = model.frames();
-  const auto joints = model.joints();
-  const auto pairs = model.pairs();
-  const bool every = options.volumes == VolumeSet::Every;
-  fill_on_demand_ = options.fill_on_demand;
-  const auto joint_below = [&](int body, std::size_t level) {  // joint between levels level and level + 1
-    return frames[static_cast<std::size_t>(model.body_path(body)[level])].parent_joint;
-  };
-
-  // Where each pair is checked. A side whose path to the common frame crosses only
-  // fixed joints may be lifted through the other side's liftable joints below it.
+// Where each pair is checked. A side whose path to the common frame crosses only fixed
+// joints may be lifted through the other side's liftable joints below it.
+struct Workspace::CheckPlan {
   struct Lift {
     int body = 0, frame = 0;  // the fixed body, and the frame it is lifted to
     int level_from = 0;       // level of the common frame in the fixed body's path
     std::vector<int> joints;  // crossed parent to child
   };
   std::vector<Lift> lifts;
-  std::vector<int> pair_lift(pairs.size(), -1);
-  std::vector<int> check_level_a(pairs.size()), check_level_b(pairs.size());
-  std::vector<int> needed(bodies.size(), every ? -1 : 0);
-  std::vector<int> on_demand(bodies.size(), -1);  // lifted pairs' moving bodies: up to the common frame
+  std::vector<int> pair_lift;                     // per pair: its lift, or -1
+  std::vector<int> check_level_a, check_level_b;  // per pair: the levels it is checked at
+  std::vector<int> needed;     // per body: the last level sweep() computes
+  std::vector<int> on_demand;  // per body: the last level swept on demand (lifted pairs' moving bodies)
+};
+
+// The slots of every volume: each body's levels up to the last one needed, then the
+// lifted volumes and the pieces. Points multiply along a chain, so a model whose
+// volumes could need more than max_total_points is refused here, not in the cycle.
+struct Workspace::SlotPlan {
+  std::vector<Slot>* slots = nullptr;
+  std::size_t max_total_points = 0, cap = 0;
+  bool every = false;
+  std::string model;
+  std::size_t largest = 0, total = 0, largest_lift_input = 0;
+  std::vector<int> lift_slot;                      // per lift: its last slot
+  std::vector<int> lift_piece_set;                 // per lift: its piece set, or -1
+  std::vector<std::pair<int, Ssch>> piece_bases;  // (slot, piece): stored once the pool exists
+
+  std::size_t kept(std::size_t n) const { return cap == 0 ? n : std::min(n, cap); }
+  void add(std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
+    largest = std::max(largest, capacity);
+    slots->push_back(Slot{total, capacity, 0, 0.0, {}, {}, swept, every});
+    total += capacity;
+    if (total > max_total_points)
+      throw Error("model '" + model + "': swept volumes need more than " + std::to_string(max_total_points) +
+                  " points in total (at body '" + body + "', frame '" + frame + "')");
+  }
+  // The capacity after joint j: the points it writes per input point, after the cap.
+  std::size_t grown(std::size_t capacity, const Joint& j, const std::string& body, const std::string& frame) const {
+    const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
+    if (kept(capacity) > max_total_points / std::max<std::size_t>(factor, 1))
+      throw Error("body '" + body + "': its swept volume in frame '" + frame + "' could need more than " +
+                  std::to_string(max_total_points) + " points; use cheaper operations (circ1, trans1) or fewer points per body");
+    return kept(capacity) * factor;
+  }
+};
+
+Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
+  const std::size_t cap = options.max_points_per_volume;
+  if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
+  if (options.lift_max_pieces < 0) throw Error("lift_max_pieces must be >= 0");
+  if (options.reduction_hull_queries < 0) throw Error("reduction_hull_queries must be >= 0");
+  if (options.subdivision_boxes < 0) throw Error("subdivision_boxes must be >= 0");
+  fill_on_demand_ = options.fill_on_demand;
+
+  const CheckPlan checks = plan_checks(model, options);
+  const SlotPlan slots = plan_slots(model, options, checks);
+  pool_.assign(slots.total, Vec3::Zero());
+  lift_input_.assign(slots.largest_lift_input, Vec3::Zero());
+  reducer_ = PointReducer(cap, slots.largest, reduction_hull_bound, options.reduction_hull_queries);
+  plan_pairs(model, checks, slots);
+  store_constant_volumes(model, slots);
+  plan_schedule(model, checks);
+
+  motions_.assign(model.joints().size(), JointMotion{});
+  pairs_.assign(model.pairs().size(), PairResult{});
+  pair_order_.assign(model.pairs().size(), 0);
+  pair_lower_.assign(model.pairs().size(), 0.0);
+  plan_subdivision(model, options, slots.largest);
+}
+
+Workspace::CheckPlan Workspace::plan_checks(const Model& model, const WorkspaceOptions& options) {
+  const auto bodies = model.bodies();
+  const auto joints = model.joints();
+  const auto pairs = model.pairs();
+  const bool every = options.volumes == VolumeSet::Every;
+  CheckPlan c;
+  c.pair_lift.assign(pairs.size(), -1);
+  c.check_level_a.assign(pairs.size(), 0);
+  c.check_level_b.assign(pairs.size(), 0);
+  c.needed.assign(bodies.size(), every ? -1 : 0);
+  c.on_demand.assign(bodies.size(), -1);
   for (std::size_t b = 0; b < bodies.size(); ++b)
-    if (every) needed[b] = static_cast<int>(model.body_path(static_cast<int>(b)).size()) - 1;
-  const auto level_of = [&](int body, int frame) {
-    const auto path = model.body_path(body);
-    return static_cast<int>(std::find(path.begin(), path.end(), frame) - path.begin());
-  };
+    if (every) c.needed[b] = static_cast<int>(model.body_path(static_cast<int>(b)).size()) - 1;
   const auto fixed_below = [&](int body, int level) {
     for (int l = 0; l < level; ++l)
-      if (joints[static_cast<std::size_t>(joint_below(body, static_cast<std::size_t>(l)))].op) return false;
+      if (joints[static_cast<std::size_t>(joint_below(model, body, static_cast<std::size_t>(l)))].op) return false;
     return true;
   };
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
-    const int la = level_of(bp.a, bp.frame), lb = level_of(bp.b, bp.frame);
+    const int la = level_of(model, bp.a, bp.frame), lb = level_of(model, bp.b, bp.frame);
     pair_level_a_.push_back(la);
     pair_level_b_.push_back(lb);
-    check_level_a[p] = la;
-    check_level_b[p] = lb;
+    c.check_level_a[p] = la;
+    c.check_level_b[p] = lb;
     if (options.lift_fixed_bodies) {
       const bool fa = fixed_below(bp.a, la), fb = fixed_below(bp.b, lb);
       if (fa != fb) {
@@ -76,7 +138,7 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
         // joints may sit between them).
         int deepest = -1;
         for (int k = lm - 1; k >= 0; --k) {
-          const Joint& j = joints[static_cast<std::size_t>(joint_below(moving, static_cast<std::size_t>(k)))];
+          const Joint& j = joints[static_cast<std::size_t>(joint_below(model, moving, static_cast<std::size_t>(k)))];
           if (!j.op) continue;
           JointMotion probe;
           if (!liftable_kind(j.kind) || !j.op->invert(probe)) break;
@@ -84,93 +146,90 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
         }
         if (deepest >= 0) {
           const int frame = model.body_path(moving)[static_cast<std::size_t>(deepest)];
-          auto it = std::find_if(lifts.begin(), lifts.end(), [&](const Lift& l) { return l.body == fixed && l.frame == frame; });
-          if (it == lifts.end()) {
-            Lift l{fixed, frame, fa ? la : lb, {}};
-            for (int k = lm - 1; k >= deepest; --k) l.joints.push_back(joint_below(moving, static_cast<std::size_t>(k)));
-            lifts.push_back(std::move(l));
-            it = lifts.end() - 1;
+          auto it = std::find_if(c.lifts.begin(), c.lifts.end(),
+                                 [&](const CheckPlan::Lift& l) { return l.body == fixed && l.frame == frame; });
+          if (it == c.lifts.end()) {
+            CheckPlan::Lift l{fixed, frame, fa ? la : lb, {}};
+            for (int k = lm - 1; k >= deepest; --k) l.joints.push_back(joint_below(model, moving, static_cast<std::size_t>(k)));
+            c.lifts.push_back(std::move(l));
+            it = c.lifts.end() - 1;
           }
-          pair_lift[p] = static_cast<int>(it - lifts.begin());
-          (fa ? check_level_b : check_level_a)[p] = deepest;
-          on_demand[static_cast<std::size_t>(moving)] = std::max(on_demand[static_cast<std::size_t>(moving)], lm);
+          c.pair_lift[p] = static_cast<int>(it - c.lifts.begin());
+          (fa ? c.check_level_b : c.check_level_a)[p] = deepest;
+          c.on_demand[static_cast<std::size_t>(moving)] = std::max(c.on_demand[static_cast<std::size_t>(moving)], lm);
         }
       }
     }
     for (const int side : {0, 1}) {
       const int body = side == 0 ? bp.a : bp.b;
-      const int level = side == 0 ? check_level_a[p] : check_level_b[p];
-      needed[static_cast<std::size_t>(body)] = std::max(needed[static_cast<std::size_t>(body)], level);
+      const int level = side == 0 ? c.check_level_a[p] : c.check_level_b[p];
+      c.needed[static_cast<std::size_t>(body)] = std::max(c.needed[static_cast<std::size_t>(body)], level);
     }
   }
+  return c;
+}
 
-  // Slots: each body's levels up to the last one needed, then the lifted volumes.
-  std::size_t largest = 0, total = 0;
-  const auto add_slot = [&](std::size_t capacity, bool swept, const std::string& body, const std::string& frame) {
-    largest = std::max(largest, capacity);
-    slots_.push_back(Slot{total, capacity, 0, 0.0, {}, {}, swept, every});
-    total += capacity;
-    if (total > max_total_points)
-      throw Error("model '" + model.name() + "': swept volumes need more than " + std::to_string(max_total_points) +
-                  " points in total (at body '" + body + "', frame '" + frame + "')");
-  };
-  // Points multiply along the chain: refuse up front rather than explode.
-  const auto grown = [&](std::size_t capacity, const Joint& j, const std::string& body, const std::string& frame) {
-    const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
-    if (kept(capacity) > max_total_points / std::max<std::size_t>(factor, 1))
-      throw Error("body '" + body + "': its swept volume in frame '" + frame + "' could need more than " +
-                  std::to_string(max_total_points) + " points; use cheaper operations (circ1, trans1) or fewer points per body");
-    return kept(capacity) * factor;
-  };
+Workspace::SlotPlan Workspace::plan_slots(const Model& model, const WorkspaceOptions& options, const CheckPlan& checks) {
+  const auto bodies = model.bodies();
+  const auto frames = model.frames();
+  const auto joints = model.joints();
+  SlotPlan plan;
+  plan.slots = &slots_;
+  plan.max_total_points = options.max_total_points;
+  plan.cap = options.max_points_per_volume;
+  plan.every = options.volumes == VolumeSet::Every;
+  plan.model = model.name();
+
   slot_begin_.assign(1, 0);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto path = model.body_path(static_cast<int>(b));
     std::size_t capacity = bodies[b].shape.points.size();  // level 0 may exceed the cap before reduction
     for (std::size_t level = 0; level < path.size(); ++level) {
-      const bool swept = static_cast<int>(level) <= needed[b];
-      const bool allocated = swept || static_cast<int>(level) <= on_demand[b];
+      const bool swept = static_cast<int>(level) <= checks.needed[b];
+      const bool allocated = swept || static_cast<int>(level) <= checks.on_demand[b];
       if (level > 0 && allocated)
-        capacity = grown(capacity, joints[static_cast<std::size_t>(joint_below(static_cast<int>(b), level - 1))],
-                         bodies[b].name, frames[path[level]].name);
-      add_slot(allocated ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
+        capacity = plan.grown(capacity, joints[static_cast<std::size_t>(joint_below(model, static_cast<int>(b), level - 1))],
+                              bodies[b].name, frames[path[level]].name);
+      plan.add(allocated ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
     }
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
+
   // The slots and steps (into `steps`) that carry a volume of `capacity` points in slot
   // `from` up lift l's joints; returns the last slot. `swept`: by sweep(), else on demand.
-  std::size_t largest_lift_input = 0;
-  const auto lift_chain = [&](const Lift& l, int from, std::size_t capacity, bool swept, std::vector<LiftStep>& steps) {
+  const auto lift_chain = [&](const CheckPlan::Lift& l, int from, std::size_t capacity, bool swept,
+                              std::vector<LiftStep>& steps) {
     const std::string& body = bodies[static_cast<std::size_t>(l.body)].name;
     for (const int j : l.joints) {
       const Joint& joint = joints[static_cast<std::size_t>(j)];
-      largest_lift_input = std::max(largest_lift_input, capacity);
+      plan.largest_lift_input = std::max(plan.largest_lift_input, capacity);
       const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
-      capacity = grown(capacity, joint, body, frame);
-      add_slot(capacity, swept, body, frame);
+      capacity = plan.grown(capacity, joint, body, frame);
+      plan.add(capacity, swept, body, frame);
       const int to = static_cast<int>(slots_.size()) - 1;
       steps.push_back(LiftStep{j, from, to, joint.X_parent_joint.inverse()});
       from = to;
     }
     return from;
   };
-  std::vector<int> lift_slot(lifts.size());
+  const auto& lifts = checks.lifts;
+  plan.lift_slot.assign(lifts.size(), -1);
   for (std::size_t i = 0; i < lifts.size(); ++i) {
     const int from = slot_begin_[static_cast<std::size_t>(lifts[i].body)] + lifts[i].level_from;
-    lift_slot[i] = lift_chain(lifts[i], from, slots_[static_cast<std::size_t>(from)].capacity, true, lift_steps_);
+    plan.lift_slot[i] = lift_chain(lifts[i], from, slots_[static_cast<std::size_t>(from)].capacity, true, lift_steps_);
   }
+
   // Pieces of large lifted bodies (WorkspaceOptions::lift_piece_extent): each piece a
   // constant volume in the common frame, carried up the lift's joints on demand.
-  if (options.lift_max_pieces < 0) throw Error("lift_max_pieces must be >= 0");
-  std::vector<int> lift_piece_set(lifts.size(), -1);
-  std::vector<std::pair<int, Ssch>> piece_bases;  // (slot, piece): filled once the pool exists
+  plan.lift_piece_set.assign(lifts.size(), -1);
   for (std::size_t i = 0; i < lifts.size(); ++i) {
-    const Lift& l = lifts[i];
+    const CheckPlan::Lift& l = lifts[i];
     const std::string& name = bodies[static_cast<std::size_t>(l.body)].name;
     // The body's own shape in the common frame (its fixed joints' transforms in sweep()'s
     // order): the pieces cover the body itself, not its reduced volume.
     Ssch shape = bodies[static_cast<std::size_t>(l.body)].shape;
     for (int level = 0; level < l.level_from; ++level) {
-      const Isometry& X = joints[static_cast<std::size_t>(joint_below(l.body, static_cast<std::size_t>(level)))].X_parent_joint;
+      const Isometry& X = joints[static_cast<std::size_t>(joint_below(model, l.body, static_cast<std::size_t>(level)))].X_parent_joint;
       for (Vec3& p : shape.points) p = X * p;
     }
     std::vector<Ssch> pieces = split_into_pieces(shape.view(), options.lift_piece_extent, options.lift_max_pieces);
@@ -179,32 +238,35 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     set.first_piece = static_cast<int>(piece_slot_.size());
     set.pieces = static_cast<int>(pieces.size());
     set.first_step = static_cast<int>(piece_steps_.size());
+    const std::string& frame = frames[static_cast<std::size_t>(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)])].name;
     for (Ssch& piece : pieces) {
       const std::size_t capacity = piece.points.size();
-      add_slot(capacity, true, name, frames[static_cast<std::size_t>(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)])].name);
+      plan.add(capacity, true, name, frame);
       const int base = static_cast<int>(slots_.size()) - 1;
-      piece_bases.emplace_back(base, std::move(piece));
+      plan.piece_bases.emplace_back(base, std::move(piece));
       const int last = lift_chain(l, base, capacity, false, piece_steps_);  // on demand: lifted_pieces()
       slots_[static_cast<std::size_t>(last)].bounded = true;
       piece_slot_.push_back(last);
     }
     set.steps = static_cast<int>(piece_steps_.size()) - set.first_step;
-    lift_piece_set[i] = static_cast<int>(piece_sets_.size());
+    plan.lift_piece_set[i] = static_cast<int>(piece_sets_.size());
     piece_sets_.push_back(set);
   }
   piece_views_.assign(piece_slot_.size(), LiftedPiece{});
-  pool_.assign(total, Vec3::Zero());
-  lift_input_.assign(largest_lift_input, Vec3::Zero());
-  if (options.reduction_hull_queries < 0) throw Error("reduction_hull_queries must be >= 0");
-  reducer_ = PointReducer(cap, largest, reduction_hull_bound, options.reduction_hull_queries);
+  return plan;
+}
+
+void Workspace::plan_pairs(const Model& model, const CheckPlan& checks, const SlotPlan& slots) {
+  const auto pairs = model.pairs();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
-    int sa = slot_begin_[static_cast<std::size_t>(bp.a)] + check_level_a[p];
-    int sb = slot_begin_[static_cast<std::size_t>(bp.b)] + check_level_b[p];
+    int sa = slot_begin_[static_cast<std::size_t>(bp.a)] + checks.check_level_a[p];
+    int sb = slot_begin_[static_cast<std::size_t>(bp.b)] + checks.check_level_b[p];
     int frame = bp.frame, lifted = -1;
-    if (pair_lift[p] >= 0) {
-      const Lift& l = lifts[static_cast<std::size_t>(pair_lift[p])];
-      (l.body == bp.a ? sa : sb) = lift_slot[static_cast<std::size_t>(pair_lift[p])];
+    const int lift = checks.pair_lift[p];
+    if (lift >= 0) {
+      const CheckPlan::Lift& l = checks.lifts[static_cast<std::size_t>(lift)];
+      (l.body == bp.a ? sa : sb) = slots.lift_slot[static_cast<std::size_t>(lift)];
       frame = l.frame;
       lifted = l.body;
     }
@@ -217,36 +279,39 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
     pair_frame_.push_back(frame);
     pair_common_frame_.push_back(bp.frame);
     pair_lifted_body_.push_back(lifted);
-    pair_piece_set_.push_back(pair_lift[p] >= 0 ? lift_piece_set[static_cast<std::size_t>(pair_lift[p])] : -1);
+    pair_piece_set_.push_back(lift >= 0 ? slots.lift_piece_set[static_cast<std::size_t>(lift)] : -1);
   }
+}
 
+void Workspace::store_constant_volumes(const Model& model, const SlotPlan& slots) {
+  const auto bodies = model.bodies();
+  const auto store = [&](Slot& s, const Ssch& shape) {
+    std::copy(shape.points.begin(), shape.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
+    double growth = 0.0;
+    s.count = slots.cap == 0 ? shape.points.size() : reducer_.reduce(pool_.data() + s.offset, shape.points.size(), &growth);
+    s.radius = shape.radius + growth;
+  };
   // Level 0 is the static shape: constant, so stored (and reduced) once here.
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b])];
-    const Ssch& shape = bodies[b].shape;
-    std::copy(shape.points.begin(), shape.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
-    double growth = 0.0;
-    s.count = cap == 0 ? shape.points.size()
-                       : reducer_.reduce(pool_.data() + s.offset, shape.points.size(), &growth);
-    s.radius = shape.radius + growth;
+    store(s, bodies[b].shape);
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius}, &s.box);
     s.bounded = true;  // constant: computed once here anyway
   }
-  for (const auto& [slot, piece] : piece_bases) {  // constant too
-    Slot& s = slots_[static_cast<std::size_t>(slot)];
-    std::copy(piece.points.begin(), piece.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
-    double growth = 0.0;
-    s.count = cap == 0 ? piece.points.size() : reducer_.reduce(pool_.data() + s.offset, piece.points.size(), &growth);
-    s.radius = piece.radius + growth;
-  }
-  // Schedule: a frame at depth k (joints between it and the root) is crossed by its
-  // parent joint only after every joint below it, so sort groups by depth, deepest first.
+  for (const auto& [slot, piece] : slots.piece_bases) store(slots_[static_cast<std::size_t>(slot)], piece);  // constant too
+}
+
+// A frame at depth k (joints between it and the root) is crossed by its parent joint
+// only after every joint below it, so groups are sorted by depth, deepest first.
+void Workspace::plan_schedule(const Model& model, const CheckPlan& checks) {
+  const auto bodies = model.bodies();
+  const auto joints = model.joints();
   std::vector<std::vector<Step>> by_joint(joints.size());
   std::vector<int> depth(joints.size(), 0);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const auto path = model.body_path(static_cast<int>(b));
-    for (std::size_t level = 1; level < path.size() && static_cast<int>(level) <= needed[b]; ++level) {
-      const int j = joint_below(static_cast<int>(b), level - 1);
+    for (std::size_t level = 1; level < path.size() && static_cast<int>(level) <= checks.needed[b]; ++level) {
+      const int j = joint_below(model, static_cast<int>(b), level - 1);
       by_joint[static_cast<std::size_t>(j)].push_back(Step{static_cast<int>(b), static_cast<int>(level)});
       depth[static_cast<std::size_t>(j)] = static_cast<int>(path.size() - level);
     }
@@ -266,35 +331,33 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   variant_tasks_.assign(largest_group, SweepTask{});
   task_steps_.assign(largest_group, 0);
   variant_steps_.assign(largest_group, 0);
+}
 
-  motions_.assign(joints.size(), JointMotion{});
-  pairs_.assign(pairs.size(), PairResult{});
-  pair_order_.assign(pairs.size(), 0);
-  pair_lower_.assign(pairs.size(), 0.0);
-
-  if (options.subdivision_boxes < 0) throw Error("subdivision_boxes must be >= 0");
-  // Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
-  // its buffers would be as large as the largest uncapped volume.
-  if (options.subdivision_boxes > 0 && cap != 0) {
-    chain_ = ChainSweep(largest, cap, options.reduction_hull_queries, options.fill_on_demand);
-    SubdivisionScratch& d = subdivision_;
-    std::size_t longest = 1;
-    for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());
-    for (std::size_t p = 0; p < pairs.size(); ++p) d.max_joints = std::max(d.max_joints, pair_level_a_[p] + pair_level_b_[p]);
-    d.max_boxes = options.subdivision_boxes;
-    const auto boxes = static_cast<std::size_t>(d.max_boxes);
-    d.q.assign(boxes * static_cast<std::size_t>(std::max(d.max_joints, 1)), Interval{});
-    d.bound.assign(boxes, 0.0);
-    d.depth.assign(boxes, 0);
-    d.split.assign(boxes, -1);
-    d.heap.assign(boxes, 0);
-    d.result.assign(boxes, DistanceResult{});
-    d.motions.assign(joints.size(), JointMotion{});
-    d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
-    d.joint_slot.assign(joints.size(), -1);
-    d.spread_a.assign(longest, 0.0);
-    d.spread_b.assign(longest, 0.0);
-  }
+// Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
+// its buffers would be as large as the largest uncapped volume.
+void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest) {
+  const std::size_t cap = options.max_points_per_volume;
+  if (options.subdivision_boxes == 0 || cap == 0) return;
+  const auto bodies = model.bodies();
+  const auto pairs = model.pairs();
+  chain_ = ChainSweep(largest, cap, options.reduction_hull_queries, options.fill_on_demand);
+  SubdivisionScratch& d = subdivision_;
+  std::size_t longest = 1;
+  for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());
+  for (std::size_t p = 0; p < pairs.size(); ++p) d.max_joints = std::max(d.max_joints, pair_level_a_[p] + pair_level_b_[p]);
+  d.max_boxes = options.subdivision_boxes;
+  const auto boxes = static_cast<std::size_t>(d.max_boxes);
+  d.q.assign(boxes * static_cast<std::size_t>(std::max(d.max_joints, 1)), Interval{});
+  d.bound.assign(boxes, 0.0);
+  d.depth.assign(boxes, 0);
+  d.split.assign(boxes, -1);
+  d.heap.assign(boxes, 0);
+  d.result.assign(boxes, DistanceResult{});
+  d.motions.assign(model.joints().size(), JointMotion{});
+  d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
+  d.joint_slot.assign(model.joints().size(), -1);
+  d.spread_a.assign(longest, 0.0);
+  d.spread_b.assign(longest, 0.0);
 }
 
 int Workspace::pair_pieces(int pair) const {

@@ -192,6 +192,19 @@ class Workspace {
     int epoch = -1;        // on-demand volumes (swept == false): the cycle that computed it
   };
   SschView slot_view(int slot) const;
+
+  // Set-up, in named passes (workspace.cpp): where each pair is checked and which fixed
+  // bodies are lifted to meet it; the slots every volume needs; each pair's slots; the
+  // constant volumes; the sweep's schedule; the subdivision's scratch.
+  struct CheckPlan;
+  struct SlotPlan;
+  CheckPlan plan_checks(const Model& model, const WorkspaceOptions& options);
+  SlotPlan plan_slots(const Model& model, const WorkspaceOptions& options, const CheckPlan& checks);
+  void plan_pairs(const Model& model, const CheckPlan& checks, const SlotPlan& slots);
+  void store_constant_volumes(const Model& model, const SlotPlan& slots);
+  void plan_schedule(const Model& model, const CheckPlan& checks);
+  void plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest);
+
   // The `count` points just written into `to` from `from`: reduced to the cap (`fill`:
   // PointReducer's), the radius grown by the operation's `extra` and the reduction,
   // bounds kept if needed.
