@@ -189,10 +189,19 @@ kinsweep_optional_part(chromium EXISTS ${KINSWEEP_CHROMIUM})
 file(WRITE ${PROJECT_BINARY_DIR}/kinsweep-optional-parts.txt "${KINSWEEP_OPTIONAL_PARTS}")
 
 # Installed CMake package: find_package(kinsweep) gives kinsweep::core, kinsweep::io,
-# kinsweep::kinsweep (the two) and kinsweep::sensor_io.
+# kinsweep::kinsweep (the two), kinsweep::viz, kinsweep::sensor_io and, when OMPL was
+# found, kinsweep::ompl (tests/install builds a program against each).
 include(CMakePackageConfigHelpers)
 set_target_properties(kinsweep_sensor_io PROPERTIES EXPORT_NAME sensor_io)
-install(TARGETS kinsweep kinsweep_core kinsweep_io kinsweep_sensor_io EXPORT kinsweepTargets
+set_target_properties(kinsweep_viz PROPERTIES EXPORT_NAME viz)
+set(KINSWEEP_INSTALLED kinsweep kinsweep_core kinsweep_io kinsweep_viz kinsweep_sensor_io)
+set(KINSWEEP_EXPORTS_OMPL OFF)
+if(TARGET kinsweep_ompl)
+  set_target_properties(kinsweep_ompl PROPERTIES EXPORT_NAME ompl)
+  list(APPEND KINSWEEP_INSTALLED kinsweep_ompl)
+  set(KINSWEEP_EXPORTS_OMPL ON)
+endif()
+install(TARGETS ${KINSWEEP_INSTALLED} EXPORT kinsweepTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/kinsweep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

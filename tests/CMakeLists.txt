@@ -53,4 +53,13 @@ endif()
 # header that reaches up fails the test command even in a tree configured before it.
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DKINSWEEP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
          -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+# The installed package as a user's project sees it: install into a scratch prefix, then
+# build and run tests/install/consumer with find_package(kinsweep). Not in the sanitizer
+# trees, whose static libraries a plain consumer could not link.
+if(NOT KINSWEEP_SANITIZE AND KINSWEEP_BUILD_CLI)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+endif()
 add_subdirectory(web)  # browser test of `kinsweep serve` (node + chromium, not gtest)
