@@ -40,6 +40,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/monitor/monitor.hpp"
+#include "kinsweep/monitor/speed_scaling.hpp"
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
@@ -250,6 +251,9 @@ struct RunOptions {
   double brake_at_s = kInf;  ///< without the monitor: STOP forced at this time
   double decel_scale = 1.0;  ///< the real deceleration over the configured one
   double duration_s = 2.0;
+  /// With the monitor: each SAFE cycle also asks speed_scale() for the largest certified
+  /// fraction λ of the driver's next command, and the drive follows λ·command.
+  bool speed_scaling = false;
 };
 
 struct RunResult {
@@ -265,13 +269,21 @@ struct RunResult {
   double max_drive_accel = 0.0;   ///< largest |joint acceleration| before the brake acts [rad/s^2]
   double brake_time_ratio = 0.0;  ///< brake to standstill over the time at the commanded deceleration
   bool limit_hit = false;         ///< some joint reached its end stop
+  // Speed scaling (RunOptions::speed_scaling), over the cycles before any stop:
+  long scaled_cycles = 0;       ///< cycles that asked for λ
+  double scale_sum = 0.0;       ///< their λ, summed
+  long slowed_cycles = 0;       ///< of them, λ < 1
+  int max_query_cycles = 0;     ///< most cycles one query evaluated
+  bool stopped_by_scaling = false;  ///< the query found no certified λ (not even 0): brake
+  double path_rad = 0.0;        ///< joint-space distance travelled before the brake acts [rad]
 
 };
 
 class Loop {
  public:
   Loop(const kinsweep::Model& model, mjModel* sim, const Limits& limits)
-      : model_(model), sim_(sim), d_(mj_makeData(sim)), judge_(sim, kJudgeMarginM), contact_judge_(sim, kContactMarginM), ws_(model), state_(kinsweep::State::null(model)),
+      : model_(model), sim_(sim), d_(mj_makeData(sim)), judge_(sim, kJudgeMarginM), contact_judge_(sim, kContactMarginM), ws_(model), sws_(model), state_(kinsweep::State::null(model)),
+        query_(kinsweep::State::null(model)),
         limits_(limits), M_(static_cast<std::size_t>(sim->nv * sim->nv)) {
     for (int i = 0; i < kArm; ++i) {
       input_[i] = model.find_input(kJointNames[i]);
@@ -291,6 +303,8 @@ class Loop {
       motor_of_dof_[sim->jnt_dofadr[j]] = u;
     }
     cycle_.refine_below = model.safety_distance();  // the verdict cycle (docs/realtime.md)
+    for (int i = 0; i < kArm; ++i) query_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
+    scaling_.cycle = cycle_;
   }
   ~Loop() { mj_deleteData(d_); }
   Loop(const Loop&) = delete;
@@ -299,6 +313,8 @@ class Loop {
   Judge& judge() { return judge_; }
   /// Wall-clock times of the monitor's cycles so far [us] (up to the reserved count).
   std::vector<double>& cycle_us() { return cycle_us_; }
+  /// The same for a cycle and its speed-scaling query together (RunOptions::speed_scaling).
+  std::vector<double>& query_us() { return query_us_; }
 
   /// The monitor's verdict at rest in q (start postures must be SAFE).
   bool safe_at_rest(const std::array<double, kArm>& q) {
@@ -324,6 +340,8 @@ class Loop {
 
   RunResult run(const Episode& e, const RunOptions& o) {
     mj_resetData(sim_, d_);
+    sws_.reset();
+    double scale = 1.0;  // λ of the drive's command (1 without speed scaling)
     for (int i = 0; i < kArm; ++i) d_->qpos[qadr_[i]] = e.q_start[i];
     RunResult r;
     double brake_from = o.brake_at_s;  // the brake acts from here
@@ -379,6 +397,28 @@ class Loop {
           r.stopped = true;
           r.t_stop = t;
           brake_from = t + kActuatorLatency;
+        } else if (o.speed_scaling) {
+          // The next command, slowed to what braking is certified from (docs/speed-scaling.md):
+          // the cycle above on the measured state stays the safety function.
+          for (int i = 0; i < kArm; ++i) {
+            query_.inputs[input_[i]].position = d_->qpos[qadr_[i]];
+            query_.inputs[input_[i]].velocity = command(e, i, t);
+          }
+          const auto q0 = std::chrono::steady_clock::now();
+          const kinsweep::SpeedScalingResult sr = kinsweep::speed_scale(model_, query_, ws_, sws_, scaling_);
+          const double qus = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - q0).count();
+          if (query_us_.size() < query_us_.capacity()) query_us_.push_back(us + qus);
+          ++r.scaled_cycles;
+          r.max_query_cycles = std::max(r.max_query_cycles, sr.cycles);
+          if (sr.verdict == kinsweep::Verdict::Stop) {
+            braking_requested = r.stopped = r.stopped_by_scaling = true;
+            r.t_stop = t;
+            brake_from = t + kActuatorLatency;
+          } else {
+            scale = sr.scale;
+            r.scale_sum += scale;
+            r.slowed_cycles += scale < 1.0;
+          }
         }
       }
       if ((k >= steps && !braking_requested) || k >= steps + brake_steps) break;
@@ -395,9 +435,14 @@ class Loop {
         if (brake_now) {
           qacc[i] = -std::copysign(std::min(a_brake[i], std::abs(v) / kDt), v);
         } else {
-          const double v_cmd = command(e, i, t);
+          const double v_cmd = scale * command(e, i, t);
           qacc[i] = std::clamp((v_cmd - v) / kDt, -kAccelLimit[i], kAccelLimit[i]);
         }
+      }
+      if (!brake_now) {
+        double dq2 = 0.0;
+        for (int i = 0; i < kArm; ++i) dq2 += d_->qvel[vadr_[i]] * d_->qvel[vadr_[i]];
+        r.path_rad += std::sqrt(dq2) * kDt;
       }
       step(qacc, brake_now, r);
     }
@@ -461,14 +506,17 @@ class Loop {
   Judge judge_;          // up to kJudgeMarginM: start postures, standstill
   Judge contact_judge_;  // every step: contact, and the run's smallest clearance
   kinsweep::Workspace ws_;
+  kinsweep::SpeedScalingWorkspace sws_;
   kinsweep::State state_;
+  kinsweep::State query_;  // the measured positions with the driver's next command
   kinsweep::CycleOptions cycle_;
+  kinsweep::SpeedScalingOptions scaling_;
   Limits limits_;
   std::vector<double> M_;
   std::array<int, kArm> input_{}, qadr_{}, vadr_{}, motor_of_dof_{};
   std::array<double, kArm> decel_{};
   double safety_factor_ = 1.0;
-  std::vector<double> cycle_us_;
+  std::vector<double> cycle_us_, query_us_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -724,6 +772,54 @@ int main(int argc, char** argv) {
     if (scale == 1.0) nominal_cycles_us = loop.cycle_us();
   }
 
+  // Speed scaling in the loop: the same episodes, the drive following λ·command, with the
+  // brake as configured and as weak as the model allows. The cycle on the measured state
+  // stays the safety function, so contacts must stay 0; what changes is how often the robot
+  // has to brake fully and how far it gets.
+  struct ScaledRow {
+    double scale = 1.0;
+    int contacts = 0, stops = 0, stops_by_query = 0;
+    std::vector<double> standstill_clearance;
+    double min_clearance = kContactMarginM, max_drive_accel = 0.0;
+    long cycles = 0, slowed = 0;
+    double scale_sum = 0.0, path_scaled = 0.0, path_stop_only = 0.0;
+    int max_query_cycles = 0;
+  };
+  std::vector<ScaledRow> scaled_rows;
+  std::vector<double> query_cycles_us;
+  loop.query_us().reserve(eps.size() * static_cast<std::size_t>(duration / kDt + 1));
+  for (const double scale : {1.0, 1.0 / safety_factor}) {
+    ScaledRow row;
+    row.scale = scale;
+    for (std::size_t i = 0; i < eps.size(); ++i) {
+      const RunResult r =
+          loop.run(eps[i], {.monitor = true, .decel_scale = scale, .duration_s = duration, .speed_scaling = true});
+      log(eps[i], "scaled", scale, 0.0, r);
+      const RunResult stop_only =
+          scale == 1.0 ? with_nominal[i] : loop.run(eps[i], {.monitor = true, .decel_scale = scale, .duration_s = duration});
+      row.contacts += r.contact;
+      row.stops += r.stopped;
+      row.stops_by_query += r.stopped_by_scaling;
+      if (r.standstill) row.standstill_clearance.push_back(r.clearance_standstill);
+      row.min_clearance = std::min(row.min_clearance, r.min_clearance);
+      row.max_drive_accel = std::max(row.max_drive_accel, r.max_drive_accel);
+      row.cycles += r.scaled_cycles;
+      row.slowed += r.slowed_cycles;
+      row.scale_sum += r.scale_sum;
+      row.max_query_cycles = std::max(row.max_query_cycles, r.max_query_cycles);
+      row.path_scaled += r.path_rad;
+      row.path_stop_only += stop_only.path_rad;
+      if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
+        ++failures;
+        std::fprintf(stderr, "CONTACT with the monitor and speed scaling: episode %d (%s), real deceleration %g of "
+                             "configured, t = %.3f s\n",
+                     eps[i].index, kind_name(eps[i].kind), scale, r.t_contact);
+      }
+    }
+    if (scale == 1.0) query_cycles_us = loop.query_us();
+    scaled_rows.push_back(std::move(row));
+  }
+
   // False stops: each stop replayed with the brake delayed, with the configured brake and
   // with the weakest the model allows (configured / safety factor).
   const std::vector<double> delays_ms = small ? std::vector<double>{20} : std::vector<double>{5, 20, 50, 200};
@@ -785,6 +881,24 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   std::printf("\nstops in episodes that have no contact without the monitor at all: %d\n", stops_in_clear_episodes);
+  std::printf("\nwith the monitor and speed scaling (the drive follows the certified fraction of its command):\n\n"
+              "| real / configured deceleration | contacts | full stops | of them: no λ certified | standstill clearance "
+              "min [mm] | smallest clearance, to 50 [mm] | mean λ | cycles slowed | path, against stop-only |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
+  for (const ScaledRow& row : scaled_rows) {
+    const double mn = row.standstill_clearance.empty()
+                          ? std::numeric_limits<double>::quiet_NaN()
+                          : *std::min_element(row.standstill_clearance.begin(), row.standstill_clearance.end());
+    std::printf("| %g | %d | %d | %d | %.1f | %.1f | %.3f | %.1f %% | %.2f |\n", row.scale, row.contacts, row.stops,
+                row.stops_by_query, 1000.0 * mn, 1000.0 * row.min_clearance,
+                row.cycles ? row.scale_sum / static_cast<double>(row.cycles) : 0.0,
+                row.cycles ? 100.0 * static_cast<double>(row.slowed) / static_cast<double>(row.cycles) : 0.0,
+                row.path_stop_only > 0.0 ? row.path_scaled / row.path_stop_only : 0.0);
+  }
+  std::printf("speed-scaling query: at most %d cycles per query; cycle and query together (wall clock): median %.1f us, "
+              "p99 %.1f us, max %.1f us over %zu cycles\n",
+              scaled_rows.front().max_query_cycles, percentile(query_cycles_us, 0.5), percentile(query_cycles_us, 0.99),
+              percentile(query_cycles_us, 1.0), query_cycles_us.size());
   const Row& nominal = rows.front();
   std::printf("drive: largest joint acceleration before the brake acts %.2f rad/s^2 (model's latency_acceleration %g), "
               "torque-limited in %d episodes\n",
@@ -800,7 +914,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double latency_acceleration = model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration;
-  if (nominal.max_drive_accel > latency_acceleration * (1.0 + 1e-6)) {
+  double max_drive_accel = nominal.max_drive_accel;
+  for (const ScaledRow& row : scaled_rows) max_drive_accel = std::max(max_drive_accel, row.max_drive_accel);
+  if (max_drive_accel > latency_acceleration * (1.0 + 1e-6)) {
     std::printf("FAIL: the drive accelerated beyond the braking model's latency acceleration\n");
     return 1;
   }
