@@ -18,6 +18,8 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/geometry/ssch.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
+#include "kinsweep/monitor/frame_poses.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
@@ -142,7 +144,8 @@ bool model_check() {
   lift.child = "carriage";
   lift.X_parent_joint = Isometry(Eigen::Translation3d(0.0, 0.0, 0.3));
   lift.limits = Interval{-6.0, 6.0};
-  lift.op = std::make_shared<ScrewJoint>(/*pitch=*/0.04, /*pieces=*/4);
+  // By name, as a loader or the command line would ask for it: the registered type.
+  lift.op = make_operation(parse_operation_spec("screw:4"), Vec3::UnitZ());
   const int lift_joint = builder.add_joint(lift);
 
   JointBraking braking;
@@ -204,12 +207,35 @@ bool model_check() {
     std::printf("FAIL: the swept volume misses the moving body\n");
     return false;
   }
+
+  // Frame poses know the custom joint through transform_at(): the carriage's origin is
+  // the screw's motion of the point (0, 0, 0) at the measured position.
+  const std::vector<Isometry> poses = frame_poses(model, state);
+  const Vec3 carriage = poses[static_cast<std::size_t>(model.find_frame("carriage"))].translation();
+  const Vec3 expected = X_world_lift * op.transform(in.position, Vec3::Zero());
+  std::printf("4. frame poses: carriage at (%.4f, %.4f, %.4f), %.1e m from the screw's motion\n", carriage.x(),
+              carriage.y(), carriage.z(), (carriage - expected).norm());
+  if ((carriage - expected).norm() > 1e-12) {
+    std::printf("FAIL: frame poses disagree with the joint's motion\n");
+    return false;
+  }
   return true;
 }
 
 }  // namespace
 
+// The type under its name, for loaders, model files and the command line
+// (docs/custom-joints.md#a-name-for-the-operation): "screw:N" with N pieces.
+void register_screw() {
+  kinsweep::register_operation_type(
+      {"screw", kinsweep::JointKind::Custom, kinsweep::OperationParameter::ArcPoints,
+       [](const kinsweep::OperationSpec& spec, const Vec3&, std::optional<kinsweep::Interval>) -> kinsweep::JointOperationPtr {
+         return std::make_shared<ScrewJoint>(/*pitch=*/0.04, /*pieces=*/spec.n);
+       }});
+}
+
 int main() {
+  register_screw();
   try {
     print_one_sweep();
     const bool mc = monte_carlo_check();

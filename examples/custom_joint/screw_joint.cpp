@@ -30,6 +30,12 @@ Vec3 ScrewJoint::transform(double alpha, const Vec3& p) const {
   return {x, y, p.z() + pitch_ * alpha};
 }
 
+std::optional<kinsweep::Isometry> ScrewJoint::transform_at(double alpha) const {
+  kinsweep::Isometry X(Eigen::AngleAxisd(alpha, Vec3::UnitZ()));
+  X.translation() = Vec3(0.0, 0.0, pitch_ * alpha);
+  return X;
+}
+
 PointSweep ScrewJoint::apply(const JointMotion& motion, const Vec3& p, Vec3* out) const {
   const double a0 = motion.q.lo, a1 = motion.q.hi;
   const double rho = std::hypot(p.x(), p.y());

@@ -35,9 +35,12 @@ class ScrewJoint final : public kinsweep::JointOperation {
   ScrewJoint(double pitch, int pieces);
 
   kinsweep::JointKind motion_kind() const override { return kinsweep::JointKind::Custom; }
-  std::string name() const override { return "screw" + std::to_string(pieces_); }
+  /// "screw:<pieces>": the spec string of the type registered as "screw" (main.cpp).
+  std::string name() const override { return "screw:" + std::to_string(pieces_); }
   int max_points() const override { return pieces_ * 4 > 8 ? pieces_ * 4 : 8; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  /// X(α): R_z(α) and α·pitch along z. Frame poses (and so drawings) place the child with it.
+  std::optional<kinsweep::Isometry> transform_at(double alpha) const override;
 
   /// The exact motion X(α)·p_child, for validation.
   Vec3 transform(double alpha, const Vec3& p_child) const;

@@ -1,6 +1,7 @@
 #include "kinsweep/monitor/frame_poses.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "kinsweep/core/error.hpp"
@@ -15,8 +16,11 @@ std::vector<Isometry> frame_poses(const Model& model, const State& state) {
           "state has " + std::to_string(state.inputs.size()) + " inputs, model '" + model.name() + "' has " +
               std::to_string(inputs.size()));
 
-  // X(a, q) of every joint, the motion part of eq. (4).
+  // X(a, q) of every joint, the motion part of eq. (4). A Custom joint's is known only
+  // from its operation (JointOperation::transform_at).
   std::vector<Isometry> X_joint_child(joints.size(), Isometry::Identity());
+  std::vector<char> known(joints.size(), 1);
+  for (std::size_t j = 0; j < joints.size(); ++j) known[j] = joints[j].kind != JointKind::Custom;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Input& input = inputs[i];
     const InputState& s = state.inputs[i];
@@ -31,8 +35,14 @@ std::vector<Isometry> frame_poses(const Model& model, const State& state) {
         const Joint& joint = joints[static_cast<std::size_t>(j)];
         const double q = joint.multiplier * x + joint.offset;
         Isometry& X = X_joint_child[static_cast<std::size_t>(j)];
-        if (joint.kind == JointKind::Revolute) X = Eigen::AngleAxisd(q, joint.axis);
-        if (joint.kind == JointKind::Prismatic) X = Eigen::Translation3d(q * joint.axis);
+        if (const std::optional<Isometry> at = joint.op ? joint.op->transform_at(q) : std::nullopt) {
+          X = *at;
+          known[static_cast<std::size_t>(j)] = 1;
+        } else if (joint.kind == JointKind::Revolute) {
+          X = Eigen::AngleAxisd(q, joint.axis);
+        } else if (joint.kind == JointKind::Prismatic) {
+          X = Eigen::Translation3d(q * joint.axis);
+        }
       }
       continue;
     }
@@ -51,8 +61,8 @@ std::vector<Isometry> frame_poses(const Model& model, const State& state) {
   std::vector<Isometry> X_root_frame(frames.size(), Isometry::Identity());
   for (std::size_t f = 1; f < frames.size(); ++f) {
     const Joint& joint = joints[static_cast<std::size_t>(frames[f].parent_joint)];
-    require(joint.kind != JointKind::Custom,
-            "joint '" + joint.name + "': custom joint, its pose at a configuration is unknown");
+    require(known[static_cast<std::size_t>(frames[f].parent_joint)] != 0, ErrorContext::of_joint(joint.name),
+            "custom joint whose operation gives no transform_at(): its pose at a configuration is unknown");
     // Frames are created parent first, so the parent's pose is already known.
     X_root_frame[f] = X_root_frame[static_cast<std::size_t>(frames[f].parent)] * joint.X_parent_joint *
                       X_joint_child[static_cast<std::size_t>(frames[f].parent_joint)];

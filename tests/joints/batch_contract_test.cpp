@@ -121,5 +121,36 @@ TEST(JointOperations, BatchInParentEqualsPointwiseApply) {
   EXPECT_GT(compared, 10000);
 }
 
+// transform_at(q), which places the child in frame poses, is the motion apply() covers:
+// X(q)·p lies in the volume of every interval holding q, the point interval included.
+TEST(JointOperations, TransformAtIsTheMotionApplyCovers) {
+  std::mt19937_64 rng(17);
+  std::vector<Vec3> out(4096);
+  int with_transform = 0;
+  long checked = 0;
+  double worst = -1.0;
+  for (const JointOperationPtr& op : testing::every_operation()) {
+    const bool one_coordinate = op->motion_kind() == JointKind::Revolute || op->motion_kind() == JointKind::Prismatic;
+    ASSERT_EQ(op->transform_at(0.3).has_value(), one_coordinate) << op->name();
+    if (!one_coordinate) continue;
+    ++with_transform;
+    for (int k = 0; k < testing::scaled(2000, 100); ++k) {
+      const double q = uniform_real(rng, -6.0, 6.0);
+      const double w = k % 2 == 0 ? 0.0 : uniform_real(rng, 0.0, 1.0);
+      JointMotion m;
+      m.q = {q - uniform_real(rng, 0.0, 1.0) * w, q + w};
+      const Vec3 p = random_point(rng);
+      const PointSweep r = op->apply(m, p, out.data());
+      const Vec3 x = *op->transform_at(q) * p;
+      const double excess = testing::ssch_excess(SschView{std::span<const Vec3>(out.data(), r.count), r.radius}, x);
+      worst = std::max(worst, excess / (1.0 + p.norm()));
+      ASSERT_LE(excess, 1e-12 * (1.0 + p.norm())) << op->name() << " q " << q;
+      ++checked;
+    }
+  }
+  std::printf("transform_at: %d operations, %ld points, worst excess / scale %.1e\n", with_transform, checked, worst);
+  EXPECT_EQ(with_transform, 6);  // circ1, circ2, circn, circn:8, trans1, trans2
+}
+
 }  // namespace
 }  // namespace kinsweep

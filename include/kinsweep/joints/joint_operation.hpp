@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -65,6 +66,16 @@ class JointOperation {
 
   /// Upper bound on the points apply() writes for one input point.
   virtual int max_points() const = 0;
+
+  /// The joint's transform X(q) at coordinate q (the child frame in the joint frame), for
+  /// the one-coordinate kinds: what frame poses, drawings and Jacobians place the child
+  /// with. Empty (the default) when the operation does not know it; a Custom joint then
+  /// has no pose at a configuration. It must agree with apply(): X(q)·p lies in the
+  /// volume apply() writes for the motion q = [q, q] (tests/joints/batch_contract_test.cpp).
+  virtual std::optional<Isometry> transform_at(double q) const {
+    (void)q;
+    return std::nullopt;
+  }
 
   virtual PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const = 0;
 

@@ -24,6 +24,7 @@ class Trans1 final : public JointOperation {
   int max_points() const override { return 1; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
   const Vec3& axis() const { return axis_; }
 
@@ -44,6 +45,7 @@ class Trans2 final : public JointOperation {
   int max_points() const override { return 2; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
   const Vec3& axis() const { return axis_; }
 

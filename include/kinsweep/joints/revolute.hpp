@@ -49,6 +49,7 @@ class Circ1 final : public JointOperation {
   int max_points() const override { return max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
@@ -83,6 +84,7 @@ class Circ2 final : public JointOperation {
   int max_points() const override { return 2 * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
@@ -124,6 +126,7 @@ class CircN final : public JointOperation {
   int max_points() const override { return n_ * max_subarcs_; }
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
   void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
   void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
