@@ -63,10 +63,15 @@ class Error : public std::runtime_error {
  private:
   static std::string format(const ErrorContext& c, const std::string& detail) {
     std::string out;
-    if (!c.file.empty()) out += c.file + (c.line > 0 ? ":" + std::to_string(c.line) : "") + ": ";
-    if (!c.key.empty()) out += "'" + c.key + "': ";
-    if (!c.joint.empty()) out += "joint '" + c.joint + "': ";
-    return out + detail;
+    if (!c.file.empty()) {
+      out += c.file;
+      if (c.line > 0) out.append(":").append(std::to_string(c.line));
+      out += ": ";
+    }
+    if (!c.key.empty()) out.append("'").append(c.key).append("': ");
+    if (!c.joint.empty()) out.append("joint '").append(c.joint).append("': ");
+    out += detail;
+    return out;
   }
 
   ErrorContext context_;
