@@ -55,6 +55,7 @@ constexpr double kActuatorLatency = 0.002; // STOP seen at t acts from t + this 
 constexpr double kJudgeMarginM = 0.5;      // the judge's distances above this are reported as this [m]
 constexpr double kContactMarginM = 0.05;   // the same for the every-step contact check (cheaper)
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kScalingBudgetUs = 500.0;  // speed-scaling query per cycle (SpeedScalingOptions::budget_us)
 
 const char* const kJointNames[kArm] = {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
                                        "panda_joint5", "panda_joint6", "panda_joint7"};
@@ -305,6 +306,9 @@ class Loop {
     cycle_.refine_below = model.safety_distance();  // the verdict cycle (docs/realtime.md)
     for (int i = 0; i < kArm; ++i) query_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
     scaling_.cycle = cycle_;
+    // The query shares the 1 ms period with the cycle: a wall-clock budget bounds it (the
+    // λ it returns stays certified; with none certified in time it answers Stop).
+    scaling_.budget_us = kScalingBudgetUs;
   }
   ~Loop() { mj_deleteData(d_); }
   Loop(const Loop&) = delete;
@@ -861,9 +865,7 @@ int main(int argc, char** argv) {
               "[mm] | median [mm] | smallest clearance, to 50 [mm] | brakes torque-limited | braking time / ideal, max | end stop reached |\n"
               "|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) {
-    const double mn = row.standstill_clearance.empty()
-                          ? std::numeric_limits<double>::quiet_NaN()
-                          : *std::min_element(row.standstill_clearance.begin(), row.standstill_clearance.end());
+    const double mn = percentile(row.standstill_clearance, 0.0);
     std::printf("| %g | %d | %d | %.1f | %.1f | %.1f | %d | %.2f | %d |\n", row.scale, row.contacts, row.stops,
                 1000.0 * mn, 1000.0 * percentile(row.standstill_clearance, 0.5), 1000.0 * row.min_clearance,
                 row.brake_limited, row.max_brake_time_ratio, row.limit_hits);
@@ -886,19 +888,17 @@ int main(int argc, char** argv) {
               "min [mm] | smallest clearance, to 50 [mm] | mean λ | cycles slowed | path, against stop-only |\n"
               "|---|---|---|---|---|---|---|---|---|\n");
   for (const ScaledRow& row : scaled_rows) {
-    const double mn = row.standstill_clearance.empty()
-                          ? std::numeric_limits<double>::quiet_NaN()
-                          : *std::min_element(row.standstill_clearance.begin(), row.standstill_clearance.end());
+    const double mn = percentile(row.standstill_clearance, 0.0);
     std::printf("| %g | %d | %d | %d | %.1f | %.1f | %.3f | %.1f %% | %.2f |\n", row.scale, row.contacts, row.stops,
                 row.stops_by_query, 1000.0 * mn, 1000.0 * row.min_clearance,
                 row.cycles ? row.scale_sum / static_cast<double>(row.cycles) : 0.0,
                 row.cycles ? 100.0 * static_cast<double>(row.slowed) / static_cast<double>(row.cycles) : 0.0,
                 row.path_stop_only > 0.0 ? row.path_scaled / row.path_stop_only : 0.0);
   }
-  std::printf("speed-scaling query: at most %d cycles per query; cycle and query together (wall clock): median %.1f us, "
-              "p99 %.1f us, max %.1f us over %zu cycles\n",
-              scaled_rows.front().max_query_cycles, percentile(query_cycles_us, 0.5), percentile(query_cycles_us, 0.99),
-              percentile(query_cycles_us, 1.0), query_cycles_us.size());
+  std::printf("speed-scaling query: budget %.0f us, at most %d cycles per query; cycle and query together (wall clock): "
+              "median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",
+              kScalingBudgetUs, scaled_rows.front().max_query_cycles, percentile(query_cycles_us, 0.5),
+              percentile(query_cycles_us, 0.99), percentile(query_cycles_us, 1.0), query_cycles_us.size());
   const Row& nominal = rows.front();
   std::printf("drive: largest joint acceleration before the brake acts %.2f rad/s^2 (model's latency_acceleration %g), "
               "torque-limited in %d episodes\n",
