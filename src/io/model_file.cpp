@@ -41,10 +41,7 @@ class Reader {
   /// placed already; one without a file keeps its joint; one of another file (a URDF the
   /// model file names) is nested whole.
   [[noreturn]] void rethrow_at(const Error& e, const YAML::Node& n, const std::string& key) const {
-    if (e.context().file == file_) throw e;
-    const ErrorContext at = where(n, key);
-    if (e.context().file.empty()) throw e.at(at.file, at.line, at.key);
-    throw Error(at, e.what());
+    throw e.placed_at(where(n, key));
   }
 
   void map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {

@@ -33,7 +33,7 @@ TEST(Error, InFileFillsNestsOrKeeps) {
   EXPECT_STREQ(in_yaml.what(), "m.yaml: r.urdf: joint 'elbow': duplicate joint name");
   EXPECT_EQ(in_yaml.context().file, "m.yaml");
   // Placed at a key: the joint kept.
-  const Error at = builder.at("m.yaml", 3, "joints");
+  const Error at = builder.placed_at(ErrorContext::of_file("m.yaml", 3, "joints"));
   EXPECT_STREQ(at.what(), "m.yaml:3: 'joints': joint 'elbow': duplicate joint name");
 }
 

@@ -41,24 +41,21 @@ class Error : public std::runtime_error {
   /// The message without its context.
   const std::string& detail() const { return detail_; }
 
-  /// This error as seen from `file`, as a loader rethrows what its parts raised:
-  /// unchanged if it is in `file` already; with the file filled in if it names none
-  /// (keeping its joint and key); nested whole if it is in another file (a URDF that a
-  /// model file names).
-  Error in_file(const std::string& file) const {
-    if (context_.file == file) return *this;
-    if (!context_.file.empty()) return Error(ErrorContext::of_file(file), what());
+  /// This error as seen from `where`, as a loader rethrows what its parts raised:
+  /// unchanged if it is in where's file already; with where's file, line and key filled in
+  /// if it names no file (keeping its joint, and its line and key where `where` has none);
+  /// nested whole if it is in another file (a URDF that a model file names).
+  Error placed_at(const ErrorContext& where) const {
+    if (context_.file == where.file) return *this;
+    if (!context_.file.empty()) return Error(where, what());
     ErrorContext c = context_;
-    c.file = file;
+    c.file = where.file;
+    if (where.line > 0) c.line = where.line;
+    if (!where.key.empty()) c.key = where.key;
     return Error(std::move(c), detail_);
   }
-
-  /// This error placed at `key` (and `line`) of `file`, keeping the joint it names.
-  Error at(const std::string& file, int line, const std::string& key) const {
-    ErrorContext c = context_;
-    c.file = file, c.line = line, c.key = key;
-    return Error(std::move(c), detail_);
-  }
+  /// placed_at() a whole file.
+  Error in_file(const std::string& file) const { return placed_at(ErrorContext::of_file(file)); }
 
  private:
   static std::string format(const ErrorContext& c, const std::string& detail) {
