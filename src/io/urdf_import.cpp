@@ -232,7 +232,8 @@ std::string package_xml_name(const fs::path& dir) {
 }
 
 std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& options, const std::string& filename,
-                              const ErrorContext& file, const std::string& where) {
+                              const std::string& where) {
+  const ErrorContext file = ErrorContext::of_file(urdf.path);
   std::error_code ec;
   if (has_prefix(filename, "file://")) return filename.substr(7);
   if (!has_prefix(filename, "package://")) {
@@ -284,6 +285,7 @@ std::string resolve_mesh_path(const ParsedUrdf& urdf, const UrdfImportOptions& o
 }
 
 std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const UrdfImportOptions& options) {
+  const ErrorContext file = ErrorContext::of_file(urdf.path);
   std::vector<UrdfCollision> out;
   for (const std::string& link_name : urdf.link_order) {
     const urdf::LinkConstSharedPtr link = urdf.model->getLink(link_name);
@@ -294,7 +296,6 @@ std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const Urdf
       UrdfCollision u;
       u.link = link_name;
       u.body = elements.size() == 1 ? link_name : link_name + "#" + std::to_string(k);
-      const ErrorContext file = ErrorContext::of_file(urdf.path);
       const std::string where = "link '" + link_name + "' collision " + std::to_string(k);
       require(c && c->geometry, file, where + ": no geometry");
       u.X_link_geometry = to_isometry(c->origin);
@@ -320,7 +321,7 @@ std::vector<UrdfCollision> collect_collisions(const ParsedUrdf& urdf, const Urdf
         case urdf::Geometry::MESH: {
           const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
           u.shape = UrdfCollision::Shape::Mesh;
-          u.mesh_file = resolve_mesh_path(urdf, options, m.filename, file, where);
+          u.mesh_file = resolve_mesh_path(urdf, options, m.filename, where);
           u.mesh_scale = Vec3(m.scale.x, m.scale.y, m.scale.z);
           require(u.mesh_scale.allFinite(), file, where + ": non-finite mesh scale");
           std::error_code ec;
