@@ -2,8 +2,8 @@
 // kind of every built-in type, and user types.
 #include <gtest/gtest.h>
 
-#include <numbers>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,22 +12,14 @@
 #include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/joints/revolute.hpp"
 #include "kinsweep/joints/vehicle.hpp"
+#include "support/scratch.hpp"
 
 namespace kinsweep {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The message of the Error that f() throws, or "" if it throws none.
-template <class F>
-std::string message(const F& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 TEST(OperationRegistry, EveryTypeBuildsAndRoundTrips) {
   for (const std::string& type : operation_types()) {
@@ -88,20 +80,20 @@ TEST(OperationRegistry, UserTypesWorkWhereBuiltInsDo) {
   const auto still = [](const OperationSpec&, const Vec3&, std::optional<Interval>) -> JointOperationPtr {
     return std::make_shared<Still>(JointKind::Custom);
   };
-  EXPECT_NE(message([&] { register_operation_type({"test_still", JointKind::Custom, {}, still}); }).find("already registered"),
+  EXPECT_NE(error_of([&] { register_operation_type({"test_still", JointKind::Custom, {}, still}); }).find("already registered"),
             std::string::npos);
-  EXPECT_NE(message([&] { register_operation_type({"circ2", JointKind::Revolute, {}, still}); }).find("already registered"),
+  EXPECT_NE(error_of([&] { register_operation_type({"circ2", JointKind::Revolute, {}, still}); }).find("already registered"),
             std::string::npos);
-  EXPECT_NE(message([&] { register_operation_type({"Bad Name", JointKind::Custom, {}, still}); }).find("Bad Name"),
+  EXPECT_NE(error_of([&] { register_operation_type({"Bad Name", JointKind::Custom, {}, still}); }).find("Bad Name"),
             std::string::npos);
-  EXPECT_NE(message([&] { register_operation_type({"test_nofactory", JointKind::Custom, {}, {}}); }).find("no factory"),
+  EXPECT_NE(error_of([&] { register_operation_type({"test_nofactory", JointKind::Custom, {}, {}}); }).find("no factory"),
             std::string::npos);
-  EXPECT_NE(message([&] { register_operation_type({"test_fixed", JointKind::Fixed, {}, still}); }).find("test_fixed"),
+  EXPECT_NE(error_of([&] { register_operation_type({"test_fixed", JointKind::Fixed, {}, still}); }).find("test_fixed"),
             std::string::npos);
   // A factory whose operation sweeps another kind than its type declares is refused
   // when it builds, naming both kinds: a loader would otherwise put it on the wrong joints.
   register_operation_type({"test_lying", JointKind::Revolute, {}, still});
-  const std::string lie = message([] { make_operation({"test_lying"}, Vec3::UnitZ()); });
+  const std::string lie = error_of([] { make_operation({"test_lying"}, Vec3::UnitZ()); });
   EXPECT_NE(lie.find("test_lying"), std::string::npos) << lie;
   EXPECT_NE(lie.find("revolute"), std::string::npos) << lie;
   EXPECT_NE(lie.find("custom"), std::string::npos) << lie;
@@ -118,19 +110,19 @@ TEST(OperationRegistry, ParsesParameters) {
 }
 
 TEST(OperationRegistry, RejectsInvalidSpecsNamingThem) {
-  EXPECT_NE(message([] { parse_operation_spec("circ3"); }).find("circ3"), std::string::npos);
-  EXPECT_NE(message([] { parse_operation_spec("circ2:4"); }).find("circ2"), std::string::npos);
-  EXPECT_NE(message([] { parse_operation_spec("circn:1"); }).find("circn"), std::string::npos);
-  EXPECT_NE(message([] { parse_operation_spec("circn:x"); }).find("circn"), std::string::npos);
-  EXPECT_NE(message([] { parse_operation_spec("circn:"); }).find("circn"), std::string::npos);
-  EXPECT_NE(message([] { parse_operation_spec("vehicle_circ:0"); }).find("vehicle_circ"), std::string::npos);
-  EXPECT_NE(message([] { make_operation({"nope"}, Vec3::UnitZ()); }).find("nope"), std::string::npos);
-  EXPECT_NE(message([] { make_operation({"circn", 1}, Vec3::UnitZ()); }).find("circn"), std::string::npos);
-  EXPECT_NE(message([] { make_operation({"vehicle_circ", 4, 0}, Vec3::UnitZ()); }).find("vehicle_circ"),
+  EXPECT_NE(error_of([] { parse_operation_spec("circ3"); }).find("circ3"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_operation_spec("circ2:4"); }).find("circ2"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_operation_spec("circn:1"); }).find("circn"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_operation_spec("circn:x"); }).find("circn"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_operation_spec("circn:"); }).find("circn"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_operation_spec("vehicle_circ:0"); }).find("vehicle_circ"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"nope"}, Vec3::UnitZ()); }).find("nope"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"circn", 1}, Vec3::UnitZ()); }).find("circn"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"vehicle_circ", 4, 0}, Vec3::UnitZ()); }).find("vehicle_circ"),
             std::string::npos);
-  EXPECT_NE(message([] { make_operation({"circ2"}, Vec3::Zero()); }).find("circ2"), std::string::npos);
-  EXPECT_NE(message([] { make_operation({"trans1"}, Vec3(1, 1, 0)); }).find("trans1"), std::string::npos);
-  EXPECT_NE(message([] { make_operation({"circ1"}, Vec3(0, 0, std::nan(""))); }).find("circ1"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"circ2"}, Vec3::Zero()); }).find("circ2"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"trans1"}, Vec3(1, 1, 0)); }).find("trans1"), std::string::npos);
+  EXPECT_NE(error_of([] { make_operation({"circ1"}, Vec3(0, 0, std::nan(""))); }).find("circ1"), std::string::npos);
   // Axis-free types ignore the axis.
   EXPECT_NO_THROW(make_operation({"rot3d1"}, Vec3::Zero()));
   EXPECT_NO_THROW(make_operation({"vehicle_x"}, Vec3::Zero()));
