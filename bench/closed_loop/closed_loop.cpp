@@ -743,6 +743,7 @@ int main(int argc, char** argv) {
     int contacts = 0, stops = 0, standstills = 0, brake_limited = 0, drive_limited = 0, limit_hits = 0;
     std::vector<double> standstill_clearance;
     double min_clearance = kContactMarginM, max_brake_time_ratio = 0.0, max_drive_accel = 0.0;
+    double path = 0.0;  // joint-space path before the brake acts, summed [rad]
   };
   std::vector<Row> rows;
   std::vector<RunResult> with_nominal(eps.size());
@@ -766,6 +767,7 @@ int main(int argc, char** argv) {
       row.min_clearance = std::min(row.min_clearance, r.min_clearance);
       row.max_brake_time_ratio = std::max(row.max_brake_time_ratio, r.brake_time_ratio);
       row.max_drive_accel = std::max(row.max_drive_accel, r.max_drive_accel);
+      row.path += r.path_rad;
       if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
         ++failures;
         std::fprintf(stderr, "CONTACT with the monitor: episode %d (%s), real deceleration %g of configured, t = %.3f s\n",
@@ -795,12 +797,18 @@ int main(int argc, char** argv) {
   for (const double scale : {1.0, 1.0 / safety_factor}) {
     ScaledRow row;
     row.scale = scale;
+    // The stop-only path at this deceleration: its sensitivity row's, else run here.
+    const auto same = std::find_if(rows.begin(), rows.end(), [&](const Row& x) { return x.scale == scale; });
+    if (same != rows.end()) {
+      row.path_stop_only = same->path;
+    } else {
+      for (const Episode& e : eps)
+        row.path_stop_only += loop.run(e, {.monitor = true, .decel_scale = scale, .duration_s = duration}).path_rad;
+    }
     for (std::size_t i = 0; i < eps.size(); ++i) {
       const RunResult r =
           loop.run(eps[i], {.monitor = true, .decel_scale = scale, .duration_s = duration, .speed_scaling = true});
       log(eps[i], "scaled", scale, 0.0, r);
-      const RunResult stop_only =
-          scale == 1.0 ? with_nominal[i] : loop.run(eps[i], {.monitor = true, .decel_scale = scale, .duration_s = duration});
       row.contacts += r.contact;
       row.stops += r.stopped;
       row.stops_by_query += r.stopped_by_scaling;
@@ -812,7 +820,6 @@ int main(int argc, char** argv) {
       row.scale_sum += r.scale_sum;
       row.max_query_cycles = std::max(row.max_query_cycles, r.max_query_cycles);
       row.path_scaled += r.path_rad;
-      row.path_stop_only += stop_only.path_rad;
       if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
         ++failures;
         std::fprintf(stderr, "CONTACT with the monitor and speed scaling: episode %d (%s), real deceleration %g of "
