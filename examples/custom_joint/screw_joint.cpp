@@ -36,7 +36,7 @@ std::optional<kinsweep::Isometry> ScrewJoint::transform_at(double alpha) const {
   return X;
 }
 
-PointSweep ScrewJoint::apply(const JointMotion& motion, const Vec3& p, Vec3* out) const {
+PointSweep ScrewJoint::apply_point(const JointMotion& motion, const Vec3& p, Vec3* out) const {
   const double a0 = motion.q.lo, a1 = motion.q.hi;
   const double rho = std::hypot(p.x(), p.y());
   const double delta = (a1 - a0) / pieces_;

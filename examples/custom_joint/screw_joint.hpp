@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 
 namespace screw_example {
 
@@ -28,7 +28,7 @@ using kinsweep::Vec3;
 /// Derivation: docs/custom-joints.md.
 ///
 /// Writes at most max(4n, 8) points, never allocates, keeps no state.
-class ScrewJoint final : public kinsweep::JointOperation {
+class ScrewJoint final : public kinsweep::PointwiseOperation {
  public:
   /// pitch: axial travel per radian [m/rad] (lead / 2π); pieces >= 1.
   /// Throws kinsweep::Error on a non-finite pitch or pieces < 1.
@@ -38,7 +38,7 @@ class ScrewJoint final : public kinsweep::JointOperation {
   /// "screw:<pieces>": the spec string of the type registered as "screw" (main.cpp).
   std::string name() const override { return "screw:" + std::to_string(pieces_); }
   int max_points() const override { return pieces_ * 4 > 8 ? pieces_ * 4 : 8; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   /// X(α): R_z(α) and α·pitch along z. Frame poses (and so drawings) place the child with it.
   std::optional<kinsweep::Isometry> transform_at(double alpha) const override;
 

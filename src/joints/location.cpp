@@ -5,7 +5,7 @@
 
 namespace kinsweep {
 
-PointSweep Trans3D1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep Trans3D1::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   out[0] = p_child + motion.translation;
   return {1, std::abs(motion.position_error)};
 }

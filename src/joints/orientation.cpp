@@ -9,7 +9,7 @@ namespace {
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 }  // namespace
 
-PointSweep Rot3D1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep Rot3D1::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   const double beta = std::abs(motion.angle_error);
   const Vec3 p_star = motion.rotation * p_child;
   const double n = p_child.norm();
@@ -32,7 +32,7 @@ double Rot3D4::ball_switch_angle() {
   return std::acos((2.0 * std::numbers::sqrt2 - 3.0) / 3.0);
 }
 
-PointSweep Rot3D4::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep Rot3D4::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   static const double switch_angle = ball_switch_angle();
   const double beta = std::abs(motion.angle_error);
   const Vec3 p_star = motion.rotation * p_child;

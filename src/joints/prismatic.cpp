@@ -17,14 +17,14 @@ using detail::checked_unit_axis;
 
 Trans1::Trans1(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans1")) {}
 
-PointSweep Trans1::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep Trans1::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   out[0] = p_child + motion.q.mid() * axis_;
   return {1, 0.5 * std::abs(motion.q.width())};
 }
 
 Trans2::Trans2(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans2")) {}
 
-PointSweep Trans2::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep Trans2::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   out[0] = p_child + motion.q.lo * axis_;
   if (motion.q.hi == motion.q.lo) return {1, 0.0};
   out[1] = p_child + motion.q.hi * axis_;

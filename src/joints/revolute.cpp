@@ -30,8 +30,7 @@ namespace detail {
 // Every output point is c + A_i·e1 + B_i·e2 with coefficients that depend only on the
 // interval, and the radius is factor·ρ. With c = (a·p)a, e1 = p − c and e2 = a × p, that
 // point is the linear map M_i·p, M_i = A_i·I + (1 − A_i)·aaᵀ + B_i·[a]×, so an ArcPlan
-// holds the M_i, computed once per motion (apply_all) or per point (apply): one code
-// path, so both give identical results.
+// holds the M_i, computed once per sweep_batch() call.
 struct ArcPlan {
   static constexpr int kMax = 256;
   enum class Kind { Point, Arc, Ball } kind = Kind::Point;
@@ -80,14 +79,9 @@ struct ArcPlan {
     return count;
   }
 
-  PointSweep apply(const Vec3& axis, const Vec3& p, Vec3* out) const {
-    double rho2 = 0.0;
-    const int n = points(axis, p, out, rho2);
-    return n < 0 ? PointSweep{1, std::sqrt(rho2)} : PointSweep{n, factor * std::sqrt(rho2)};
-  }
-
-  // As apply_each over apply(), with one square root per batch: sqrt and the product
-  // with factor >= 0 are monotone, so the largest radius is the same.
+  // The points of every p of `in`, and the largest radius, with one square root per
+  // batch: sqrt and the product with factor >= 0 are monotone, so the largest radius is
+  // the one of the point with the largest ρ².
   PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
     int total = 0;
     double arc_rho2 = -1.0, ball_rho2 = -1.0;
@@ -231,34 +225,33 @@ void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_join
       plan);
 }
 
-// ---- apply / apply_all of the three revolute operations ----------------------------
+// ---- the sweep of the three revolute operations -----------------------------------
 
-#define KINSWEEP_REVOLUTE_ENTRY_POINTS(Op)                                                        \
-  PointSweep Op::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {          \
-    ArcPlan plan;                                                                                  \
-    this->plan(motion.q, plan);                                                                    \
-    return plan.apply(axis_, p_child, out);                                                        \
-  }                                                                                                \
-  PointSweep Op::apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const { \
-    ArcPlan plan;                                                                                  \
-    this->plan(motion.q, plan);                                                                    \
-    return plan.apply_all(axis_, in, out);                                                         \
-  }                                                                                                \
-  void Op::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {              \
-    ArcPlan plan;                                                                                  \
-    this->plan(motion.q, plan);                                                                    \
-    for (SweepTask& t : tasks) t.result = plan.apply_all(axis_, t.in, t.out);                      \
-  }                                                                                                \
-  void Op::apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,         \
-                                 std::span<SweepTask> tasks) const {                               \
-    ArcPlan plan;                                                                                  \
-    this->plan(motion.q, plan, &X_parent_joint);                                                   \
-    for (SweepTask& t : tasks) t.result = plan.apply_all(axis_, t.in, t.out);                      \
-  }
+namespace {
 
-KINSWEEP_REVOLUTE_ENTRY_POINTS(Circ1)
-KINSWEEP_REVOLUTE_ENTRY_POINTS(Circ2)
-KINSWEEP_REVOLUTE_ENTRY_POINTS(CircN)
-#undef KINSWEEP_REVOLUTE_ENTRY_POINTS
+// One plan per call, folded with X_parent_joint; every task then maps its points.
+void sweep_planned(const ArcPlan& plan, const Vec3& axis, std::span<SweepTask> tasks) {
+  for (SweepTask& t : tasks) t.result = plan.apply_all(axis, t.in, t.out);
+}
+
+}  // namespace
+
+void Circ1::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  sweep_planned(plan, axis_, tasks);
+}
+
+void Circ2::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  sweep_planned(plan, axis_, tasks);
+}
+
+void CircN::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  sweep_planned(plan, axis_, tasks);
+}
 
 }  // namespace kinsweep

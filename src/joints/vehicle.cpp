@@ -225,7 +225,7 @@ VehicleX::VehicleX(int max_subarcs)
 
 int VehicleX::max_points() const { return x_max_points(max_subarcs_); }
 
-PointSweep VehicleX::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep VehicleX::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   return vehicle_x(arc_, motion, Interval{0.0, 0.0}, p_child, out);
 }
 
@@ -235,7 +235,7 @@ VehicleXOmni::VehicleXOmni(int max_subarcs)
 
 int VehicleXOmni::max_points() const { return x_max_points(max_subarcs_); }
 
-PointSweep VehicleXOmni::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep VehicleXOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   return vehicle_x(arc_, motion, motion.phi, p_child, out);
 }
 
@@ -249,21 +249,14 @@ std::string VehicleCirc::name() const { return "vehicle_circ:" + std::to_string(
 
 int VehicleCirc::max_points() const { return 4 * L_ * max_subarcs_ + 5; }
 
-PointSweep VehicleCirc::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, p_child, out).sweep;
-}
-
-PointSweep VehicleCirc::apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
+void VehicleCirc::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                              std::span<SweepTask> tasks) const {
   CircPlan plan;
   plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
-  return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
-}
-
-void VehicleCirc::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {
-  CircPlan plan;
-  plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
-  for (SweepTask& t : tasks)
+  for (SweepTask& t : tasks) {
     t.result = apply_each(t.in, t.out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
+    map_to_parent(X_parent_joint, t);
+  }
 }
 
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
@@ -274,7 +267,7 @@ std::string VehicleCircOmni::name() const { return "vehicle_circ_omni:" + std::t
 
 int VehicleCircOmni::max_points() const { return 1 + (max_subarcs_ + 1) * 4 * (1 + L_ * max_subarcs_); }
 
-PointSweep VehicleCircOmni::apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
   const Interval phi = ordered(motion.phi);
   const Interval s = ordered(motion.s);
   const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));

@@ -68,7 +68,7 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
       if (count * static_cast<std::size_t>(op.max_points()) > bufs[0].size())
         return SschView{{}, std::numeric_limits<double>::infinity()};
       SweepTask task{std::span<const Vec3>(in, count), out, {}};
-      op.apply_batch_in_parent(m, joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      op.sweep_batch(m, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
       r = task.result;
     } else {
       for (std::size_t k = 0; k < count; ++k) out[k] = joint.X_parent_joint * in[k];

@@ -67,7 +67,7 @@ void sweep(const Model& model, Workspace& ws) {
     const JointMotion& motion = ws.motions_[static_cast<std::size_t>(g.joint)];
     const auto run = [&](const JointOperation& o, std::vector<SweepTask>& tasks, const std::vector<int>& steps, std::size_t n) {
       if (n == 0) return;
-      o.apply_batch_in_parent(motion, X, std::span<SweepTask>(tasks.data(), n));
+      o.sweep_batch(motion, &X, std::span<SweepTask>(tasks.data(), n));
       for (std::size_t k = 0; k < n; ++k) {
         const SweepTask& t = tasks[k];
         finish(ws.steps_[static_cast<std::size_t>(steps[k])], static_cast<std::size_t>(t.result.count), t.result.radius);
@@ -146,7 +146,7 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
     PointSweep r{static_cast<int>(from.count), 0.0};
     if (joint.op) {
       SweepTask task{std::span<const Vec3>(in, from.count), dst, {}};
-      ws.swept_operation(*joint.op, from.count).apply_batch_in_parent(ws.motions_[static_cast<std::size_t>(j)], joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      ws.swept_operation(*joint.op, from.count).sweep_batch(ws.motions_[static_cast<std::size_t>(j)], &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
       r = task.result;
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];

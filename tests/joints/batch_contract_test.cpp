@@ -1,5 +1,6 @@
-// The sweep calls one entry point of an operation, apply_batch_in_parent(); the
-// containment tests of tests/joints prove apply(). This holds every built-in operation
+// The sweep calls an operation's sweep_batch() with the fixed transform; the
+// containment tests of tests/joints prove apply(), its form for one point in the joint
+// frame, where a planned type may fold the transform differently. This holds every built-in operation
 // to the contract that joins them: the batch in the parent frame writes, task by task,
 // the points of apply() on each input point mapped by X_parent_joint, and the largest of
 // their radii, equal up to rounding (docs/architecture.md#the-joint-types).
@@ -88,7 +89,7 @@ TEST(JointOperations, BatchInParentEqualsPointwiseApply) {
         for (int k = 0; k < n; ++k) inputs[t * kMaxPoints + k] = random_point(rng);
         tasks[t] = {std::span<const Vec3>(&inputs[t * kMaxPoints], n), &batched[t * kSlot], {}};
       }
-      op->apply_batch_in_parent(m, X_parent_joint, tasks);
+      op->sweep_batch(m, &X_parent_joint, tasks);
       for (const SweepTask& task : tasks) {
         int count = 0;
         double radius = 0.0, scale = 1.0;

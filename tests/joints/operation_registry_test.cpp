@@ -10,6 +10,7 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 #include "kinsweep/joints/revolute.hpp"
 #include "kinsweep/joints/vehicle.hpp"
 #include "support/scratch.hpp"
@@ -49,13 +50,13 @@ TEST(OperationRegistry, EveryTypeBuildsAndRoundTrips) {
 }
 
 // A user operation: the point does not move (JointKind::Custom reads q only).
-class Still final : public JointOperation {
+class Still final : public PointwiseOperation {
  public:
   explicit Still(JointKind kind) : kind_(kind) {}
   std::string name() const override { return "test_still"; }
   JointKind motion_kind() const override { return kind_; }
   int max_points() const override { return 1; }
-  PointSweep apply(const JointMotion&, const Vec3& p, Vec3* out) const override {
+  PointSweep apply_point(const JointMotion&, const Vec3& p, Vec3* out) const override {
     out[0] = p;
     return {1, 0.0};
   }

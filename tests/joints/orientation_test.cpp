@@ -138,12 +138,12 @@ TEST(OrientationMonteCarlo, Rot3D1) { orientation_monte_carlo("rot3d1", Rot3D1()
 TEST(OrientationMonteCarlo, Rot3D4) { orientation_monte_carlo("rot3d4", Rot3D4(), 302, true, 2400, 0.3); }
 
 // Rot3D4 with its square shrunk to f3 = 0.8·sin β (NOTES.md §1).
-class Rot3D4Shrunk final : public JointOperation {
+class Rot3D4Shrunk final : public PointwiseOperation {
  public:
   kinsweep::JointKind motion_kind() const override { return kinsweep::JointKind::Orientation; }
   std::string name() const override { return "rot3d4 f3 = 0.8 sin(beta)"; }
   int max_points() const override { return 4; }
-  PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
+  PointSweep apply_point(const JointMotion& m, const Vec3& p, Vec3* out) const override {
     const PointSweep s = Rot3D4().apply(m, p, out);
     if (s.count != 4) return s;
     const Vec3 centre = 0.25 * (out[0] + out[1] + out[2] + out[3]);

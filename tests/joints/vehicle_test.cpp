@@ -414,11 +414,11 @@ TEST(VehicleMonteCarlo, DetectsNonConservativeBounds) {
   vehicle_monte_carlo(
       "printed eq. (19), expected to fail",
       [](int) {
-        struct Printed final : JointOperation {
+        struct Printed final : PointwiseOperation {
           JointKind motion_kind() const override { return JointKind::Vehicle; }
           std::string name() const override { return "printed_vehicle_x"; }
           int max_points() const override { return 4; }
-          PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
+          PointSweep apply_point(const JointMotion& m, const Vec3& p, Vec3* out) const override {
             const double s = std::abs(m.s.hi) > std::abs(m.s.lo) ? m.s.hi : m.s.lo;
             const double a = std::abs(m.alpha.hi) > std::abs(m.alpha.lo) ? m.alpha.hi : m.alpha.lo;
             const SweepResult r = printed_vehicle_x(s, a, p);
@@ -443,11 +443,11 @@ TEST(VehicleMonteCarlo, DetectsNonConservativeBounds) {
 
 // Eq. (22) with the sign of Q(α) flipped (NOTES.md) puts the apexes inside the arcs.
 TEST(VehicleMonteCarlo, DetectsFlippedSignOfQ) {
-  struct Flipped final : JointOperation {
+  struct Flipped final : PointwiseOperation {
     JointKind motion_kind() const override { return JointKind::Vehicle; }
     std::string name() const override { return "vehicle_circ:2 with -Q"; }
     int max_points() const override { return 13; }
-    PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
+    PointSweep apply_point(const JointMotion& m, const Vec3& p, Vec3* out) const override {
       const SweepResult r = printed_vehicle_circ(2, m.s, m.alpha, p, -1.0);
       std::copy(r.points.begin(), r.points.end(), out);
       return {int(r.points.size()), r.radius};

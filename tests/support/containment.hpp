@@ -10,7 +10,7 @@
 
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/ssch.hpp"
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 
 namespace kinsweep::testing {
 
@@ -79,10 +79,11 @@ class ScaledRadiusOperation final : public JointOperation {
   JointKind motion_kind() const override { return inner_->motion_kind(); }
   std::string name() const override { return inner_->name() + "*" + std::to_string(factor_); }
   int max_points() const override { return inner_->max_points(); }
-  PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
-    PointSweep s = inner_->apply(m, p, out);
-    s.radius *= factor_;
-    return s;
+  // Through the inner operation's own batch, so the control exercises the path the
+  // sweep calls.
+  void sweep_batch(const JointMotion& m, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const override {
+    inner_->sweep_batch(m, X_parent_joint, tasks);
+    for (SweepTask& t : tasks) t.result.radius *= factor_;
   }
 
  private:
@@ -92,13 +93,13 @@ class ScaledRadiusOperation final : public JointOperation {
 
 /// Wraps an operation and moves its points toward their centroid by `factor` (< 1): a
 /// negative control for operations whose volume is mostly its hull (a segment, a fan).
-class ShrunkHullOperation final : public JointOperation {
+class ShrunkHullOperation final : public PointwiseOperation {
  public:
   ShrunkHullOperation(JointOperationPtr inner, double factor) : inner_(std::move(inner)), factor_(factor) {}
   JointKind motion_kind() const override { return inner_->motion_kind(); }
   std::string name() const override { return inner_->name() + " hull*" + std::to_string(factor_); }
   int max_points() const override { return inner_->max_points(); }
-  PointSweep apply(const JointMotion& m, const Vec3& p, Vec3* out) const override {
+  PointSweep apply_point(const JointMotion& m, const Vec3& p, Vec3* out) const override {
     const PointSweep s = inner_->apply(m, p, out);
     Vec3 centre = Vec3::Zero();
     for (int i = 0; i < s.count; ++i) centre += out[i] / s.count;

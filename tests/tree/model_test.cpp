@@ -8,6 +8,7 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 #include "support/models.hpp"
@@ -145,11 +146,11 @@ namespace kind_match {
 
 // A user operation that reads the coordinate q of a joint whose kinematics the tree
 // does not know (a screw, a cam).
-struct CustomLift final : JointOperation {
+struct CustomLift final : PointwiseOperation {
   JointKind motion_kind() const override { return JointKind::Custom; }
   std::string name() const override { return "custom_lift"; }
   int max_points() const override { return 1; }
-  PointSweep apply(const JointMotion&, const Vec3& p, Vec3* out) const override {
+  PointSweep apply_point(const JointMotion&, const Vec3& p, Vec3* out) const override {
     out[0] = p;
     return {1, 1.0};
   }

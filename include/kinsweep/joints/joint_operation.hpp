@@ -48,13 +48,17 @@ PointSweep apply_each(std::span<const Vec3> in, Vec3* out, OnePoint&& one) {
 /// frame C_i; the points written are in the joint's unmoved frame C_{i*}. The
 /// parameters a (axis, L, ...) are members of the implementing object.
 ///
-/// Implementations must not allocate, must be deterministic, and must write at
-/// most max_points() points. Thread-safe: apply() is const and keeps no state.
+/// A type implements one sweep, sweep_batch(); apply(), apply_all() and apply_batch()
+/// are forms of it. Types that work a point at a time derive from PointwiseOperation
+/// (pointwise_operation.hpp) instead. Implementations must not allocate, must be
+/// deterministic, and must write at most max_points() points per input point.
+/// Thread-safe: every member is const and keeps no state.
 class JointOperation {
  public:
   virtual ~JointOperation() = default;
 
-  /// Short identifier, e.g. "circ2" or "vehicle_circ".
+  /// Short identifier, e.g. "circ2" or "vehicle_circ:2": the spec string the registry
+  /// (operation_registry.hpp) builds this operation from.
   virtual std::string name() const = 0;
 
   /// The joint kind whose motion fields this operation reads (Revolute: JointMotion::q
@@ -67,6 +71,16 @@ class JointOperation {
   /// Upper bound on the points apply() writes for one input point.
   virtual int max_points() const = 0;
 
+  /// The one sweep: for every task, every point of `in` swept through `motion`, the
+  /// outputs of point k written right after those of point k-1 (at most
+  /// in.size()·max_points() in all), the task's result the total count and the largest
+  /// radius. With X_parent_joint set, every point written is then mapped by it into the
+  /// parent frame (the form the tree's sweep calls); null leaves them in the joint frame.
+  /// Planned types do the per-motion work (trigonometry of the interval) once per call,
+  /// and may fold X_parent_joint into their maps (equal up to rounding).
+  virtual void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                           std::span<SweepTask> tasks) const = 0;
+
   /// The joint's transform X(q) at coordinate q (the child frame in the joint frame), for
   /// the one-coordinate kinds: what frame poses, drawings and Jacobians place the child
   /// with. Empty (the default) when the operation does not know it; a Custom joint then
@@ -76,8 +90,6 @@ class JointOperation {
     (void)q;
     return std::nullopt;
   }
-
-  virtual PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const = 0;
 
   /// An operation for the same joint and motion set that writes at most one point per
   /// input point (Circ1 for the revolute operations), or null. The sweep switches to it
@@ -95,35 +107,31 @@ class JointOperation {
     return false;
   }
 
-  /// Batch form used by the sweep: apply() to every point of `in` under the same
-  /// motion, the outputs of point k written right after those of point k-1 (at most
-  /// in.size()·max_points() in all). Returns the total count and the largest radius.
-  /// Results must equal apply() point by point; built-in operations override it to do
-  /// the per-motion work (trigonometry of the interval) once instead of per point.
-  virtual PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
-    return apply_each(in, out, [&](const Vec3& p, Vec3* o) { return apply(motion, p, o); });
+  /// One point: sweep_batch() of one task of one point, in the joint frame.
+  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+    return apply_all(motion, std::span<const Vec3>(&p_child, 1), out);
   }
 
-  /// apply_all() on every task under the same motion; results must equal it task by
-  /// task. Built-in operations override it to plan the motion (its trigonometry) once
-  /// per cycle rather than once per body.
-  virtual void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const;
+  /// One point set: sweep_batch() of one task, in the joint frame.
+  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const {
+    SweepTask task{in, out, {}};
+    sweep_batch(motion, nullptr, std::span<SweepTask>(&task, 1));
+    return task.result;
+  }
 
-  /// apply_batch(), then every point written mapped by X_parent_joint into the parent
-  /// frame: the form the sweep calls. The default does exactly that; operations whose
-  /// points are linear maps of the input fold the transform into those maps (one pass
-  /// over the points instead of two; equal up to rounding).
-  virtual void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
-                                     std::span<SweepTask> tasks) const {
-    apply_batch(motion, tasks);
-    for (SweepTask& t : tasks)
-      for (int l = 0; l < t.result.count; ++l) t.out[l] = X_parent_joint * t.out[l];
+  /// Many point sets under one motion, in the joint frame.
+  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {
+    sweep_batch(motion, nullptr, tasks);
+  }
+
+ protected:
+  /// Maps the points a task wrote by X_parent_joint, when given: the last step of a
+  /// sweep_batch() that does not fold the transform into its maps.
+  static void map_to_parent(const Isometry* X_parent_joint, SweepTask& task) {
+    if (!X_parent_joint) return;
+    for (int l = 0; l < task.result.count; ++l) task.out[l] = *X_parent_joint * task.out[l];
   }
 };
-
-inline void JointOperation::apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const {
-  for (SweepTask& t : tasks) t.result = apply_all(motion, t.in, t.out);
-}
 
 using JointOperationPtr = std::shared_ptr<const JointOperation>;
 

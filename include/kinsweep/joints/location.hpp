@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 
 namespace kinsweep {
 
@@ -11,12 +11,12 @@ namespace kinsweep {
 /// [m], JointMotion::position_error = Δ [m] >= 0,
 ///   { p + t' : ‖t' − t‖ <= Δ }   (closed ball; the paper writes < Δ).
 /// Result: the point p + t with radius Δ, exact. max_points() = 1.
-class Trans3D1 final : public JointOperation {
+class Trans3D1 final : public PointwiseOperation {
  public:
   JointKind motion_kind() const override { return JointKind::Location; }
   std::string name() const override { return "trans3d1"; }
   int max_points() const override { return 1; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_location_motion(m); return true; }
 };
 

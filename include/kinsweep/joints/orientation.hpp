@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 
 namespace kinsweep {
 
@@ -18,12 +18,12 @@ namespace kinsweep {
 /// cos β·p* with radius ‖p‖·sin β, for β >= π/2 the origin with radius ‖p‖. Eq. (15)
 /// centres the ball at p* with radius 2 sin(β/2)‖p‖, which holds the cap too but is
 /// never smaller. β = 0 or p = 0 give the point p*. max_points() = 1.
-class Rot3D1 final : public JointOperation {
+class Rot3D1 final : public PointwiseOperation {
  public:
   JointKind motion_kind() const override { return JointKind::Orientation; }
   std::string name() const override { return "rot3d1"; }
   int max_points() const override { return 1; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 };
 
@@ -36,12 +36,12 @@ class Rot3D1 final : public JointOperation {
 /// ‖p‖² instead of ‖p‖.) From β >= 1.628 rad, where the square's corners make it
 /// looser than the ball about the origin, it returns that ball, radius ‖p‖, as
 /// Rot3D1 does. β = 0 or p = 0 give the single point p*. max_points() = 4.
-class Rot3D4 final : public JointOperation {
+class Rot3D4 final : public PointwiseOperation {
  public:
   JointKind motion_kind() const override { return JointKind::Orientation; }
   std::string name() const override { return "rot3d4"; }
   int max_points() const override { return 4; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 
   /// The β from which Rot3D4 returns the origin ball: cos β = (2√2 − 3)/3.

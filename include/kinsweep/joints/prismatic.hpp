@@ -7,13 +7,13 @@
 
 #include <string>
 
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 
 namespace kinsweep {
 
 /// Trans1, eq. (12). Motion set: { p + d·a : d ∈ q }. Formula: one point
 /// p + ½(d0 + d1)·a, radius ½(d1 − d0). max_points() = 1.
-class Trans1 final : public JointOperation {
+class Trans1 final : public PointwiseOperation {
  public:
   /// `axis_joint`: unit translation axis in the joint frame. Throws Error unless it is
   /// a finite unit vector (|‖a‖ − 1| <= 1e-6; it is renormalised).
@@ -22,7 +22,7 @@ class Trans1 final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Prismatic; }
   std::string name() const override { return "trans1"; }
   int max_points() const override { return 1; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
@@ -35,7 +35,7 @@ class Trans1 final : public JointOperation {
 /// Trans2, eq. (13). Motion set: { p + d·a : d ∈ q }. Formula: the exact segment,
 /// points p + d0·a and p + d1·a, radius 0 (one point for a zero-width interval).
 /// max_points() = 2.
-class Trans2 final : public JointOperation {
+class Trans2 final : public PointwiseOperation {
  public:
   /// Same preconditions as Trans1.
   explicit Trans2(const Vec3& axis_joint);
@@ -43,7 +43,7 @@ class Trans2 final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Prismatic; }
   std::string name() const override { return "trans2"; }
   int max_points() const override { return 2; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 

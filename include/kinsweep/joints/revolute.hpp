@@ -47,13 +47,10 @@ class Circ1 final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override { return "circ1"; }
   int max_points() const override { return max_subarcs_; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                   std::span<SweepTask> tasks) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
-  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
-  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
-  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
-                             std::span<SweepTask> tasks) const override;
 
  private:
   void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
@@ -82,13 +79,10 @@ class Circ2 final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override { return "circ2"; }
   int max_points() const override { return 2 * max_subarcs_; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                   std::span<SweepTask> tasks) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
-  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
-  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
-  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
-                             std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
@@ -124,13 +118,10 @@ class CircN final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Revolute; }
   std::string name() const override;
   int max_points() const override { return n_ * max_subarcs_; }
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                   std::span<SweepTask> tasks) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
-  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
-  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
-  void apply_batch_in_parent(const JointMotion& motion, const Isometry& X_parent_joint,
-                             std::span<SweepTask> tasks) const override;
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:

@@ -14,7 +14,7 @@
 
 #include <string>
 
-#include "kinsweep/joints/joint_operation.hpp"
+#include "kinsweep/joints/pointwise_operation.hpp"
 #include "kinsweep/joints/revolute.hpp"
 
 namespace kinsweep {
@@ -45,7 +45,7 @@ Isometry omni_vehicle_transform(double phi, double s, double alpha);
 /// max(s_max, −s_min) about 0. max_points() = 2c·(1 + 4c), c = min(max_subarcs, 2).
 /// No invert(): driven back from its end, a motion's heading spans H − θ_end, a set
 /// of another form.
-class VehicleX final : public JointOperation {
+class VehicleX final : public PointwiseOperation {
  public:
   /// Throws Error unless max_subarcs >= 1.
   explicit VehicleX(int max_subarcs = 1);
@@ -53,7 +53,7 @@ class VehicleX final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override { return "vehicle_x"; }
   int max_points() const override;
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
 
   int max_subarcs() const { return max_subarcs_; }
 
@@ -70,7 +70,7 @@ class VehicleX final : public JointOperation {
 ///
 /// Formula: as VehicleX with D's arcs taken over the direction range
 /// [phi.lo + min(0, α0), phi.hi + max(0, α1)]. max_points() as VehicleX.
-class VehicleXOmni final : public JointOperation {
+class VehicleXOmni final : public PointwiseOperation {
  public:
   /// Throws Error unless max_subarcs >= 1.
   explicit VehicleXOmni(int max_subarcs = 1);
@@ -78,7 +78,7 @@ class VehicleXOmni final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override { return "vehicle_x_omni"; }
   int max_points() const override;
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
 
   int max_subarcs() const { return max_subarcs_; }
 
@@ -111,10 +111,9 @@ class VehicleCirc final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override;
   int max_points() const override;
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
+                   std::span<SweepTask> tasks) const override;
   bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
-  PointSweep apply_all(const JointMotion& motion, std::span<const Vec3> in, Vec3* out) const override;
-  void apply_batch(const JointMotion& motion, std::span<SweepTask> tasks) const override;
 
   int segments() const { return L_; }
   int max_subarcs() const { return max_subarcs_; }
@@ -134,7 +133,7 @@ class VehicleCirc final : public JointOperation {
 /// increased by max|s|·(1 − cos(w_φ/(2m))) (the reference point's offset turns on a
 /// circle of radius <= max|s| between neighbouring φ_k). Shared start point p kept
 /// once. max_points() = 1 + (max_subarcs + 1)·4·(1 + L·max_subarcs).
-class VehicleCircOmni final : public JointOperation {
+class VehicleCircOmni final : public PointwiseOperation {
  public:
   /// Throws Error unless L >= 1 and max_subarcs >= 1.
   explicit VehicleCircOmni(int L, int max_subarcs = 1);
@@ -143,7 +142,7 @@ class VehicleCircOmni final : public JointOperation {
   JointKind motion_kind() const override { return JointKind::Vehicle; }
   std::string name() const override;
   int max_points() const override;
-  PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
   bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
 
   int segments() const { return L_; }
