@@ -14,7 +14,7 @@ install(TARGETS kinsweep_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The real-time commands alone (demo, check, sweep, bench, fit), without the camera and
 # web tools: no OpenCV, so valgrind can profile it (bench/callgrind.sh).
-set(KINSWEEP_RT_CLI_SOURCES main.cpp common.cpp cmd_demo.cpp cmd_check.cpp cmd_bench.cpp flops.cpp cmd_fit.cpp)
+set(KINSWEEP_RT_CLI_SOURCES main.cpp common.cpp cmd_demo.cpp cmd_check.cpp cmd_bench.cpp cmd_fit.cpp)
 add_executable(kinsweep_rt_cli ${KINSWEEP_RT_CLI_SOURCES})
 set_target_properties(kinsweep_rt_cli PROPERTIES OUTPUT_NAME kinsweep-rt RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(kinsweep_rt_cli PRIVATE kinsweep::kinsweep CLI11::CLI11 nlohmann_json::nlohmann_json kinsweep_baselines)

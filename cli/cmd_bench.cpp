@@ -23,7 +23,6 @@
 #include "bench_stats.hpp"
 #include "common.hpp"
 #include "registry.hpp"
-#include "flops.hpp"
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/io/load_model.hpp"
@@ -264,9 +263,22 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     run_cycle(model, state, ws, co);
   }
 
-  const std::size_t cap = options.max_points;
-  r.flops = count_sweep_flops(model, ws, cap, &ws);
-  r.flops_uncapped = count_sweep_flops(model, ws, 0);
+  // Flops of the sweep the cycle runs, counted by the code it calls (Workspace::count_flops),
+  // on the last cycle's motions; and of the same sweep with every point kept.
+  ws.count_flops(&r.flops);
+  sweep(model, ws);
+  ws.count_flops(nullptr);
+  try {
+    WorkspaceOptions uncapped = wo;
+    uncapped.max_points_per_volume = 0;
+    Workspace ws_uncapped(model, uncapped);
+    compute_motions(model, state, ws_uncapped, nullptr);
+    ws_uncapped.count_flops(&r.flops_uncapped);
+    sweep(model, ws_uncapped);
+  } catch (const Error& e) {
+    r.flops_uncapped.known = false;
+    r.flops_uncapped.unknown_operation = e.what();
+  }
 
   if (keep_pairs) {
     keep_pairs->clear();
@@ -561,7 +573,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                 {"dist_us", round_to(r.dist_us, 2)},
                 {"total_us", round_to(r.total_us, 2)},
                 {"p99_us", round_to(r.p99_us, 2)},
-                {"flops_sv", r.flops.known ? json(std::llround(r.flops.total)) : json(nullptr)}};
+                {"flops_sv", r.flops.known ? json(std::llround(r.flops.total())) : json(nullptr)}};
       if (r.circn) j["circn"] = r.circn;
       j["dist_cold_us"] = round_to(r.dist_cold_us, 2);
       j["flops_sv_parts"] = {{"operations", std::llround(r.flops.operations)},
@@ -571,13 +583,12 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                              {"radii", std::llround(r.flops.radii)},
                              {"operation_inputs", r.flops.operation_inputs},
                              {"points_out", r.flops.points_out},
+                             {"volumes", r.flops.volumes},
                              {"reduced_volumes", r.flops.reduced_volumes},
                              {"one_point_substitutions", r.flops.one_point_substitutions}};
-      j["flops_sv_uncapped"] = r.flops_uncapped.known ? json(std::llround(r.flops_uncapped.total)) : json(nullptr);
+      j["flops_sv_uncapped"] = r.flops_uncapped.known ? json(std::llround(r.flops_uncapped.total())) : json(nullptr);
+      if (!r.flops_uncapped.known) j["flops_sv_uncapped_unknown"] = r.flops_uncapped.unknown_operation;
       if (!r.flops.known) j["flops_unknown_operation"] = r.flops.unknown_operation;
-      if (r.flops.mismatched_volumes || r.flops.mismatched_operations)
-        j["flops_replay_mismatch"] = {{"volumes", r.flops.mismatched_volumes},
-                                      {"operations", r.flops.mismatched_operations}};
       j["verdict"] = r.stop ? "STOP" : "SAFE";
       j["min_distance"] = r.min_distance;
       j["stop_pairs"] = r.stop_pairs;
@@ -618,7 +629,7 @@ int run_bench(const std::string& path, const BenchOptions& options) {
               "bodies", "pairs", "flops sv", "sv", "dist", "dist cold", "total", "p99", "speedup");
   for (const Row& r : rows) {
     char flops[64], sv[32], dist[32], total[32], speedup[32];
-    std::snprintf(flops, sizeof flops, "%s (%s)", r.flops.known ? thousands(r.flops.total).c_str() : "?",
+    std::snprintf(flops, sizeof flops, "%s (%s)", r.flops.known ? thousands(r.flops.total()).c_str() : "?",
                   std::isnan(paper(r, "flops_sv")) ? "-" : thousands(paper(r, "flops_sv")).c_str());
     const auto with_paper = [&](char* buf, std::size_t n, double us, const char* key) {
       const double ms = paper(r, key);
@@ -665,12 +676,8 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                   r.name.c_str(), r.lifted, r.lifted_mean, r.forward_mean, r.lifted_nearer, r.lifted_worst,
                   r.lifted_worst_pair.c_str());
   std::printf("\n\nflops sv without the point cap (every point kept, as in the paper):");
-  for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total).c_str() : "?");
+  for (const Row& r : rows) std::printf(" %s %s", r.name.c_str(), r.flops_uncapped.known ? thousands(r.flops_uncapped.total()).c_str() : "?");
   std::printf("\n");
-  for (const Row& r : rows)
-    if (r.flops.mismatched_volumes || r.flops.mismatched_operations)
-      std::printf("note: row %s: the flop replay differs from sweep() in %zu volumes, %zu operation calls\n",
-                  r.name.c_str(), r.flops.mismatched_volumes, r.flops.mismatched_operations);
 
   if (pairs.empty()) {
     std::printf("\ndistance baselines: %s\n", rep.bullet.reason.c_str());

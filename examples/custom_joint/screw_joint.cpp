@@ -79,4 +79,14 @@ PointSweep ScrewJoint::apply_point(const JointMotion& motion, const Vec3& p, Vec
   return {n, f * rho + rounding};
 }
 
+// Along apply_point()'s branches, under kinsweep's convention (core/flop_count.hpp): ρ,
+// δ and φ 4, the rounding allowance 12; wide pieces the two heights 4 and 2 per corner;
+// else f 3, per piece its ends 4 (2 for the last), three rotations 26 (8 each and the mid
+// angle), the heights 4 and c± 8, and the radius 2.
+std::optional<double> ScrewJoint::point_flops(const JointMotion& motion, const Vec3&) const {
+  const double phi = 0.5 * (motion.q.hi - motion.q.lo) / pieces_;
+  if (phi > 0.5 * std::numbers::pi) return 4 + 12 + 4 + 8 * 2;
+  return 4 + 12 + 3 + pieces_ * (4 + 26 + 4 + 8) - 2 + 2;
+}
+
 }  // namespace screw_example

@@ -39,6 +39,8 @@ class ScrewJoint final : public kinsweep::PointwiseOperation {
   std::string name() const override { return "screw:" + std::to_string(pieces_); }
   int max_points() const override { return pieces_ * 4 > 8 ? pieces_ * 4 : 8; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  /// Its flops, for `kinsweep bench`'s count.
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   /// X(α): R_z(α) and α·pitch along z. Frame poses (and so drawings) place the child with it.
   std::optional<kinsweep::Isometry> transform_at(double alpha) const override;
 

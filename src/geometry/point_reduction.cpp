@@ -78,6 +78,7 @@ void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, c
 // first; returns the squared distance to the nearest. Reads kx_ and fills d2_.
 double PointReducer::nearest_three(const Vec3& p, std::size_t n, std::size_t nearest[3]) {
   double* d2 = d2_.data();
+  work_.distances += static_cast<double>(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double ex = kx_[k] - p.x(), ey = ky_[k] - p.y(), ez = kz_[k] - p.z();
     d2[k] = ex * ex + ey * ey + ez * ez;
@@ -112,7 +113,15 @@ double nearest_triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n, co
 double PointReducer::triangle_bound(const Vec3& p, const Vec3* kept, std::size_t n) {
   std::size_t nearest[3];
   const double d0 = nearest_three(p, n, nearest);
+  work_.roots += 1, work_.triangles += n >= 2 ? 1 : 0;
   return nearest_triangle_bound(p, kept, n, nearest, d0);
+}
+
+double PointReducer::Work::flops() const {
+  // A score is a dot product (5), a shift 3 subtractions, a squared distance 8 (3 sub,
+  // 3 mul, 2 add); the triangle distance's interior-point path (Ericson
+  // 5.1.5, as point_triangle_distance above) is 81.
+  return 5.0 * scores + 3.0 * shifts + 8.0 * distances + 81.0 * triangles + roots + squares;
 }
 
 std::vector<Vec3> reduction_directions(std::size_t count) {
@@ -157,11 +166,16 @@ double PointReducer::triangle_pass(const Vec3* points, std::size_t kept, std::si
   std::size_t last[3] = {0, 0, 0};
   for (std::size_t i = kept; i < count; ++i) {
     const Vec3& p = points[i];
-    if (have_last && e > 0.0 && point_triangle_distance(p, points[last[0]], points[last[1]], points[last[2]]) <= e) continue;
+    if (have_last && e > 0.0) {
+      work_.triangles += 1;
+      if (point_triangle_distance(p, points[last[0]], points[last[1]], points[last[2]]) <= e) continue;
+    }
     std::size_t nearest[3];
     const double d0 = nearest_three(p, kept, nearest);
+    work_.squares += 1;
     if (d0 <= e * e) continue;  // the nearest vertex is close enough already
     if (kept >= 3) std::copy(nearest, nearest + 3, last), have_last = true;
+    work_.roots += 1, work_.triangles += kept >= 2 ? 1 : 0;
     e = std::max(e, nearest_triangle_bound(p, points, kept, nearest, d0));
   }
   return e;
@@ -190,6 +204,8 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
   std::fill(best, best + cap, 0.0);
   std::fill(index, index + cap, 0.0);
   extreme_points(points, count, origin, dx, dy, dz, cap, best, index);
+  work_.shifts += static_cast<double>(count - 1);
+  work_.scores += static_cast<double>(count - 1) * static_cast<double>(cap);
   for (std::size_t k = 0; k < cap; ++k) keep_[static_cast<std::size_t>(index[k])] = 1;
   // Move kept points to the front (stable), dropped ones behind them.
   std::size_t kept = 0;
@@ -246,6 +262,7 @@ std::size_t PointReducer::reduce(Vec3* points, std::size_t count, double* radius
     for (std::size_t k = 0; k < queried; ++k) {
       const auto i = static_cast<std::size_t>(order[k]);
       if (score_[i] <= e) continue;
+      work_.hull_queries += 1;
       e = std::max(e, std::min(score_[i], tighten_(&tighten_state_, points[i], kept_points)));
     }
   }

@@ -10,4 +10,6 @@ PointSweep Trans3D1::apply_point(const JointMotion& motion, const Vec3& p_child,
   return {1, std::abs(motion.position_error)};
 }
 
+std::optional<double> Trans3D1::point_flops(const JointMotion&, const Vec3&) const { return 3; }
+
 }  // namespace kinsweep

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "kinsweep/core/flop_count.hpp"
+
 namespace kinsweep {
 namespace {
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
@@ -23,6 +25,14 @@ PointSweep Rot3D1::apply_point(const JointMotion& motion, const Vec3& p_child, V
   }
   out[0] = std::cos(beta) * p_star;
   return {1, n * std::sin(beta)};
+}
+
+// p* = R·p 15 and ‖p‖ 6; inside the cap cos β·p* 4 and ‖p‖·sin β 2.
+std::optional<double> Rot3D1::point_flops(const JointMotion& motion, const Vec3& p_child) const {
+  const double beta = std::abs(motion.angle_error);
+  const double base = flop_cost::kMatVec + flop_cost::kNorm;
+  if (beta == 0.0 || p_child.norm() == 0.0 || beta >= kHalfPi) return base;
+  return base + 4 + 2;
 }
 
 double Rot3D4::ball_switch_angle() {
@@ -64,6 +74,19 @@ PointSweep Rot3D4::apply_point(const JointMotion& motion, const Vec3& p_child, V
   out[2] = centre - f3 * (e1 + e2);
   out[3] = centre - f3 * (e1 - e2);
   return {4, f1 * p_child.norm()};
+}
+
+// p* 15 and ‖p*‖ 6; the ball's ‖p‖ 6; else e1 (cross 9, norm 6, scale 4), e2 (cross 9,
+// quotient 3), f1, f2, f3 5 (4 for β > π/2), the centre 3, four corners 9 each and the
+// radius 7.
+std::optional<double> Rot3D4::point_flops(const JointMotion& motion, const Vec3& p_child) const {
+  const double beta = std::abs(motion.angle_error);
+  const double base = flop_cost::kMatVec + flop_cost::kNorm;
+  if (beta == 0.0 || (motion.rotation * p_child).norm() == 0.0) return base;
+  if (beta >= ball_switch_angle()) return base + flop_cost::kNorm;
+  const double f3 = beta <= kHalfPi ? 1 : 0;
+  return base + (flop_cost::kCross + flop_cost::kNorm + 4) + (flop_cost::kCross + 3) + (4 + f3) + 3 + 4 * 9 +
+         (flop_cost::kNorm + 1);
 }
 
 }  // namespace kinsweep

@@ -41,6 +41,7 @@ struct ArcPlan {
   Mat3 R = Mat3::Identity();  // X.linear()
   bool X = false;             // bound with a transform
   double factor = 0.0;  // radius in units of ρ
+  double flops = 0.0;   // of planning and binding (core/flop_count.hpp), beside the code
 
   // Coefficients of the point at angle θ scaled by `radial`, plus `tangential` times the
   // tangent there (both in units of ρ).
@@ -49,6 +50,7 @@ struct ArcPlan {
     a[count] = radial * co - tangential * si;
     b[count] = radial * si + tangential * co;
     ++count;
+    flops += 8;
   }
 
   // The maps for `axis`, followed by X_parent_joint when given.
@@ -57,26 +59,54 @@ struct ArcPlan {
     cross << 0.0, -axis.z(), axis.y(), axis.z(), 0.0, -axis.x(), -axis.y(), axis.x(), 0.0;
     const Mat3 outer = axis * axis.transpose();
     for (int i = 0; i < count; ++i) m[i] = a[i] * Mat3::Identity() + (1.0 - a[i]) * outer + b[i] * cross;
+    flops += 9 + 46.0 * count;  // aaᵀ; per map three scaled matrices (28) and two sums (18)
     if (X_parent_joint) {
       X = true;
       R = X_parent_joint->linear();
       t = X_parent_joint->translation();
       for (int i = 0; i < count; ++i) m[i] = R * m[i];
+      flops += 45.0 * count;  // a 3×3 product per map
     }
   }
 
-  // The points of p (no radius); returns ρ² and whether p is treated as on the axis.
+  // On the axis up to rounding, or beyond the capacity: the ball about c of radius ρ
+  // holds the whole circle.
+  bool ball(const Vec3& c, double rho2) const {
+    return kind == Kind::Ball || (kind == Kind::Arc && rho2 <= 1e-24 * c.squaredNorm());
+  }
+
+  // The points of p (no radius); returns ρ², and -1 for the ball.
   int points(const Vec3& axis, const Vec3& p, Vec3* out, double& rho2) const {
     const Vec3 c = axis.dot(p) * axis;
     rho2 = (p - c).squaredNorm();
-    // On the axis up to rounding, or beyond the capacity: the ball about c of radius ρ
-    // holds the whole circle.
-    if (kind == Kind::Ball || (kind == Kind::Arc && rho2 <= 1e-24 * c.squaredNorm())) {
+    if (ball(c, rho2)) {
       out[0] = X ? R * c + t : c;
       return -1;
     }
     for (int i = 0; i < count; ++i) out[i] = m[i] * p + t;
     return count;
+  }
+
+  // The flops of apply_all() on `in`, branch by branch as points() and apply_all() take
+  // them: c and ρ² 16, the axis test 6 (arcs), a map M_i·p + t 18 per point written or
+  // the ball's centre (18 when bound with X); per batch a square root and product per
+  // kind of radius.
+  double apply_flops(const Vec3& axis, std::span<const Vec3> in) const {
+    double f = 0.0;
+    bool arcs = false, balls = false;
+    for (const Vec3& p : in) {
+      const Vec3 c = axis.dot(p) * axis;
+      const double rho2 = (p - c).squaredNorm();
+      f += 16 + (kind == Kind::Arc ? 6 : 0);
+      if (ball(c, rho2)) {
+        balls = true;
+        f += X ? 18 : 0;
+      } else {
+        arcs = true;
+        f += 18.0 * count;
+      }
+    }
+    return f + (arcs ? 2 : 0) + (balls ? 1 : 0);
   }
 
   // The points of every p of `in`, and the largest radius, with one square root per
@@ -112,14 +142,16 @@ using detail::ArcPlan;
 // Shared planner: trivial cases, sub-arc split and capacity fallback. `arc(plan, θ0, ψ)`
 // adds the SSCH points of the sub-arc [θ0, θ0 + 2ψ] (ψ <= π/2); `radius(ψ)` is its radius
 // in units of ρ (the same for every sub-arc).
+// `radius_flops`: what `radius` costs.
 template <class ArcFn, class RadiusFn>
-void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, ArcPlan& plan) {
+void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, double radius_flops, ArcPlan& plan) {
   double lo = std::min(q.lo, q.hi);
   const double width = std::max(q.lo, q.hi) - lo;
+  plan.flops = 1;
   // Far from 0, lo + 2ψj would round to a multiple of ulp(lo) (16 rad at 1e17) and the
   // sub-arcs would miss part of the interval: start from lo reduced to [-π, π], which
   // sin and cos compute exactly (the rotation by lo is the same).
-  if (std::abs(lo) > kTwoPi) lo = std::atan2(std::sin(lo), std::cos(lo));
+  if (std::abs(lo) > kTwoPi) lo = std::atan2(std::sin(lo), std::cos(lo)), plan.flops += 3;
   plan.count = 0;
   if (!(width > 0.0)) {
     plan.kind = ArcPlan::Kind::Point;
@@ -136,13 +168,14 @@ void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, Ar
   const double psi = std::min(width, kTwoPi) / (2.0 * k);
   for (int j = 0; j < k; ++j) arc(plan, lo + 2.0 * psi * j, psi);
   plan.factor = radius(psi);
+  plan.flops += 2 + 3.0 * k + radius_flops;  // ψ; θ0 per sub-arc
 }
 
 // plan_arc, then the maps of the points for `axis` (and X_parent_joint when given).
 template <class ArcFn, class RadiusFn>
 void plan_arc(const Vec3& axis, const Isometry* X_parent_joint, int max_subarcs, const Interval& q, ArcFn arc,
-              RadiusFn radius, ArcPlan& plan) {
-  plan_arc(max_subarcs, q, arc, radius, plan);
+              RadiusFn radius, double radius_flops, ArcPlan& plan) {
+  plan_arc(max_subarcs, q, arc, radius, radius_flops, plan);
   plan.bind(axis, X_parent_joint);
 }
 
@@ -162,8 +195,11 @@ Circ1::Circ1(const Vec3& axis_joint, int max_subarcs)
 void Circ1::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
   plan_arc(
       axis_, X_parent_joint, max_subarcs_, q,
-      [](ArcPlan& pl, double theta0, double psi) { pl.add(theta0 + psi, std::cos(psi), 0.0); },  // chord midpoint
-      [](double psi) { return std::sin(psi); }, plan);
+      [](ArcPlan& pl, double theta0, double psi) {
+        pl.add(theta0 + psi, std::cos(psi), 0.0);  // chord midpoint
+        pl.flops += 2;
+      },
+      [](double psi) { return std::sin(psi); }, 1, plan);
 }
 
 // ---- Circ2 -------------------------------------------------------------------------
@@ -181,12 +217,13 @@ void Circ2::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_join
         const double t = std::sin(psi);
         pl.add(theta0 + psi, h * h, -t);
         pl.add(theta0 + psi, h * h, t);
+        pl.flops += 7;
       },
       [](double psi) {
         const double s = std::sin(0.5 * psi);
         return s * s;
       },
-      plan);
+      3, plan);
 }
 
 // ---- CircN -------------------------------------------------------------------------
@@ -217,12 +254,13 @@ void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_join
         pl.add(theta0 + chi, h * h, -t);
         for (int i = 1; i + 1 < n; ++i) pl.add(theta0 + 2.0 * chi * i, radial, 0.0);
         pl.add(theta0 + 2.0 * psi - chi, h * h, t);
+        pl.flops += 13 + 3.0 * (n - 2);  // χ, h, t, radial 7; the angles and h² 6; 3 per interior vertex
       },
       [pieces](double psi) {
         const double s = std::sin(0.5 * psi / pieces);
         return s * s;
       },
-      plan);
+      4, plan);
 }
 
 // ---- the sweep of the three revolute operations -----------------------------------
@@ -242,16 +280,37 @@ void Circ1::sweep_batch(const JointMotion& motion, const Isometry* X_parent_join
   sweep_planned(plan, axis_, tasks);
 }
 
+std::optional<double> Circ1::flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                  std::span<const Vec3> in) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  return plan.flops + plan.apply_flops(axis_, in);
+}
+
 void Circ2::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
   ArcPlan plan;
   this->plan(motion.q, plan, X_parent_joint);
   sweep_planned(plan, axis_, tasks);
 }
 
+std::optional<double> Circ2::flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                  std::span<const Vec3> in) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  return plan.flops + plan.apply_flops(axis_, in);
+}
+
 void CircN::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
   ArcPlan plan;
   this->plan(motion.q, plan, X_parent_joint);
   sweep_planned(plan, axis_, tasks);
+}
+
+std::optional<double> CircN::flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                  std::span<const Vec3> in) const {
+  ArcPlan plan;
+  this->plan(motion.q, plan, X_parent_joint);
+  return plan.flops + plan.apply_flops(axis_, in);
 }
 
 }  // namespace kinsweep

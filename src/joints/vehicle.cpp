@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/core/flop_count.hpp"
 #include "kinsweep/joints/revolute.hpp"
 
 namespace kinsweep {
@@ -22,6 +23,7 @@ double sinc(double x) {
   if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
   return std::sin(x) / x;
 }
+double sinc_flops(double x) { return std::abs(x) < 1e-4 ? 3 : 2; }
 
 // A planar rigid motion: rotation (c, s) about z, then translation (tx, ty). No default
 // values: a CircPlan holds hundreds, written by the planner before any is read.
@@ -31,6 +33,7 @@ struct Planar {
   Vec3 operator*(const Vec3& p) const {
     return {c * p.x() - s * p.y() + tx, s * p.x() + c * p.y() + ty, p.z()};
   }
+  static constexpr double kApplyFlops = 8;
 };
 
 // X_veh(s, α), eq. (20).
@@ -39,6 +42,9 @@ Planar veh(double s, double alpha) {
   const double chord = s * sinc(half);
   return {std::cos(alpha), std::sin(alpha), chord * std::cos(half), chord * std::sin(half)};
 }
+double veh_flops(double alpha) { return 1 + sinc_flops(0.5 * alpha) + 1 + 2 + 4; }
+
+constexpr double kRotateZFlops = 8;  // rotate_z: cos, sin, two 2-term rows
 
 Vec3 rotate_z(double angle, const Vec3& p) {
   const double c = std::cos(angle), s = std::sin(angle);
@@ -109,6 +115,28 @@ PointSweep vehicle_x(const Circ2& arc, const JointMotion& motion, const Interval
   return {count, a.radius + rd};
 }
 
+// The flops of vehicle_x() on p, along the same branches: its Circ2 calls' own counts,
+// the direction range 2, a sum of A ⊕ D 3 per point written, the radius 1.
+double vehicle_x_flops(const Circ2& arc, const JointMotion& motion, const Interval& phi, const Vec3& p) {
+  const Interval alpha = ordered(motion.alpha), s = ordered(motion.s), ph = ordered(phi);
+  const Interval heading{std::min(0.0, alpha.lo), std::max(0.0, alpha.hi)};
+  const double s_max = std::max(0.0, s.hi), s_min = std::min(0.0, s.lo);
+  JointMotion m;
+  m.q = heading;
+  double f = *arc.flops(m, nullptr, std::span<const Vec3>(&p, 1)) + 2;
+  m.q = {ph.lo + heading.lo, ph.hi + heading.hi};
+  std::array<Vec3, 2 * kMaxXSubarcs> d_pts;
+  for (const double side : {s_max, s_min}) {
+    if (side == 0.0) continue;
+    const Vec3 reference(side, 0.0, 0.0);
+    f += *arc.flops(m, nullptr, std::span<const Vec3>(&reference, 1));
+    const PointSweep d = arc.apply(m, reference, d_pts.data());
+    if (d.count == 1 && d.radius > 0.0) break;
+  }
+  std::array<Vec3, 2 * kMaxXSubarcs * (1 + 4 * kMaxXSubarcs)> out;
+  return f + 3.0 * vehicle_x(arc, motion, phi, p, out.data()).count + 1;
+}
+
 // ---- Vehicle_circ ------------------------------------------------------------------
 
 struct CircResult {
@@ -130,6 +158,17 @@ struct CircPlan {
     Planar along[kMaxSegments];  // X_veh(l·s_i/n, l·α_j/n), l = 1..n-1
   } corner[4];
   double radius_const = 0.0, radius_rho = 0.0;
+  double flops = 0.0;  // of planning (core/flop_count.hpp), beside the code
+
+  // Points apply() writes per input point.
+  int points() const { return fallback ? 1 : 1 + corners * (1 + segments); }
+  // The flops of apply() on one point: hypot; per corner the end point, d, the apex u
+  // (10) and the motions along; the radius.
+  double apply_flops() const {
+    if (fallback) return 2;
+    const double per_corner = Planar::kApplyFlops + (Planar::kApplyFlops + 3) + 10 + Planar::kApplyFlops * (segments - 1);
+    return 1 + corners * per_corner + 2;
+  }
 
   PointSweep apply(const Vec3& p, Vec3* out) const {
     const double rho = std::hypot(p.x(), p.y());
@@ -168,6 +207,7 @@ void plan_vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Inter
   const double k = std::clamp(std::ceil(a_ext / (L * kHalfPi)), 1.0, double(max_subarcs));
   const int segments = L * static_cast<int>(k);
   plan.fallback = a_ext / (L * k) > kMaxSegmentTurn || segments > CircPlan::kMaxSegments;
+  plan.flops = 4;
   if (plan.fallback) return;
   plan.segments = segments;
 
@@ -185,12 +225,15 @@ void plan_vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Inter
       c.first = veh(si / segments, aj / segments);
       c.tan_half = std::tan(0.5 * aj / segments);
       for (int l = 1; l < segments; ++l) c.along[l] = veh(l * si / segments, l * aj / segments);
+      plan.flops += veh_flops(aj) + 2 + veh_flops(aj / segments) + 3;
+      for (int l = 1; l < segments; ++l) plan.flops += 4 + veh_flops(l * aj / segments);
     }
   }
   const double half = 0.5 * (alpha.hi - alpha.lo);
   const double sh = std::sin(0.5 * std::min(half, kPi));
   plan.radius_const = plan.s_ext * std::min(half * half / 6.0, 2.0);
   plan.radius_rho = 2.0 * sh * sh;
+  plan.flops += 2 + 2 + 3 + 2;
 }
 
 // Eq. (22) for the point p (already in the frame whose x axis is the travel direction).
@@ -239,6 +282,14 @@ PointSweep VehicleXOmni::apply_point(const JointMotion& motion, const Vec3& p_ch
   return vehicle_x(arc_, motion, motion.phi, p_child, out);
 }
 
+std::optional<double> VehicleX::point_flops(const JointMotion& motion, const Vec3& p_child) const {
+  return vehicle_x_flops(arc_, motion, Interval{0.0, 0.0}, p_child);
+}
+
+std::optional<double> VehicleXOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
+  return vehicle_x_flops(arc_, motion, motion.phi, p_child);
+}
+
 // ---- VehicleCirc / VehicleCircOmni -------------------------------------------------
 
 VehicleCirc::VehicleCirc(int L, int max_subarcs)
@@ -257,6 +308,14 @@ void VehicleCirc::sweep_batch(const JointMotion& motion, const Isometry* X_paren
     t.result = apply_each(t.in, t.out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
     map_to_parent(X_parent_joint, t);
   }
+}
+
+std::optional<double> VehicleCirc::flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                         std::span<const Vec3> in) const {
+  CircPlan plan;
+  plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
+  const auto n = static_cast<double>(in.size());
+  return plan.flops + n * plan.apply_flops() + (X_parent_joint ? flop_cost::kTransform * n * plan.points() : 0.0);
 }
 
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
@@ -300,6 +359,29 @@ PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p
     radius += s_ext * 2.0 * sh * sh;
   }
   return {count, radius};
+}
+
+// Along apply_point()'s branches: w and the direction count 2; per direction φ_k 3, the
+// rotations of p and of the points written, and the plan's own counts; the radius of the
+// directions in between 8.
+std::optional<double> VehicleCircOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
+  (void)p_child;
+  const Interval phi = ordered(motion.phi);
+  const Interval s = ordered(motion.s);
+  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
+  const double w = phi.hi - phi.lo;
+  const int m = (w > 0.0 && s_ext > 0.0)
+                    ? static_cast<int>(std::clamp(std::ceil(w / kHalfPi), 1.0, double(max_subarcs_)))
+                    : 0;
+  double f = 1 + (m > 0 ? 1 : 0);
+  for (int k = 0; k <= m; ++k) {
+    CircPlan plan;
+    plan_vehicle_circ(L_, max_subarcs_, s, motion.alpha, plan);
+    f += (m > 0 ? 3 : 0) + kRotateZFlops + plan.flops + plan.apply_flops();
+    if (plan.fallback) return f;
+    f += kRotateZFlops * plan.points();
+  }
+  return f + (m > 0 ? 8 : 0);
 }
 
 }  // namespace kinsweep

@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <optional>
 
+#include "kinsweep/core/flop_count.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
 #include "kinsweep/tree/model.hpp"
@@ -10,9 +12,31 @@ namespace kinsweep {
 void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra, bool fill) {
   Vec3* dst = pool_.data() + to.offset;
   double growth = 0.0;
+  const double reduction_before = flops_ ? reducer_.work().flops() : 0.0;
   to.count = reducer_.reduce(dst, count, &growth, fill);
   to.radius = from.radius + extra + growth;
   if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
+  if (flops_) {
+    ++flops_->volumes;
+    flops_->points_out += count;
+    flops_->radii += 2;
+    if (to.count != count) ++flops_->reduced_volumes;
+    flops_->reductions += reducer_.work().flops() - reduction_before;
+    if (to.bounded) flops_->bounds += bounding_sphere_flops(to.count, true);
+  }
+}
+
+void Workspace::count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
+                                std::span<const Vec3> in) {
+  if (!flops_) return;
+  flops_->operation_inputs += in.size();
+  const std::optional<double> f = op.flops(motion, X_parent_joint, in);
+  if (f) {
+    flops_->operations += *f;
+  } else if (flops_->known) {
+    flops_->known = false;
+    flops_->unknown_operation = op.name();
+  }
 }
 
 const JointOperation& Workspace::swept_operation(const JointOperation& op, std::size_t count) const {
@@ -45,6 +69,7 @@ void sweep(const Model& model, Workspace& ws) {
         const Vec3* in = pool + from.offset;
         Vec3* dst = pool + (&from)[1].offset;
         for (std::size_t k = 0; k < from.count; ++k) dst[k] = X * in[k];
+        if (ws.flops_) ws.flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
         finish(s, from.count, 0.0);
       }
       continue;
@@ -70,11 +95,13 @@ void sweep(const Model& model, Workspace& ws) {
       o.sweep_batch(motion, &X, std::span<SweepTask>(tasks.data(), n));
       for (std::size_t k = 0; k < n; ++k) {
         const SweepTask& t = tasks[k];
+        ws.count_operation(o, motion, &X, t.in);
         finish(ws.steps_[static_cast<std::size_t>(steps[k])], static_cast<std::size_t>(t.result.count), t.result.radius);
       }
     };
     run(*op, ws.tasks_, ws.task_steps_, n_op);
     if (one) run(*one, ws.variant_tasks_, ws.variant_steps_, n_one);
+    if (ws.flops_) ws.flops_->one_point_substitutions += n_one;
   }
 
   for (const Workspace::LiftStep& s : ws.lift_steps_) ws.lift(model, s);
@@ -96,9 +123,11 @@ void Workspace::lift(const Model& model, const LiftStep& s) {
     JointMotion inverse = motions_[static_cast<std::size_t>(s.joint)];
     joint.op->invert(inverse);  // true: checked when the lift was planned
     r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
+    count_operation(*joint.op, inverse, nullptr, std::span<const Vec3>(in, from.count));
   } else {
     for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
   }
+  if (flops_) flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
   // A lifted volume is a few clusters (each point's arc through the vehicle's inverse
   // motion) far apart: the reduction fills the cap, which tightens it many times.
   finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
@@ -146,10 +175,14 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
     PointSweep r{static_cast<int>(from.count), 0.0};
     if (joint.op) {
       SweepTask task{std::span<const Vec3>(in, from.count), dst, {}};
-      ws.swept_operation(*joint.op, from.count).sweep_batch(ws.motions_[static_cast<std::size_t>(j)], &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      const JointOperation& op = ws.swept_operation(*joint.op, from.count);
+      const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
+      op.sweep_batch(motion, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      ws.count_operation(op, motion, &joint.X_parent_joint, task.in);
       r = task.result;
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];
+      if (ws.flops_) ws.flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
     }
     // Filled at the common frame only: a filled volume would cost every joint after it.
     ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, ws.fill_on_demand_ && slot + 1 == target);

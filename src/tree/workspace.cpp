@@ -409,6 +409,12 @@ BoundingSphere bounding_sphere(SschView v, BoundingBox* box) {
   return s;
 }
 
+double bounding_sphere_flops(std::size_t points, bool box) {
+  // Box pad 3 and corners 6; centre 6; per point p − centre and its squared norm, 8; the
+  // radius with its margin, 3.
+  return (box ? 9.0 : 0.0) + 6.0 + 8.0 * static_cast<double>(points) + 3.0;
+}
+
 int Workspace::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }
 
 }  // namespace kinsweep

@@ -41,7 +41,15 @@ TEST(CliBench, Fig8JsonContract) {
     for (const char* key : {"sv_us", "dist_us", "total_us"}) EXPECT_GT(row[key].get<double>(), 0.0) << key;
     EXPECT_GE(row["p99_us"].get<double>(), row["total_us"].get<double>());
     EXPECT_GT(row["flops_sv"].get<double>(), 0.0);
-    EXPECT_FALSE(row.contains("flops_replay_mismatch")) << row["flops_replay_mismatch"].dump();
+    // Counted by the sweep's own calls: its parts add up, and the uncapped sweep keeps
+    // every point, so it costs at least as much in its operations.
+    const json& parts = row["flops_sv_parts"];
+    double sum = 0.0;
+    for (const char* part : {"operations", "transforms", "reductions", "bounds", "radii"}) sum += parts[part].get<double>();
+    EXPECT_NEAR(sum, row["flops_sv"].get<double>(), 3.0) << names[i];
+    EXPECT_GT(parts["operations"].get<double>(), 0.0);
+    EXPECT_GT(parts["volumes"].get<int>(), 0);
+    EXPECT_FALSE(row.contains("flops_unknown_operation")) << row["flops_unknown_operation"].dump();
   }
   // The vehicle adds three abstract joints with operations: more flops.
   EXPECT_GT(out["rows"][1]["flops_sv"].get<double>(), out["rows"][0]["flops_sv"].get<double>());

@@ -48,7 +48,24 @@ class PointReducer {
   /// for it on lifted volumes only (docs/point-reduction.md).
   std::size_t reduce(Vec3* points, std::size_t count, double* radius_growth, bool fill = false);
 
+  /// What reduce() has done since the reducer was built, counted as it runs (integer
+  /// work, no allocation): for the flop count of `kinsweep bench`.
+  struct Work {
+    double scores = 0;     ///< point × direction scores of the extreme-point pass
+    double shifts = 0;     ///< points moved relative to the first point for the scores
+    double distances = 0;  ///< point × kept-point squared distances
+    double triangles = 0;  ///< point-to-triangle (or segment) distances
+    double roots = 0;      ///< square roots of a nearest squared distance
+    double squares = 0;    ///< e² of the running bound, once per point tested against it
+    double hull_queries = 0;  ///< tighten() calls (not in flops(): another layer's code)
+    /// Under core/flop_count.hpp, a triangle distance counted at its interior-point path
+    /// (81), the longest but for degenerate triangles: its branch depends on the data.
+    double flops() const;
+  };
+  const Work& work() const { return work_; }
+
  private:
+  Work work_;
   std::size_t cap_;
   HullBound tighten_ = nullptr;
   int max_tighten_ = 0;

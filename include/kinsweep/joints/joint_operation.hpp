@@ -107,6 +107,17 @@ class JointOperation {
     return false;
   }
 
+  /// The flops of sweep_batch() on one task of the points `in` under `motion`, with or
+  /// without X_parent_joint, counted by the type next to its code under the convention
+  /// of core/flop_count.hpp; empty (the default) when the type does not count them.
+  /// `kinsweep bench` sums them over the calls the sweep makes (Workspace::count_flops).
+  /// Not for the cycle: it may allocate.
+  virtual std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                      std::span<const Vec3> in) const {
+    (void)motion, (void)X_parent_joint, (void)in;
+    return std::nullopt;
+  }
+
   /// One point: sweep_batch() of one task of one point, in the joint frame.
   PointSweep apply(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
     return apply_all(motion, std::span<const Vec3>(&p_child, 1), out);

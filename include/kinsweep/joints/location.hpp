@@ -17,6 +17,7 @@ class Trans3D1 final : public PointwiseOperation {
   std::string name() const override { return "trans3d1"; }
   int max_points() const override { return 1; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_location_motion(m); return true; }
 };
 

@@ -24,6 +24,7 @@ class Rot3D1 final : public PointwiseOperation {
   std::string name() const override { return "rot3d1"; }
   int max_points() const override { return 1; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 };
 
@@ -42,6 +43,7 @@ class Rot3D4 final : public PointwiseOperation {
   std::string name() const override { return "rot3d4"; }
   int max_points() const override { return 4; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_orientation_motion(m); return true; }
 
   /// The β from which Rot3D4 returns the origin ball: cos β = (2√2 − 3)/3.

@@ -23,6 +23,7 @@ class Trans1 final : public PointwiseOperation {
   std::string name() const override { return "trans1"; }
   int max_points() const override { return 1; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
@@ -44,6 +45,7 @@ class Trans2 final : public PointwiseOperation {
   std::string name() const override { return "trans2"; }
   int max_points() const override { return 2; }
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 

@@ -49,6 +49,8 @@ class Circ1 final : public JointOperation {
   int max_points() const override { return max_subarcs_; }
   void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
                    std::span<SweepTask> tasks) const override;
+  std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                              std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
 
@@ -81,6 +83,8 @@ class Circ2 final : public JointOperation {
   int max_points() const override { return 2 * max_subarcs_; }
   void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
                    std::span<SweepTask> tasks) const override;
+  std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                              std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
@@ -120,6 +124,8 @@ class CircN final : public JointOperation {
   int max_points() const override { return n_ * max_subarcs_; }
   void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
                    std::span<SweepTask> tasks) const override;
+  std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                              std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   const JointOperation* one_point_variant() const override { return one_point_.get(); }

@@ -54,6 +54,7 @@ class VehicleX final : public PointwiseOperation {
   std::string name() const override { return "vehicle_x"; }
   int max_points() const override;
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
 
   int max_subarcs() const { return max_subarcs_; }
 
@@ -79,6 +80,7 @@ class VehicleXOmni final : public PointwiseOperation {
   std::string name() const override { return "vehicle_x_omni"; }
   int max_points() const override;
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
 
   int max_subarcs() const { return max_subarcs_; }
 
@@ -113,6 +115,8 @@ class VehicleCirc final : public JointOperation {
   int max_points() const override;
   void sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint,
                    std::span<SweepTask> tasks) const override;
+  std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                              std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
 
   int segments() const { return L_; }
@@ -143,6 +147,7 @@ class VehicleCircOmni final : public PointwiseOperation {
   std::string name() const override;
   int max_points() const override;
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
+  std::optional<double> point_flops(const JointMotion& motion, const Vec3& p_child) const override;
   bool invert(JointMotion& m) const override { m = inverse_vehicle_motion(m); return true; }
 
   int segments() const { return L_; }

@@ -14,6 +14,7 @@
 #include "kinsweep/joints/joint_motion.hpp"
 #include "kinsweep/joints/joint_operation.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
+#include "kinsweep/tree/sweep_flops.hpp"
 
 namespace kinsweep {
 
@@ -172,6 +173,11 @@ class Workspace {
   /// How many pieces pair `pair`'s lifted body is split into (0: not split, or not lifted).
   int pair_pieces(int pair) const;
 
+  /// While `counter` is set, sweep() and the on-demand sweeps add the flops of the calls
+  /// they make to it (tree/sweep_flops.hpp; for `kinsweep bench`, not the cycle: the
+  /// counts may allocate). Null (the default) stops counting.
+  void count_flops(SweepFlops* counter) { flops_ = counter; }
+
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
   std::span<int> pair_order() { return pair_order_; }
   std::span<double> pair_lower_bounds() { return pair_lower_; }
@@ -214,6 +220,10 @@ class Workspace {
   const JointOperation& swept_operation(const JointOperation& op, std::size_t count) const;
   // One step of a lift: the volume in s.from carried through the joint's inverse motion.
   void lift(const Model& model, const LiftStep& s);
+  // With count_flops() set: op.flops() of one call on `in`.
+  void count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
+                       std::span<const Vec3> in);
+  SweepFlops* flops_ = nullptr;
   std::vector<Vec3> pool_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
@@ -269,6 +279,8 @@ class Workspace {
 /// the farthest point plus the SSCH radius. With `box`, also the SSCH's axis-aligned
 /// box (the same pass), padded for rounding.
 BoundingSphere bounding_sphere(SschView v, BoundingBox* box = nullptr);
+/// The flops of bounding_sphere() on `points` points, with or without the box.
+double bounding_sphere_flops(std::size_t points, bool box);
 
 /// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
 /// composing joint operations by eq. (7), from ws.motions(). Never allocates.
