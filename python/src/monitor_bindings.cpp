@@ -147,6 +147,7 @@ class Monitor {
     CycleOutcome out{model_, CycleResult{}, {}, std::vector<DistanceResult>(model_->pairs().size()),
                      std::vector<int>(model_->pairs().size()),
                      std::vector<std::pair<int, int>>(model_->pairs().size()), {},
+                     std::numeric_limits<double>::infinity(), {}, {},
                      std::numeric_limits<double>::infinity()};
     {
       // The GIL is released first and re-taken only after the lock is dropped, so no
