@@ -267,50 +267,46 @@ void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_join
 
 namespace {
 
-// One plan per call, folded with X_parent_joint; every task then maps its points.
-void sweep_planned(const ArcPlan& plan, const Vec3& axis, std::span<SweepTask> tasks) {
+// One plan per call, folded with X_parent_joint (`plan_into(plan)`); every task then maps
+// its points.
+template <class PlanInto>
+void sweep_planned(PlanInto plan_into, const Vec3& axis, std::span<SweepTask> tasks) {
+  ArcPlan plan;
+  plan_into(plan);
   for (SweepTask& t : tasks) t.result = plan.apply_all(axis, t.in, t.out);
+}
+
+template <class PlanInto>
+double planned_flops(PlanInto plan_into, const Vec3& axis, std::span<const Vec3> in) {
+  ArcPlan plan;
+  plan_into(plan);
+  return plan.flops + plan.apply_flops(axis, in);
 }
 
 }  // namespace
 
 void Circ1::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  sweep_planned(plan, axis_, tasks);
+  sweep_planned([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, tasks);
 }
-
 std::optional<double> Circ1::flops(const JointMotion& motion, const Isometry* X_parent_joint,
-                                  std::span<const Vec3> in) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  return plan.flops + plan.apply_flops(axis_, in);
+                                   std::span<const Vec3> in) const {
+  return planned_flops([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, in);
 }
 
 void Circ2::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  sweep_planned(plan, axis_, tasks);
+  sweep_planned([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, tasks);
 }
-
 std::optional<double> Circ2::flops(const JointMotion& motion, const Isometry* X_parent_joint,
-                                  std::span<const Vec3> in) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  return plan.flops + plan.apply_flops(axis_, in);
+                                   std::span<const Vec3> in) const {
+  return planned_flops([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, in);
 }
 
 void CircN::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  sweep_planned(plan, axis_, tasks);
+  sweep_planned([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, tasks);
 }
-
 std::optional<double> CircN::flops(const JointMotion& motion, const Isometry* X_parent_joint,
-                                  std::span<const Vec3> in) const {
-  ArcPlan plan;
-  this->plan(motion.q, plan, X_parent_joint);
-  return plan.flops + plan.apply_flops(axis_, in);
+                                   std::span<const Vec3> in) const {
+  return planned_flops([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, in);
 }
 
 }  // namespace kinsweep

@@ -326,15 +326,32 @@ std::string VehicleCircOmni::name() const { return "vehicle_circ_omni:" + std::t
 
 int VehicleCircOmni::max_points() const { return 1 + (max_subarcs_ + 1) * 4 * (1 + L_ * max_subarcs_); }
 
-PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  const Interval phi = ordered(motion.phi);
-  const Interval s = ordered(motion.s);
-  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
-  const double w = phi.hi - phi.lo;
+namespace {
+
+// The travel directions VehicleCircOmni sweeps: m + 1 of them, spread over φ.
+struct OmniDirections {
+  Interval phi, s;
+  double s_ext = 0.0, w = 0.0;
+  int m = 0;
+};
+
+OmniDirections omni_directions(const JointMotion& motion, int max_subarcs) {
+  OmniDirections d;
+  d.phi = ordered(motion.phi);
+  d.s = ordered(motion.s);
+  d.s_ext = std::max(std::abs(d.s.lo), std::abs(d.s.hi));
+  d.w = d.phi.hi - d.phi.lo;
   // A still reference point makes the travel direction irrelevant.
-  const int m = (w > 0.0 && s_ext > 0.0)
-                    ? static_cast<int>(std::clamp(std::ceil(w / kHalfPi), 1.0, double(max_subarcs_)))
-                    : 0;
+  d.m = (d.w > 0.0 && d.s_ext > 0.0)
+            ? static_cast<int>(std::clamp(std::ceil(d.w / kHalfPi), 1.0, double(max_subarcs)))
+            : 0;
+  return d;
+}
+
+}  // namespace
+
+PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  const auto [phi, s, s_ext, w, m] = omni_directions(motion, max_subarcs_);
 
   // Per direction φ_k: VehicleCirc of R_z(−φ_k)·p, mapped back by R_z(φ_k). Every set
   // starts with p itself; it is kept once.
@@ -366,17 +383,12 @@ PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p
 // directions in between 8.
 std::optional<double> VehicleCircOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
   (void)p_child;
-  const Interval phi = ordered(motion.phi);
-  const Interval s = ordered(motion.s);
-  const double s_ext = std::max(std::abs(s.lo), std::abs(s.hi));
-  const double w = phi.hi - phi.lo;
-  const int m = (w > 0.0 && s_ext > 0.0)
-                    ? static_cast<int>(std::clamp(std::ceil(w / kHalfPi), 1.0, double(max_subarcs_)))
-                    : 0;
+  const OmniDirections d = omni_directions(motion, max_subarcs_);
+  const int m = d.m;
   double f = 1 + (m > 0 ? 1 : 0);
   for (int k = 0; k <= m; ++k) {
     CircPlan plan;
-    plan_vehicle_circ(L_, max_subarcs_, s, motion.alpha, plan);
+    plan_vehicle_circ(L_, max_subarcs_, d.s, motion.alpha, plan);
     f += (m > 0 ? 3 : 0) + kRotateZFlops + plan.flops + plan.apply_flops();
     if (plan.fallback) return f;
     f += kRotateZFlops * plan.points();
