@@ -2,7 +2,7 @@
 // the verdict under each operation choice, and for each state a search of its motion set
 // for a configuration at or below the safety distance (docs/false-stops.md).
 //
-//   kinsweep_false_stops [--small] [--states N] [--seed S] [--json FILE] [--refined] [--robot NAME]
+//   kinsweep_false_stops [--small] [--states N] [--seed S] [--json FILE] [--refined] [--report] [--robot NAME]
 //                        [--search-scale K] [--boxes N] [--cycle-boxes M]
 //
 // --small: 8 states per robot (the ctest run); default 300. --refined: every variant also
@@ -10,7 +10,9 @@
 // one robot only. --search-scale: K times the samples, corners and optimiser steps of the
 // truth search (a larger K finding contact in a "false" stop shows the search missed it).
 // --boxes, --cycle-boxes: the refined mode's sub-boxes per pair and per cycle
-// (SubdivisionOptions; default 64 and 32).
+// (SubdivisionOptions; default 64 and 32). --report: the refined mode re-checks and
+// subdivides every stopping pair (CycleOptions::recheck_every_lifted_pair,
+// subdivide_every_stopping_pair), as `kinsweep sweep` reports do.
 //
 // A state is a collision-free posture at rest plus random velocities; the braking model
 // (joints/braking.hpp) turns them into the motion set: a box of input intervals, and for
@@ -30,6 +32,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -66,10 +69,16 @@ int refined_cycle_boxes = SubdivisionOptions{}.max_boxes_per_cycle;
 
 // Every CycleOptions of the benchmark. `refined`: stopping pairs are subdivided
 // (CycleOptions::subdivision); one-shot: subdivision off.
+// --report: the refined mode re-checks and subdivides every stopping pair, as `sweep`'s
+// report does, instead of stopping at the first that confirms STOP (the verdict is the
+// same; its loose-pair count then measures the report's table).
+bool report_mode = false;
+
 CycleOptions cycle_options(bool refined) {
   CycleOptions options;
   options.subdivision.max_boxes = refined ? refined_boxes : 0;
   options.subdivision.max_boxes_per_cycle = refined_cycle_boxes;
+  options.recheck_every_lifted_pair = options.subdivide_every_stopping_pair = refined && report_mode;
   return options;
 }
 
@@ -611,6 +620,14 @@ struct ModeStats {
   int stops = 0, missed = 0, false_stops = 0, pair_misses = 0;
   int stop_pairs = 0, loose = 0, loose_lifted = 0;  ///< stopping pairs searched; loose by kLooseBy, of them lifted
   std::vector<double> clearances = {};  ///< least distance found, per false stop [m]
+  /// Per loose pair ("a/b"): how often, the largest and summed excess of the search's
+  /// distance over the reported one [m], and whether it is lifted.
+  struct Loose {
+    int count = 0;
+    double worst = 0.0, sum = 0.0;
+    bool lifted = false;
+  };
+  std::map<std::string, Loose> loose_by_pair = {};
   double cycle_us = 0.0;           ///< median over the states
   double stop_cycle_us = 0.0;      ///< median over the states the one-shot cycle stops
 };
@@ -744,7 +761,14 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
         const double found = searched_distance(truth, verdict.stop_pairs[i]);
         if (std::isnan(found)) continue;  // not searched: the search ended at a contact
         ++stats.stop_pairs;
-        if (found - verdict.stop_distances[i] > kLooseBy) ++stats.loose, stats.loose_lifted += verdict.stop_lifted[i];
+        const double excess = found - verdict.stop_distances[i];
+        if (excess > kLooseBy) {
+          ++stats.loose, stats.loose_lifted += verdict.stop_lifted[i];
+          const BodyPair& bp = model.pairs()[static_cast<std::size_t>(verdict.stop_pairs[i])];
+          ModeStats::Loose& l = stats.loose_by_pair[model.bodies()[static_cast<std::size_t>(bp.a)].name + "/" +
+                                                    model.bodies()[static_cast<std::size_t>(bp.b)].name];
+          ++l.count, l.sum += excess, l.worst = std::max(l.worst, excess), l.lifted = verdict.stop_lifted[i];
+        }
       }
       if (verdict.stop && !truth.contact) {
         ++stats.false_stops;
@@ -805,6 +829,27 @@ void print_table(const std::vector<RobotResult>& results) {
               " set, over the pairs that stopped it [mm]; cycle_us: median run_cycle wall time over the states;\n"
               " stop_us: the same over the states the one-shot cycle stops; loose/pairs: stopping pairs the search\n"
               " finds more than 5 cm farther apart than reported, of the stopping pairs searched)\n\n");
+  // The loose pairs, most frequent first (the issue's §3 tolerance: which pairs remain).
+  for (const RobotResult& r : results)
+    for (const Row& row : r.rows)
+      for (const ModeStats& m : row.modes) {
+        if (m.loose_by_pair.empty()) continue;
+        std::vector<std::pair<std::string, ModeStats::Loose>> by(m.loose_by_pair.begin(), m.loose_by_pair.end());
+        std::sort(by.begin(), by.end(), [](const auto& a, const auto& b) {
+          return a.second.count != b.second.count ? a.second.count > b.second.count : a.first < b.first;
+        });
+        double worst = 0.0;
+        for (const auto& [name, l] : by) worst = std::max(worst, l.worst);
+        std::printf("loose pairs, %s %s %s (%d of %d stopping pairs, worst by %.0f mm):", r.robot.name.c_str(),
+                    variant_label(row).c_str(), mode_name(m.refined), m.loose, m.stop_pairs, 1e3 * worst);
+        for (std::size_t i = 0; i < by.size() && i < 8; ++i)
+          std::printf("%s %s%s %d (mean %.0f, worst %.0f mm)", i ? ";" : "", by[i].first.c_str(),
+                      by[i].second.lifted ? " lifted" : "", by[i].second.count,
+                      1e3 * by[i].second.sum / by[i].second.count, 1e3 * by[i].second.worst);
+        if (by.size() > 8) std::printf("; %zu more pairs", by.size() - 8);
+        std::printf("\n");
+      }
+  std::printf("\n");
   std::printf("%-20s %6s %6s %8s %6s %8s %7s %8s %10s %10s\n", "robot", "inputs", "pairs", "touching", "safety",
               "attempts", "contact", "truth_ms", "rest_dev", "rest_pairs");
   for (const RobotResult& r : results)
@@ -886,6 +931,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--small")) {
       small = true;
+    } else if (!std::strcmp(argv[i], "--report")) {
+      report_mode = true;
     } else if (!std::strcmp(argv[i], "--refined")) {
       refined = true;
     } else if (!std::strcmp(argv[i], "--states") && i + 1 < argc) {
@@ -903,7 +950,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--cycle-boxes") && i + 1 < argc) {
       refined_cycle_boxes = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--small] [--states N] [--seed S] [--json FILE] [--refined] [--robot NAME] "
+      std::fprintf(stderr, "usage: %s [--small] [--states N] [--seed S] [--json FILE] [--refined] [--report] [--robot NAME] "
                    "[--search-scale K] [--boxes N] [--cycle-boxes M]\n",
                    argv[0]);
       return 2;

@@ -107,6 +107,9 @@ void add_cycle_options(CLI::App& app, CycleOptions& cycle) {
   cycle.recheck_every_lifted_pair = true;
   app.add_flag("!--lifted-until-stop", cycle.recheck_every_lifted_pair,
                "Check lifted pairs in their common frame only until one confirms STOP, as the real-time cycle does");
+  cycle.subdivide_every_stopping_pair = true;
+  app.add_flag("!--subdivide-until-stop", cycle.subdivide_every_stopping_pair,
+               "Subdivide stopping pairs only until one cannot be cleared, as the real-time cycle does");
 }
 
 }  // namespace kinsweep::cli

@@ -762,14 +762,16 @@ The values themselves are checked by cycle() (see the class documentation).
       .def(
           "cycle",
           [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
-             double refine_below, int subdivide, int subdivide_cycle, std::optional<double> now) {
-            return self.cycle(state, cycle_options(budget_us, max_refinements, refine_below, subdivide, subdivide_cycle),
-                              now);
+             double refine_below, int subdivide, int subdivide_cycle, bool every_pair, std::optional<double> now) {
+            CycleOptions o = cycle_options(budget_us, max_refinements, refine_below, subdivide, subdivide_cycle);
+            o.recheck_every_lifted_pair = o.subdivide_every_stopping_pair = every_pair;
+            return self.cycle(state, o, now);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("budget_us") = 0.0, py::arg("max_refinements") = -1,
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
           py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
-          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
+          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("every_pair") = false,
+          py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
 dict is given): braking intervals, swept volumes, pair distances, verdict.
 The GIL is released while the cycle runs. Returns a kinsweep.CycleResult.
 
@@ -783,6 +785,9 @@ exact distance in order of increasing lower bound, until one of these limits
     subdivide: pairs that would still stop have their joint intervals split into at
         most this many sub-boxes each (certified; docs/subdivision.md); 0: off.
     subdivide_cycle: most sub-boxes per cycle over all pairs (-1: no limit).
+    every_pair: re-check and subdivide every stopping pair, not only until one
+        confirms 'stop' (the verdict is the same; each pair's distance is then as
+        tight as the cycle can make it, for reports and planners; it costs more).
     now: the current time [s] on the clock of set_point_cloud's capture_time (default:
         the age given there, or time.monotonic()).
 With a point cloud set, every checked body is also checked against it

@@ -262,3 +262,14 @@ def test_subdivision_raises_stopping_pairs_and_reports_them(monitor):
     assert sum(p["subdivision_boxes"] for p in sub.pairs) == sub.subdivision_boxes
     assert np.all(sub.distances >= one.distances - 1e-12)
     assert sub.min_distance >= one.min_distance
+
+
+def test_every_pair_keeps_the_verdict_and_never_lowers_a_distance(monitor):
+    # every_pair goes on past the first pair that confirms 'stop': the same verdict, and
+    # each pair's certified distance at least the real-time cycle's.
+    state = panda_state(velocity=6.0)
+    rt = monitor.cycle(state, subdivide=64, subdivide_cycle=-1)
+    every = monitor.cycle(state, subdivide=64, subdivide_cycle=-1, every_pair=True)
+    assert every.stop == rt.stop
+    assert every.pairs_subdivided >= rt.pairs_subdivided
+    assert np.all(every.distances >= rt.distances - 1e-12)

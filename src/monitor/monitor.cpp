@@ -325,7 +325,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   }
 
   // Pairs that still stop: subdivide their joint intervals, the pair nearest to clearing
-  // first. One pair that cannot be cleared keeps the verdict at STOP, so the rest stops.
+  // first. One pair that cannot be cleared keeps the verdict at STOP, so the rest stops
+  // (unless a report asks for every pair).
   for (PairResult& pr : results) pr.subdivision_boxes = pr.subdivision_depth = 0;
   if (options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0) {
     int stopping = 0;
@@ -359,7 +360,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
         pr.in_common_frame = true;
         pr.lifted_pieces = 0;
       }
-      if (!sub.certified) break;
+      if (!sub.certified && !options.subdivide_every_stopping_pair) break;
     }
   }
 

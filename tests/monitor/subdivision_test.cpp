@@ -205,6 +205,33 @@ TEST(Subdivision, CycleAllocatesNothingAndIsDeterministic) {
   EXPECT_GT(subdivided_cycles, 3);
 }
 
+// CycleOptions::subdivide_every_stopping_pair: the pairs after the first one the boxes
+// cannot clear are subdivided too. The verdict is the same, no bound falls (each pair keeps
+// the larger of two certified bounds), and some rise.
+TEST(Subdivision, EveryStoppingPairIsSubdividedOnRequest) {
+  Rng rng(77);
+  int raised = 0, more_pairs = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomTree t = make_tree(rng, 3 + trial % 4, trial % 2 == 1);
+    Workspace a(t.model), b(t.model);
+    const CycleOptions o = subdivided(32);
+    CycleOptions every = o;
+    every.subdivide_every_stopping_pair = true;
+    const CycleResult ra = run_cycle(t.model, t.state, a, o);
+    const CycleResult rb = run_cycle(t.model, t.state, b, every);
+    EXPECT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
+    EXPECT_GE(rb.pairs_subdivided, ra.pairs_subdivided);
+    more_pairs += rb.pairs_subdivided > ra.pairs_subdivided;
+    for (std::size_t p = 0; p < a.pairs().size(); ++p) {
+      const double la = a.pairs()[p].distance.lower_bound, lb = b.pairs()[p].distance.lower_bound;
+      EXPECT_GE(lb, la) << "trial " << trial << " pair " << p;
+      raised += lb > la;
+    }
+  }
+  EXPECT_GT(more_pairs, 2);
+  EXPECT_GT(raised, 2);
+}
+
 TEST(Subdivision, PerCycleBoxLimitBoundsTheWork) {
   Rng rng(75);
   for (int trial = 0; trial < 30; ++trial) {

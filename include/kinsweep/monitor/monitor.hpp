@@ -57,6 +57,11 @@ struct CycleOptions {
   /// reported distance is the loose lifted bound where the other is tighter (reports and
   /// planners; each costs a sweep of the moving body down to the common frame).
   bool recheck_every_lifted_pair = false;
+  /// With subdivision on: false (the verdict's need) stops subdividing at the first pair
+  /// the boxes cannot clear, since it keeps the verdict at STOP; true goes on to the other
+  /// stopping pairs, within the same box and time budget, so that each reported distance
+  /// is as tight as its boxes make it (reports and planners).
+  bool subdivide_every_stopping_pair = false;
 };
 
 /// Human-readable description of a cycle error, naming the input.
