@@ -16,19 +16,20 @@ void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, doubl
   to.count = reducer_.reduce(dst, count, &growth, fill);
   to.radius = from.radius + extra + growth;
   if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
-  if (flops_) {
-    ++flops_->volumes;
-    flops_->points_out += count;
-    flops_->radii += 2;
-    if (to.count != count) ++flops_->reduced_volumes;
-    flops_->reductions += reducer_.work().flops() - reduction_before;
-    if (to.bounded) flops_->bounds += bounding_sphere_flops(to.count, true);
-  }
+  if (flops_) [[unlikely]] count_slot(to, count, reduction_before);
+}
+
+void Workspace::count_slot(const Slot& to, std::size_t count, double reduction_before) {
+  ++flops_->volumes;
+  flops_->points_out += count;
+  flops_->radii += 2;
+  if (to.count != count) ++flops_->reduced_volumes;
+  flops_->reductions += reducer_.work().flops() - reduction_before;
+  if (to.bounded) flops_->bounds += bounding_sphere_flops(to.count, true);
 }
 
 void Workspace::count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
                                 std::span<const Vec3> in) {
-  if (!flops_) return;
   flops_->operation_inputs += in.size();
   const std::optional<double> f = op.flops(motion, X_parent_joint, in);
   if (f) {
@@ -93,9 +94,10 @@ void sweep(const Model& model, Workspace& ws) {
     const auto run = [&](const JointOperation& o, std::vector<SweepTask>& tasks, const std::vector<int>& steps, std::size_t n) {
       if (n == 0) return;
       o.sweep_batch(motion, &X, std::span<SweepTask>(tasks.data(), n));
+      if (ws.flops_) [[unlikely]]
+        for (std::size_t k = 0; k < n; ++k) ws.count_operation(o, motion, &X, tasks[k].in);
       for (std::size_t k = 0; k < n; ++k) {
         const SweepTask& t = tasks[k];
-        ws.count_operation(o, motion, &X, t.in);
         finish(ws.steps_[static_cast<std::size_t>(steps[k])], static_cast<std::size_t>(t.result.count), t.result.radius);
       }
     };
@@ -123,7 +125,7 @@ void Workspace::lift(const Model& model, const LiftStep& s) {
     JointMotion inverse = motions_[static_cast<std::size_t>(s.joint)];
     joint.op->invert(inverse);  // true: checked when the lift was planned
     r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
-    count_operation(*joint.op, inverse, nullptr, std::span<const Vec3>(in, from.count));
+    if (flops_) [[unlikely]] count_operation(*joint.op, inverse, nullptr, std::span<const Vec3>(in, from.count));
   } else {
     for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
   }
@@ -178,7 +180,7 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
       const JointOperation& op = ws.swept_operation(*joint.op, from.count);
       const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
       op.sweep_batch(motion, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
-      ws.count_operation(op, motion, &joint.X_parent_joint, task.in);
+      if (ws.flops_) [[unlikely]] ws.count_operation(op, motion, &joint.X_parent_joint, task.in);
       r = task.result;
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];

@@ -220,7 +220,8 @@ class Workspace {
   const JointOperation& swept_operation(const JointOperation& op, std::size_t count) const;
   // One step of a lift: the volume in s.from carried through the joint's inverse motion.
   void lift(const Model& model, const LiftStep& s);
-  // With count_flops() set: op.flops() of one call on `in`.
+  // With count_flops() set: the volume just finished, and op.flops() of one call on `in`.
+  void count_slot(const Slot& to, std::size_t count, double reduction_before);
   void count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
                        std::span<const Vec3> in);
   SweepFlops* flops_ = nullptr;
