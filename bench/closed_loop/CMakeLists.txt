@@ -1,9 +1,12 @@
 # The closed loop in MuJoCo (docs/closed-loop.md): bench/closed_loop/run.sh for the tables
-# and plots; the --small run (ctest) fails on a contact with the monitor.
+# and plots; the --small runs (ctest), one per robot, fail on a contact with the monitor.
 add_executable(kinsweep_closed_loop closed_loop.cpp)
 target_link_libraries(kinsweep_closed_loop PRIVATE kinsweep::kinsweep mujoco::mujoco)
 target_compile_options(kinsweep_closed_loop PRIVATE -Wall -Wextra)
 if(KINSWEEP_BUILD_TESTS)
   add_test(NAME closed_loop_small COMMAND kinsweep_closed_loop --small WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(closed_loop_small PROPERTIES TIMEOUT 60)
+  add_test(NAME closed_loop_small_justin COMMAND kinsweep_closed_loop --robot justin_like --small
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop_small_justin PROPERTIES TIMEOUT 120)
 endif()

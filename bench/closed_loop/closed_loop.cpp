@@ -1,26 +1,35 @@
-// The closed loop in MuJoCo (docs/closed-loop.md): a simulated Panda driven at random and
-// adversarial joint velocities among a table, a shelf and a wall; the monitor runs every
+// The closed loop in MuJoCo (docs/closed-loop.md): a simulated robot driven at random and
+// adversarial joint velocities among tables, shelves and walls; the monitor runs every
 // 1 ms on the simulated joint positions and velocities, and at STOP the drive brakes after
 // the actuator latency at a constant deceleration. Each episode also runs without the
 // monitor, and the monitor's stops are replayed with the brake delayed.
 //
-//   kinsweep_closed_loop [--small] [--episodes N] [--duration S] [--seed S]
-//                        [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
+//   kinsweep_closed_loop [--robot panda|justin_like] [--small] [--episodes N] [--duration S]
+//                        [--seed S] [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
+//
+// --robot: the Panda (default, panda_scene.yaml/.xml) or the Justin-class model with its
+// planar base as a velocity-controlled, non-holonomic vehicle (justin_scene.yaml/.xml): in
+// MuJoCo two slides and a hinge driven by the commanded (v, ω) within acceleration limits,
+// in kinsweep the vehicle input's pose and (v, ω).
 //
 // --small: 9 episodes of 1 s at the configured deceleration and at half of it, stops
 // replayed 20 ms late only (the ctest run). Defaults: 1000 episodes of 2 s, sensitivity
 // 1,0.75,0.5,0.4,0.3,0.2,0.1 (the real deceleration as a fraction of the configured one).
 // --csv: one line per episode and run. Exit 1 when an episode with the monitor and a real
 // deceleration of at least the configured one over the safety factor touches anything,
-// when the drive accelerated beyond the braking model's latency acceleration, or when the
+// when the drive accelerated beyond the braking model's latency acceleration (the base:
+// beyond what the vehicle's velocity uncertainties cover over the latency), or when the
 // run proves nothing (no contact without the monitor, or no stop); 2 on an input error or
 // when the judge or the two models fail their checks.
 //
 // The judge of contact is MuJoCo's own collision on the scene's geoms (make_mjcf.py), run on
 // a copy of the model with contacts on and every geom's margin raised (kContactMarginM every
 // step, kJudgeMarginM for reported clearances), so that mj_collision reports every candidate
-// pair nearer than that with its distance. It never calls kinsweep; before the episodes it
-// is checked against closed forms, and kinsweep's static distances against it.
+// pair nearer than that with its distance. MuJoCo 2.2.2's box-box and cylinder distances
+// are not exact, so on a scene with such pairs (the Justin-class model's) the judge keeps
+// MuJoCo's kinematics and candidate pairs and computes the distances itself: closed forms,
+// and GJK's certified lower bound for boxes and cylinders. It never calls kinsweep; before
+// the episodes it is checked against closed forms, and kinsweep's static distances against it.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -29,6 +38,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -49,7 +59,6 @@ namespace {
 
 using kinsweep::InputState;
 
-constexpr int kArm = 7;
 constexpr double kDt = 0.001;              // simulation step = monitor cycle [s]
 constexpr double kActuatorLatency = 0.002; // STOP seen at t acts from t + this [s]
 constexpr double kJudgeMarginM = 0.5;      // the judge's distances above this are reported as this [m]
@@ -57,13 +66,76 @@ constexpr double kContactMarginM = 0.05;   // the same for the every-step contac
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kScalingBudgetUs = 500.0;  // speed-scaling query per cycle (SpeedScalingOptions::budget_us)
 
-const char* const kJointNames[kArm] = {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
-                                       "panda_joint5", "panda_joint6", "panda_joint7"};
+// The robot of a run: its files, the joints the driver commands and their limits.
+struct Robot {
+  std::string title;                   ///< in the report
+  std::string model_path, mjcf_path;
+  std::vector<std::string> joints;     ///< the arm: MuJoCo's dofs in this order, after the base's
+  /// The drive's acceleration limits = the configured decelerations [rad/s^2]; each within
+  /// the model's latency_acceleration.
+  std::vector<double> accel_limit;
+  std::vector<double> velocity_limit;  ///< [rad/s]
+  // The base, when vehicle names a planar input: MuJoCo's <vehicle>_x, _y, _yaw come first.
+  // Its acceleration limits are the vehicle's configured decelerations (read from the model).
+  std::string vehicle;
+  double base_speed = 0.0;     ///< |v| limit [m/s]
+  double base_yaw_rate = 0.0;  ///< |ω| limit [rad/s]
+  /// Start postures: uniform within the joint limits (less 0.1 rad) when empty, else within
+  /// start_spread of start_home (a robot with many joints is rarely clear at random).
+  std::vector<double> start_home, start_spread;
+  /// Start postures are at least this clear of everything (judged) [m].
+  double start_clearance = 0.1;
+  /// World regions [m] of the start poses and of the adversarial drivers' targets.
+  std::array<double, 2> start_x{}, start_y{}, target_x{}, target_y{};
+};
 
-// The drive's acceleration limits = the configured decelerations (Franka's published joint
-// acceleration limits) [rad/s^2]; each stays within the model's latency_acceleration (20).
-constexpr std::array<double, kArm> kAccelLimit = {15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
-constexpr std::array<double, kArm> kVelocityLimit = {2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61};
+Robot panda() {
+  Robot r;
+  r.title = "Panda";
+  r.model_path = "bench/closed_loop/panda_scene.yaml";
+  r.mjcf_path = "bench/closed_loop/panda_scene.xml";
+  r.joints = {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4",
+              "panda_joint5", "panda_joint6", "panda_joint7"};
+  // Franka's published joint acceleration limits; within latency_acceleration (20).
+  r.accel_limit = {15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
+  r.velocity_limit = {2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61};
+  return r;
+}
+
+Robot justin_like() {
+  Robot r;
+  r.title = "Justin-class model";
+  r.model_path = "bench/closed_loop/justin_scene.yaml";
+  r.mjcf_path = "bench/closed_loop/justin_scene.xml";
+  r.joints = {"torso_j1",     "torso_j2",     "torso_j3",     "torso_j4",     "neck_j1",
+              "neck_j2",      "left_arm_j1",  "left_arm_j2",  "left_arm_j3",  "left_arm_j4",
+              "left_arm_j5",  "left_arm_j6",  "left_arm_j7",  "right_arm_j1", "right_arm_j2",
+              "right_arm_j3", "right_arm_j4", "right_arm_j5", "right_arm_j6", "right_arm_j7"};
+  // The configured decelerations (torso_j1 4, the rest 8); within latency_acceleration (8).
+  r.accel_limit.assign(r.joints.size(), 8.0);
+  r.accel_limit[0] = 4.0;
+  // The URDF's velocity limits: torso and neck 1.5, arms 1.9.
+  r.velocity_limit.assign(r.joints.size(), 1.9);
+  for (int i = 0; i < 6; ++i) r.velocity_limit[static_cast<std::size_t>(i)] = 1.5;
+  // Around justin_like.yaml's home (arms forward, clear of the base).
+  r.start_home.assign(r.joints.size(), 0.0);
+  r.start_home[6] = r.start_home[13] = 0.5;  // left_arm_j1, right_arm_j1
+  r.start_home[8] = r.start_home[15] = 1.0;  // left_arm_j3, right_arm_j3
+  r.start_spread.assign(r.joints.size(), 0.8);
+  for (int i = 0; i < 6; ++i) r.start_spread[static_cast<std::size_t>(i)] = 0.3;  // torso, neck
+  // Less than the Panda's 0.1 m: the arms hang close beside the torso.
+  r.start_clearance = 0.05;
+  r.vehicle = "vehicle";
+  r.base_speed = 1.0;
+  r.base_yaw_rate = 1.0;
+  // Starts in the middle of the room; targets reach the table (x > 0.65), the shelf and
+  // boards (y > 1.1), the side table and wall (y < -1.1) and the back wall (x < -1.55).
+  r.start_x = {-0.7, 0.1};
+  r.start_y = {-0.5, 0.5};
+  r.target_x = {-1.5, 1.0};
+  r.target_y = {-1.7, 1.5};
+  return r;
+}
 
 [[noreturn]] void fail(const std::string& what) {
   std::fprintf(stderr, "kinsweep_closed_loop: %s\n", what.c_str());
@@ -84,7 +156,48 @@ class Judge {
   Judge(const mjModel* sim, double margin) : m_(mj_copyModel(nullptr, sim)), d_(mj_makeData(m_)), margin_(margin) {
     m_->opt.disableflags &= ~mjDSBL_CONTACT;
     for (int g = 0; g < m_->ngeom; ++g) m_->geom_margin[g] = margin;
+    // The environment: the world body and the static bodies that carry no moving part (the
+    // URDF's room links); the Panda's base link is welded to the world but is the robot's.
+    env_body_.assign(static_cast<std::size_t>(m_->nbody), 0);
+    std::vector<char> moves_below(static_cast<std::size_t>(m_->nbody), 0);
+    for (int b = m_->nbody - 1; b > 0; --b) {  // children come after their parents
+      if (m_->body_jntnum[b] > 0) moves_below[static_cast<std::size_t>(b)] = 1;
+      if (moves_below[static_cast<std::size_t>(b)]) moves_below[static_cast<std::size_t>(m_->body_parentid[b])] = 1;
+    }
+    for (int b = 0; b < m_->nbody; ++b)
+      env_body_[static_cast<std::size_t>(b)] = b == 0 || (m_->body_weldid[b] == 0 && !moves_below[static_cast<std::size_t>(b)]);
+    // MuJoCo 2.2.2's distances are exact for pairs of capsules, spheres and boxes with at
+    // most one box; box-box and anything with a cylinder go through routines whose margin
+    // distances are not (the self-check measures them: off by decimetres, both ways).
+    // A scene with such a pair gets the judge's own distances on MuJoCo's kinematics.
+    auto analytic = [&](int t1, int t2) {
+      if (t1 > t2) std::swap(t1, t2);
+      const bool round1 = t1 == mjGEOM_SPHERE || t1 == mjGEOM_CAPSULE;
+      const bool round2 = t2 == mjGEOM_SPHERE || t2 == mjGEOM_CAPSULE;
+      return (round1 && round2) || (round1 && t2 == mjGEOM_BOX);
+    };
+    for (int g1 = 0; g1 < m_->ngeom; ++g1)
+      for (int g2 = g1 + 1; g2 < m_->ngeom; ++g2)
+        if (candidate(g1, g2)) {
+          pairs_.push_back({g1, g2});
+          own_ = own_ || !analytic(m_->geom_type[g1], m_->geom_type[g2]);
+        }
+    // Each geom's bounding radius about its centre, to skip far pairs.
+    for (int g = 0; g < m_->ngeom; ++g) {
+      const double* sz = m_->geom_size + 3 * g;
+      double r = 0.0;
+      switch (m_->geom_type[g]) {
+        case mjGEOM_BOX: r = std::sqrt(sz[0] * sz[0] + sz[1] * sz[1] + sz[2] * sz[2]); break;
+        case mjGEOM_SPHERE: r = sz[0]; break;
+        case mjGEOM_CAPSULE: r = sz[0] + sz[1]; break;
+        case mjGEOM_CYLINDER: r = std::hypot(sz[0], sz[1]); break;
+        default: r = kInf;
+      }
+      bound_.push_back(r);
+    }
   }
+  /// The judge's own distances (not MuJoCo's collision) on this scene.
+  bool own_distances() const { return own_; }
   ~Judge() {
     mj_deleteData(d_);
     mj_deleteModel(m_);
@@ -94,6 +207,23 @@ class Judge {
 
   Clearance operator()(const double* qpos) {
     std::memcpy(d_->qpos, qpos, sizeof(double) * m_->nq);
+    if (own_) {
+      mj_kinematics(m_, d_);
+      Clearance c{margin_, margin_};
+      for (const auto& [g1, g2] : pairs_) {
+        const double* c1 = d_->geom_xpos + 3 * g1;
+        const double* c2 = d_->geom_xpos + 3 * g2;
+        const double centres = std::sqrt(std::pow(c1[0] - c2[0], 2) + std::pow(c1[1] - c2[1], 2) + std::pow(c1[2] - c2[2], 2));
+        if (centres - bound_[g1] - bound_[g2] >= margin_) continue;
+        const double dist = distance(g1, g2);
+        if (dist >= margin_) continue;
+        const bool world = env_body_[static_cast<std::size_t>(m_->geom_bodyid[g1])] ||
+                           env_body_[static_cast<std::size_t>(m_->geom_bodyid[g2])];
+        double& slot = world ? c.environment : c.self;
+        slot = std::min(slot, dist);
+      }
+      return c;
+    }
     mj_kinematics(m_, d_);
     mj_comPos(m_, d_);
     mj_collision(m_, d_);
@@ -101,7 +231,8 @@ class Judge {
     Clearance c{margin_, margin_};
     for (int i = 0; i < d_->ncon; ++i) {
       const mjContact& k = d_->contact[i];
-      const bool world = m_->geom_bodyid[k.geom1] == 0 || m_->geom_bodyid[k.geom2] == 0;
+      const bool world = env_body_[static_cast<std::size_t>(m_->geom_bodyid[k.geom1])] ||
+                         env_body_[static_cast<std::size_t>(m_->geom_bodyid[k.geom2])];
       double& slot = world ? c.environment : c.self;
       slot = std::min(slot, k.dist);
     }
@@ -112,10 +243,15 @@ class Judge {
     int pairs = 0;        ///< candidate pairs compared, nearer than the margin and apart
     int missed = 0;       ///< of them, left out by mj_collision
     double worst = 0.0;   ///< largest |MuJoCo's distance - the closed form| [m]
+    // With own distances: MuJoCo's against them (for the record), and how tightly the
+    // judge's distances are certified.
+    double certified = 0.0;  ///< widest interval [separating plane, two points] holding the judge's distance [m]
   };
   /// The judge against closed forms on this scene at the given postures: every candidate
-  /// capsule-box and capsule-capsule pair's distance from its capsule's segment, by a
-  /// golden-section search along it (the distance from a point to a convex set is convex).
+  /// pair with a capsule or a sphere, its distance from the capsule's segment by a
+  /// golden-section search along it (the distance from a point to a convex set is convex)
+  /// or from the sphere's centre. With own distances (below) every pair's distance is also
+  /// bracketed by GJK, whose interval must hold the judge's.
   /// The link pairs the judge compares ("world" for the scene), sorted by name.
   std::set<std::pair<std::string, std::string>> link_pairs() const {
     std::set<std::pair<std::string, std::string>> out;
@@ -134,6 +270,11 @@ class Judge {
     std::vector<double> best(static_cast<std::size_t>(m_->ngeom * m_->ngeom));
     for (const auto& q : qpos) {
       (*this)(q.data());
+      if (own_) {
+        mj_kinematics(m_, d_);
+        mj_comPos(m_, d_);
+        mj_collision(m_, d_);
+      }
       std::fill(best.begin(), best.end(), kInf);
       for (int i = 0; i < d_->ncon; ++i) {
         const mjContact& k = d_->contact[i];
@@ -143,9 +284,15 @@ class Judge {
       for (int g1 = 0; g1 < m_->ngeom; ++g1)
         for (int g2 = g1 + 1; g2 < m_->ngeom; ++g2) {
           if (!candidate(g1, g2)) continue;
-          const double ref = reference(g1, g2);
+          const double ref = own_ ? distance(g1, g2) : reference(g1, g2);
           if (!(ref > 1e-4 && ref < margin_ - 1e-3)) continue;  // penetration depth is not a distance
           ++out.pairs;
+          if (own_) {
+            // The judge's distance against the interval that two points of the geoms and a
+            // plane between them certify (the same for pairs without a closed form).
+            const auto [lower, upper] = bounds(g1, g2);
+            out.certified = std::max(out.certified, std::max(upper, ref) - std::min(lower, ref));
+          }
           const double got = best[g1 * m_->ngeom + g2];
           if (!std::isfinite(got)) ++out.missed;
           else out.worst = std::max(out.worst, std::abs(got - ref));
@@ -187,6 +334,16 @@ class Judge {
       }
       return std::sqrt(s);
     }
+    if (m_->geom_type[g] == mjGEOM_SPHERE) {
+      const double* c = d_->geom_xpos + 3 * g;
+      return std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2)) -
+             m_->geom_size[3 * g];
+    }
+    if (m_->geom_type[g] == mjGEOM_CYLINDER) {
+      double q[3];
+      project(g, p, q);
+      return std::sqrt(std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2) + std::pow(p[2] - q[2], 2));
+    }
     double a[3], b[3];
     segment(g, a, b);
     double ab2 = 0.0, t = 0.0;
@@ -199,9 +356,207 @@ class Judge {
     for (int i = 0; i < 3; ++i) s += std::pow(p[i] - (a[i] + t * (b[i] - a[i])), 2);
     return std::sqrt(s) - m_->geom_size[3 * g];
   }
+  // The point of geom g nearest to p (p itself inside), in the world.
+  void project(int g, const double p[3], double out[3]) const {
+    const double* c = d_->geom_xpos + 3 * g;
+    const double* R = d_->geom_xmat + 9 * g;
+    const double* size = m_->geom_size + 3 * g;
+    double l[3];  // p in the geom's frame
+    for (int j = 0; j < 3; ++j) l[j] = R[j] * (p[0] - c[0]) + R[3 + j] * (p[1] - c[1]) + R[6 + j] * (p[2] - c[2]);
+    switch (m_->geom_type[g]) {
+      case mjGEOM_BOX:
+        for (int j = 0; j < 3; ++j) l[j] = std::clamp(l[j], -size[j], size[j]);
+        break;
+      case mjGEOM_SPHERE: {
+        const double n = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+        if (n > size[0])
+          for (double& x : l) x *= size[0] / n;
+        break;
+      }
+      case mjGEOM_CAPSULE: {
+        const double z = std::clamp(l[2], -size[1], size[1]);
+        const double n = std::sqrt(l[0] * l[0] + l[1] * l[1] + (l[2] - z) * (l[2] - z));
+        if (n > size[0]) {
+          l[0] *= size[0] / n;
+          l[1] *= size[0] / n;
+          l[2] = z + (l[2] - z) * size[0] / n;
+        }
+        break;
+      }
+      case mjGEOM_CYLINDER: {
+        const double n = std::hypot(l[0], l[1]);
+        if (n > size[0]) {
+          l[0] *= size[0] / n;
+          l[1] *= size[0] / n;
+        }
+        l[2] = std::clamp(l[2], -size[1], size[1]);
+        break;
+      }
+      default:
+        fail("the judge's self-check knows boxes, spheres, capsules and cylinders only");
+    }
+    for (int i = 0; i < 3; ++i) out[i] = c[i] + R[3 * i] * l[0] + R[3 * i + 1] * l[1] + R[3 * i + 2] * l[2];
+  }
+  // max over the geom of n . x (n a unit vector), in the world.
+  double support(int g, const double n[3]) const {
+    const double* c = d_->geom_xpos + 3 * g;
+    const double* R = d_->geom_xmat + 9 * g;
+    const double* size = m_->geom_size + 3 * g;
+    const double cn = c[0] * n[0] + c[1] * n[1] + c[2] * n[2];
+    double axis[3];  // n in the geom's frame
+    for (int j = 0; j < 3; ++j) axis[j] = R[j] * n[0] + R[3 + j] * n[1] + R[6 + j] * n[2];
+    switch (m_->geom_type[g]) {
+      case mjGEOM_BOX: return cn + size[0] * std::abs(axis[0]) + size[1] * std::abs(axis[1]) + size[2] * std::abs(axis[2]);
+      case mjGEOM_SPHERE: return cn + size[0];
+      case mjGEOM_CAPSULE: return cn + size[1] * std::abs(axis[2]) + size[0];
+      case mjGEOM_CYLINDER: return cn + size[1] * std::abs(axis[2]) + size[0] * std::hypot(axis[0], axis[1]);
+      default: fail("the judge knows boxes, spheres, capsules and cylinders only");
+    }
+  }
+  // The point of the geom farthest along d (d != 0), in the world.
+  void support_point(int g, const double d[3], double out[3]) const {
+    const double* c = d_->geom_xpos + 3 * g;
+    const double* R = d_->geom_xmat + 9 * g;
+    const double* size = m_->geom_size + 3 * g;
+    double l[3];  // d in the geom's frame
+    for (int j = 0; j < 3; ++j) l[j] = R[j] * d[0] + R[3 + j] * d[1] + R[6 + j] * d[2];
+    double x[3] = {0.0, 0.0, 0.0};  // the point in the geom's frame
+    const double n = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    switch (m_->geom_type[g]) {
+      case mjGEOM_BOX:
+        for (int j = 0; j < 3; ++j) x[j] = l[j] >= 0.0 ? size[j] : -size[j];
+        break;
+      case mjGEOM_SPHERE:
+        for (int j = 0; j < 3; ++j) x[j] = size[0] * l[j] / n;
+        break;
+      case mjGEOM_CAPSULE:
+        for (int j = 0; j < 3; ++j) x[j] = size[0] * l[j] / n;
+        x[2] += l[2] >= 0.0 ? size[1] : -size[1];
+        break;
+      case mjGEOM_CYLINDER: {
+        const double radial = std::hypot(l[0], l[1]);
+        if (radial > 0.0) {
+          x[0] = size[0] * l[0] / radial;
+          x[1] = size[0] * l[1] / radial;
+        }
+        x[2] = l[2] >= 0.0 ? size[1] : -size[1];
+        break;
+      }
+      default:
+        fail("the judge knows boxes, spheres, capsules and cylinders only");
+    }
+    for (int i = 0; i < 3; ++i) out[i] = c[i] + R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
+  }
+  // The point of the hull of the simplex nearest the origin; the simplex shrinks to the
+  // points that span it. Every subset's affine minimum is tried: the nearest one with
+  // positive weights is the hull's (at most 15 subsets of 4 points).
+  static void nearest_on_simplex(std::vector<std::array<double, 3>>& w, double v[3]) {
+    const int k = static_cast<int>(w.size());
+    double best = kInf;
+    int best_mask = 0;
+    double best_v[3] = {0.0, 0.0, 0.0};
+    for (int mask = 1; mask < (1 << k); ++mask) {
+      int idx[4] = {0, 0, 0, 0}, m = 0;
+      for (int i = 0; i < k; ++i)
+        if (mask & (1 << i)) idx[m++] = i;
+      // x = y0 + sum mu_j (y_j - y0): the Gram system G mu = -E^T y0.
+      const auto& y0 = w[static_cast<std::size_t>(idx[0])];
+      double E[3][3], G[3][3], rhs[3], mu[3] = {0.0, 0.0, 0.0};
+      for (int j = 1; j < m; ++j)
+        for (int i = 0; i < 3; ++i) E[j - 1][i] = w[static_cast<std::size_t>(idx[j])][i] - y0[i];
+      const int r = m - 1;
+      for (int a = 0; a < r; ++a) {
+        rhs[a] = -(E[a][0] * y0[0] + E[a][1] * y0[1] + E[a][2] * y0[2]);
+        for (int b = 0; b < r; ++b) G[a][b] = E[a][0] * E[b][0] + E[a][1] * E[b][1] + E[a][2] * E[b][2];
+      }
+      bool ok = true;
+      for (int col = 0; col < r && ok; ++col) {  // Gaussian elimination with partial pivoting
+        int piv = col;
+        for (int row = col + 1; row < r; ++row)
+          if (std::abs(G[row][col]) > std::abs(G[piv][col])) piv = row;
+        if (std::abs(G[piv][col]) < 1e-20) {
+          ok = false;
+          break;
+        }
+        std::swap(G[piv], G[col]);
+        std::swap(rhs[piv], rhs[col]);
+        for (int row = col + 1; row < r; ++row) {
+          const double f = G[row][col] / G[col][col];
+          for (int c2 = col; c2 < r; ++c2) G[row][c2] -= f * G[col][c2];
+          rhs[row] -= f * rhs[col];
+        }
+      }
+      if (!ok) continue;
+      for (int row = r - 1; row >= 0; --row) {
+        double acc = rhs[row];
+        for (int c2 = row + 1; c2 < r; ++c2) acc -= G[row][c2] * mu[c2];
+        mu[row] = acc / G[row][row];
+      }
+      double mu0 = 1.0;
+      for (int j = 0; j < r; ++j) mu0 -= mu[j];
+      if (mu0 < -1e-12) continue;
+      bool inside = true;
+      for (int j = 0; j < r; ++j) inside = inside && mu[j] >= -1e-12;
+      if (!inside) continue;
+      double x[3] = {y0[0], y0[1], y0[2]};
+      for (int j = 0; j < r; ++j)
+        for (int i = 0; i < 3; ++i) x[i] += mu[j] * E[j][i];
+      const double norm = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+      if (norm < best) {
+        best = norm;
+        best_mask = mask;
+        std::copy(x, x + 3, best_v);
+      }
+    }
+    std::vector<std::array<double, 3>> kept;
+    for (int i = 0; i < k; ++i)
+      if (best_mask & (1 << i)) kept.push_back(w[static_cast<std::size_t>(i)]);
+    w.swap(kept);
+    std::copy(best_v, best_v + 3, v);
+  }
+  // Bounds on the distance of two convex geoms by GJK on their support points: v, the point
+  // of the Minkowski difference nearest the origin found so far, gives the upper bound
+  // |v|; the plane normal to v through the difference's support point w the lower bound
+  // v.w / |v| (every point x of the difference has v.x >= v.w). Intersecting geoms (or
+  // nearer than 0.1 um) get a negative lower bound: contact.
+  std::pair<double, double> bounds(int g1, int g2) const {
+    double v[3];
+    for (int i = 0; i < 3; ++i) v[i] = d_->geom_xpos[3 * g1 + i] - d_->geom_xpos[3 * g2 + i];
+    if (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0) v[0] = 1e-9;
+    std::vector<std::array<double, 3>> simplex;
+    double lower = -kInf, upper = kInf;
+    for (int it = 0; it < 200; ++it) {
+      const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      upper = std::min(upper, len);
+      if (len < 1e-7) return {std::min(lower, -1e-9), upper};
+      const double minus_v[3] = {-v[0], -v[1], -v[2]};
+      double a[3], b[3];
+      support_point(g1, minus_v, a);
+      support_point(g2, v, b);
+      const std::array<double, 3> w = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+      lower = std::max(lower, (v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / len);
+      if (upper - lower < 1e-10) break;
+      simplex.push_back(w);
+      nearest_on_simplex(simplex, v);
+      if (simplex.size() == 4) return {std::min(lower, -1e-9), upper};  // the origin is inside
+    }
+    return {lower, upper};
+  }
+  // The judge's distance of a candidate pair: closed forms where a capsule or a sphere is
+  // in it (its core is a segment or a point), else the certified lower bound above.
+  double distance(int g1, int g2) const {
+    const int t1 = m_->geom_type[g1], t2 = m_->geom_type[g2];
+    if (t1 == mjGEOM_CAPSULE || t2 == mjGEOM_CAPSULE || t1 == mjGEOM_SPHERE || t2 == mjGEOM_SPHERE)
+      return reference(g1, g2);
+    return bounds(g1, g2).first;
+  }
   double reference(int g1, int g2) const {
     if (m_->geom_type[g1] != mjGEOM_CAPSULE) std::swap(g1, g2);
-    if (m_->geom_type[g1] != mjGEOM_CAPSULE) fail("the judge's self-check knows capsules and boxes only");
+    if (m_->geom_type[g1] != mjGEOM_CAPSULE) {
+      if (m_->geom_type[g1] != mjGEOM_SPHERE) std::swap(g1, g2);
+      if (m_->geom_type[g1] != mjGEOM_SPHERE) return bounds(g1, g2).first;
+      return point_to(g2, d_->geom_xpos + 3 * g1) - m_->geom_size[3 * g1];
+    }
     double a[3], b[3];
     segment(g1, a, b);
     auto f = [&](double t) {
@@ -220,6 +575,11 @@ class Judge {
   mjModel* m_;
   mjData* d_;
   double margin_;
+  std::vector<char> env_body_;
+  bool own_ = false;
+  std::vector<std::pair<int, int>> pairs_;  // the candidate geom pairs
+  std::vector<double> bound_;
+
 };
 
 // ---------------------------------------------------------------------------------------
@@ -230,18 +590,26 @@ const char* kind_name(Kind k) {
   return k == Kind::Random ? "random" : k == Kind::TowardEnvironment ? "environment" : "self";
 }
 
+/// A pose of the base in the world: (x, y) [m], yaw [rad].
+struct Pose2 {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+};
+
 struct Episode {
   int index = 0;
   Kind kind = Kind::Random;
-  std::array<double, kArm> q_start{};
-  std::array<double, kArm> q_target{};  ///< adversarial: a posture in contact
-  double speed = 1.0;                   ///< fraction of the velocity limits commanded
-  std::vector<std::array<double, kArm>> random_velocity;  ///< random: one per segment
+  std::vector<double> q_start;
+  std::vector<double> q_target;  ///< adversarial: a posture in contact
+  Pose2 base_start;
+  Pose2 base_target;             ///< adversarial: with q_target, in contact
+  double speed = 1.0;            ///< fraction of the velocity limits commanded
+  std::vector<std::vector<double>> random_velocity;  ///< random: one per segment
+  std::vector<std::array<double, 2>> random_base;    ///< random: the base's (v, ω) per segment
   double segment_s = 0.3;
 };
 
 struct Limits {
-  std::array<double, kArm> lo{}, hi{};
+  std::vector<double> lo, hi;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -268,6 +636,9 @@ struct RunResult {
   int saturated_drive_steps = 0;  ///< steps before the brake acts where a motor's torque limit clipped the command
   int saturated_brake_steps = 0;  ///< the same while braking
   double max_drive_accel = 0.0;   ///< largest |joint acceleration| before the brake acts [rad/s^2]
+  double max_base_accel = 0.0;    ///< largest |dv/dt| of the base before the brake acts [m/s^2]
+  double max_base_yaw_accel = 0.0;  ///< the same for dω/dt [rad/s^2]
+  int stop_pair = -1;             ///< the monitor's closest pair at its STOP (Model::pairs())
   double brake_time_ratio = 0.0;  ///< brake to standstill over the time at the commanded deceleration
   bool limit_hit = false;         ///< some joint reached its end stop
   // Speed scaling (RunOptions::speed_scaling), over the cycles before any stop:
@@ -276,39 +647,69 @@ struct RunResult {
   long slowed_cycles = 0;       ///< of them, λ < 1
   int max_query_cycles = 0;     ///< most cycles one query evaluated
   bool stopped_by_scaling = false;  ///< the query found no certified λ (not even 0): brake
-  double path_rad = 0.0;        ///< joint-space distance travelled before the brake acts [rad]
-
+  /// Distance travelled before the brake acts: joint space [rad], with the base's path [m]
+  /// and heading change [rad] as three more coordinates.
+  double path_rad = 0.0;
 };
 
 class Loop {
  public:
-  Loop(const kinsweep::Model& model, mjModel* sim, const Limits& limits)
-      : model_(model), sim_(sim), d_(mj_makeData(sim)), judge_(sim, kJudgeMarginM), contact_judge_(sim, kContactMarginM), ws_(model), sws_(model), state_(kinsweep::State::null(model)),
-        query_(kinsweep::State::null(model)),
-        limits_(limits), M_(static_cast<std::size_t>(sim->nv * sim->nv)) {
-    for (int i = 0; i < kArm; ++i) {
-      input_[i] = model.find_input(kJointNames[i]);
-      const int j = mj_name2id(sim, mjOBJ_JOINT, kJointNames[i]);
-      if (input_[i] < 0 || j < 0) fail(std::string("no joint ") + kJointNames[i]);
+  Loop(const Robot& robot, const kinsweep::Model& model, mjModel* sim, const Limits& limits)
+      : robot_(robot), n_(static_cast<int>(robot.joints.size())), nb_(robot.vehicle.empty() ? 0 : 3), model_(model),
+        sim_(sim), d_(mj_makeData(sim)), judge_(sim, kJudgeMarginM), contact_judge_(sim, kContactMarginM), ws_(model),
+        sws_(model), state_(kinsweep::State::null(model)), query_(kinsweep::State::null(model)), limits_(limits),
+        M_(static_cast<std::size_t>(sim->nv * sim->nv)) {
+    input_.resize(static_cast<std::size_t>(n_));
+    qadr_.resize(static_cast<std::size_t>(n_));
+    vadr_.resize(static_cast<std::size_t>(n_));
+    decel_.resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      const std::string& name = robot.joints[static_cast<std::size_t>(i)];
+      input_[i] = model.find_input(name);
+      const int j = mj_name2id(sim, mjOBJ_JOINT, name.c_str());
+      if (input_[i] < 0 || j < 0) fail("no joint " + name);
       qadr_[i] = sim->jnt_qposadr[j];
       vadr_[i] = sim->jnt_dofadr[j];
-      if (vadr_[i] != i) fail("the arm joints must be the scene's first seven degrees of freedom, in order");
+      if (vadr_[i] != nb_ + i) fail("the arm joints must be the scene's degrees of freedom after the base's, in order");
       state_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
       const auto& b = model.inputs()[input_[i]].braking;
       decel_[i] = b.deceleration;
       safety_factor_ = b.safety_factor;
     }
-    if (sim->nv != kArm || sim->nu != kArm) fail("the MuJoCo scene must have the 7 arm joints and motors only");
-    for (int u = 0; u < kArm; ++u) {
+    if (nb_ > 0) {
+      vehicle_ = model.find_input(robot.vehicle);
+      if (vehicle_ < 0 || model.inputs()[vehicle_].kind != kinsweep::InputKind::Planar)
+        fail("no planar input " + robot.vehicle);
+      const char* axis[3] = {"_x", "_y", "_yaw"};
+      for (int k = 0; k < 3; ++k) {
+        const int j = mj_name2id(sim, mjOBJ_JOINT, (robot.vehicle + axis[k]).c_str());
+        if (j < 0 || sim->jnt_dofadr[j] != k) fail("the base's slides and hinge must be the scene's first dofs");
+        base_qadr_[k] = sim->jnt_qposadr[j];
+      }
+      const auto& vb = model.inputs()[vehicle_].vehicle_braking;
+      base_decel_ = {vb.linear_deceleration, vb.angular_deceleration};
+      state_.inputs[vehicle_].mode = InputState::Mode::Pose;
+      state_.inputs[vehicle_].from_velocity = true;
+      query_.inputs[vehicle_] = state_.inputs[vehicle_];
+    }
+    if (sim->nv != nb_ + n_ || sim->nu != nb_ + n_)
+      fail("the MuJoCo scene must have the base's and the arm's joints and motors only");
+    motor_of_dof_.resize(static_cast<std::size_t>(sim->nv));
+    for (int u = 0; u < sim->nu; ++u) {
       const int j = sim->actuator_trnid[2 * u];
       motor_of_dof_[sim->jnt_dofadr[j]] = u;
     }
     cycle_.refine_below = model.safety_distance();  // the verdict cycle (docs/realtime.md)
-    for (int i = 0; i < kArm; ++i) query_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
+    for (int i = 0; i < n_; ++i) query_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
     scaling_.cycle = cycle_;
     // The query shares the 1 ms period with the cycle: a wall-clock budget bounds it (the
     // λ it returns stays certified; with none certified in time it answers Stop).
     scaling_.budget_us = kScalingBudgetUs;
+    qacc_.resize(static_cast<std::size_t>(sim->nv));
+    b_.resize(static_cast<std::size_t>(sim->nv));
+    m_.resize(static_cast<std::size_t>(sim->nv));
+    v_before_.resize(static_cast<std::size_t>(sim->nv));
+    a_brake_.resize(static_cast<std::size_t>(n_));
   }
   ~Loop() { mj_deleteData(d_); }
   Loop(const Loop&) = delete;
@@ -320,25 +721,35 @@ class Loop {
   /// The same for a cycle and its speed-scaling query together (RunOptions::speed_scaling).
   std::vector<double>& query_us() { return query_us_; }
 
-  /// The monitor's verdict at rest in q (start postures must be SAFE).
-  bool safe_at_rest(const std::array<double, kArm>& q) {
-    for (int i = 0; i < kArm; ++i) {
+  /// The monitor's verdict at rest in q, the base at `base` (start postures must be SAFE).
+  bool safe_at_rest(const std::vector<double>& q, const Pose2& base) {
+    for (int i = 0; i < n_; ++i) {
       state_.inputs[input_[i]].position = q[i];
       state_.inputs[input_[i]].velocity = 0.0;
     }
+    if (nb_ > 0) set_vehicle(state_.inputs[vehicle_], base, 0.0, 0.0);
     return kinsweep::run_cycle(model_, state_, ws_, cycle_).verdict == kinsweep::Verdict::Safe;
   }
 
   /// kinsweep's exact static distance at q (every pair refined), to check that the two
   /// models agree where the robot stands still.
-  double static_distance(const std::array<double, kArm>& q) {
-    for (int i = 0; i < kArm; ++i) {
+  double static_distance(const std::vector<double>& q, const Pose2& base) {
+    for (int i = 0; i < n_; ++i) {
       state_.inputs[input_[i]].mode = InputState::Mode::Interval;
       state_.inputs[input_[i]].interval = {q[i], q[i]};
     }
+    if (nb_ > 0) {
+      // No braking motion at all (not the velocity uncertainty's): s = alpha = [0, 0].
+      InputState& v = state_.inputs[vehicle_];
+      set_vehicle(v, base, 0.0, 0.0);
+      v.from_velocity = false;
+      v.s = {0.0, 0.0};
+      v.alpha = {0.0, 0.0};
+    }
     const auto cr = kinsweep::run_cycle(model_, state_, ws_);
     const double d = cr.min_distance;
-    for (int i = 0; i < kArm; ++i) state_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
+    for (int i = 0; i < n_; ++i) state_.inputs[input_[i]].mode = InputState::Mode::PositionVelocity;
+    if (nb_ > 0) state_.inputs[vehicle_].from_velocity = true;
     return d;
   }
 
@@ -346,7 +757,12 @@ class Loop {
     mj_resetData(sim_, d_);
     sws_.reset();
     double scale = 1.0;  // λ of the drive's command (1 without speed scaling)
-    for (int i = 0; i < kArm; ++i) d_->qpos[qadr_[i]] = e.q_start[i];
+    for (int i = 0; i < n_; ++i) d_->qpos[qadr_[i]] = e.q_start[i];
+    if (nb_ > 0) {
+      d_->qpos[base_qadr_[0]] = e.base_start.x;
+      d_->qpos[base_qadr_[1]] = e.base_start.y;
+      d_->qpos[base_qadr_[2]] = e.base_start.yaw;
+    }
     RunResult r;
     double brake_from = o.brake_at_s;  // the brake acts from here
     bool braking_requested = std::isfinite(o.brake_at_s);
@@ -355,15 +771,18 @@ class Loop {
       r.t_stop = o.brake_at_s;
     }
     double brake_started_s = kInf, ideal_brake_s = 0.0;
-    std::array<double, kArm> a_brake{};
-    for (int i = 0; i < kArm; ++i) a_brake[i] = o.decel_scale * decel_[i];
+    std::vector<double>& a_brake = a_brake_;
+    for (int i = 0; i < n_; ++i) a_brake[i] = o.decel_scale * decel_[i];
+    // The base brakes circularly (docs/braking.md): v and ω fall in proportion, so the
+    // instantaneous centre of rotation stays; these are their rates, set when it starts.
+    double base_brake_lin = 0.0, base_brake_ang = 0.0;
     const int steps = static_cast<int>(std::lround(o.duration_s / kDt));
     const int brake_steps = 3000;  // a stop near the end still runs to standstill
     for (int k = 0;; ++k) {
       const double t = k * kDt;
       // The measured state of this cycle.
       const Clearance c = contact_judge_(d_->qpos);
-      for (int i = 0; i < kArm; ++i)
+      for (int i = 0; i < n_; ++i)
         r.limit_hit = r.limit_hit || d_->qpos[qadr_[i]] <= limits_.lo[i] || d_->qpos[qadr_[i]] >= limits_.hi[i];
       r.min_clearance = std::min(r.min_clearance, c.min());
       if (c.min() < 0.0 && !r.contact) {
@@ -375,11 +794,12 @@ class Loop {
         // Standing still: every joint at rest, or held in its end stop (a brake weaker than
         // the model's may reach one; MuJoCo's soft limit then holds it with a small creep).
         bool still = true;
-        for (int i = 0; i < kArm; ++i) {
+        for (int i = 0; i < n_; ++i) {
           const double v = std::abs(d_->qvel[vadr_[i]]), q = d_->qpos[qadr_[i]];
           const bool in_stop = q <= limits_.lo[i] || q >= limits_.hi[i];
           still = still && (v < 1e-9 || (in_stop && v < 1e-3));
         }
+        if (nb_ > 0) still = still && std::abs(base_v()) < 1e-9 && std::abs(base_w()) < 1e-9;
         if (still) {
           r.standstill = true;
           if (ideal_brake_s >= kDt) r.brake_time_ratio = (t - brake_started_s) / ideal_brake_s;
@@ -388,10 +808,11 @@ class Loop {
         }
       }
       if (o.monitor && !braking_requested) {
-        for (int i = 0; i < kArm; ++i) {
+        for (int i = 0; i < n_; ++i) {
           state_.inputs[input_[i]].position = d_->qpos[qadr_[i]];
           state_.inputs[input_[i]].velocity = d_->qvel[vadr_[i]];
         }
+        if (nb_ > 0) set_vehicle(state_.inputs[vehicle_], base_pose(), base_v(), base_w());
         const auto t0 = std::chrono::steady_clock::now();
         const kinsweep::CycleResult cr = kinsweep::run_cycle(model_, state_, ws_, cycle_);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -400,13 +821,18 @@ class Loop {
           braking_requested = true;
           r.stopped = true;
           r.t_stop = t;
+          r.stop_pair = cr.closest_pair;
           brake_from = t + kActuatorLatency;
         } else if (o.speed_scaling) {
           // The next command, slowed to what braking is certified from (docs/speed-scaling.md):
           // the cycle above on the measured state stays the safety function.
-          for (int i = 0; i < kArm; ++i) {
+          for (int i = 0; i < n_; ++i) {
             query_.inputs[input_[i]].position = d_->qpos[qadr_[i]];
             query_.inputs[input_[i]].velocity = command(e, i, t);
+          }
+          if (nb_ > 0) {
+            const std::array<double, 2> vw = base_command(e, t);
+            set_vehicle(query_.inputs[vehicle_], base_pose(), vw[0], vw[1]);
           }
           const auto q0 = std::chrono::steady_clock::now();
           const kinsweep::SpeedScalingResult sr = kinsweep::speed_scale(model_, query_, ws_, sws_, scaling_);
@@ -428,32 +854,82 @@ class Loop {
       if ((k >= steps && !braking_requested) || k >= steps + brake_steps) break;
       // The drive: an acceleration command, realised by computed torque within the motors'
       // limits. Until the brake acts, the driver's command stands (also during the latency).
-      std::array<double, kArm> qacc{};
+      std::vector<double>& qacc = qacc_;
+      std::fill(qacc.begin(), qacc.end(), 0.0);
       const bool brake_now = braking_requested && t >= brake_from - 1e-12;
       if (brake_now && !std::isfinite(brake_started_s)) {
         brake_started_s = t;
-        for (int i = 0; i < kArm; ++i) ideal_brake_s = std::max(ideal_brake_s, std::abs(d_->qvel[vadr_[i]]) / a_brake[i]);
+        for (int i = 0; i < n_; ++i) ideal_brake_s = std::max(ideal_brake_s, std::abs(d_->qvel[vadr_[i]]) / a_brake[i]);
+        if (nb_ > 0) {
+          // Both velocities reach 0 together, neither beyond its deceleration.
+          const double v = std::abs(base_v()), w = std::abs(base_w());
+          const double t_b = std::max(v / (o.decel_scale * base_decel_[0]), w / (o.decel_scale * base_decel_[1]));
+          ideal_brake_s = std::max(ideal_brake_s, t_b);
+          if (t_b > 0.0) {
+            base_brake_lin = v / t_b;
+            base_brake_ang = w / t_b;
+          }
+        }
       }
-      for (int i = 0; i < kArm; ++i) {
+      for (int i = 0; i < n_; ++i) {
         const double v = d_->qvel[vadr_[i]];
         if (brake_now) {
-          qacc[i] = -std::copysign(std::min(a_brake[i], std::abs(v) / kDt), v);
+          qacc[vadr_[i]] = -std::copysign(std::min(a_brake[i], std::abs(v) / kDt), v);
         } else {
           const double v_cmd = scale * command(e, i, t);
-          qacc[i] = std::clamp((v_cmd - v) / kDt, -kAccelLimit[i], kAccelLimit[i]);
+          qacc[vadr_[i]] = std::clamp((v_cmd - v) / kDt, -robot_.accel_limit[i], robot_.accel_limit[i]);
         }
+      }
+      if (nb_ > 0) {
+        // The base's next (v, ω), then the slides' and hinge's accelerations that realise it
+        // without side slip (MuJoCo's Euler moves the pose with the new velocities).
+        const double v = base_v(), w = base_w();
+        double v_next, w_next;
+        if (brake_now) {
+          v_next = v - std::copysign(std::min(std::abs(v), base_brake_lin * kDt), v);
+          w_next = w - std::copysign(std::min(std::abs(w), base_brake_ang * kDt), w);
+        } else {
+          const std::array<double, 2> vw = base_command(e, t);
+          v_next = v + std::clamp(scale * vw[0] - v, -base_decel_[0] * kDt, base_decel_[0] * kDt);
+          w_next = w + std::clamp(scale * vw[1] - w, -base_decel_[1] * kDt, base_decel_[1] * kDt);
+        }
+        const double yaw_next = d_->qpos[base_qadr_[2]] + kDt * w_next;
+        qacc[0] = (v_next * std::cos(yaw_next) - d_->qvel[0]) / kDt;
+        qacc[1] = (v_next * std::sin(yaw_next) - d_->qvel[1]) / kDt;
+        qacc[2] = (w_next - d_->qvel[2]) / kDt;
       }
       if (!brake_now) {
         double dq2 = 0.0;
-        for (int i = 0; i < kArm; ++i) dq2 += d_->qvel[vadr_[i]] * d_->qvel[vadr_[i]];
+        for (int i = 0; i < n_; ++i) dq2 += d_->qvel[vadr_[i]] * d_->qvel[vadr_[i]];
+        if (nb_ > 0) dq2 += base_v() * base_v() + base_w() * base_w();
         r.path_rad += std::sqrt(dq2) * kDt;
       }
-      step(qacc, brake_now, r);
+      step(brake_now, r);
     }
     return r;
   }
 
  private:
+  // The base's measured pose, velocity along its heading and yaw rate.
+  Pose2 base_pose() const {
+    Pose2 p;
+    p.x = d_->qpos[base_qadr_[0]];
+    p.y = d_->qpos[base_qadr_[1]];
+    p.yaw = d_->qpos[base_qadr_[2]];
+    return p;
+  }
+  double base_v() const {
+    const double yaw = d_->qpos[base_qadr_[2]];
+    return d_->qvel[0] * std::cos(yaw) + d_->qvel[1] * std::sin(yaw);
+  }
+  double base_w() const { return d_->qvel[2]; }
+  static void set_vehicle(InputState& s, const Pose2& p, double v, double w) {
+    s.xyz = kinsweep::Vec3(p.x, p.y, 0.0);
+    s.rpy = kinsweep::Vec3(0.0, 0.0, p.yaw);
+    s.linear_velocity = v;
+    s.angular_velocity = w;
+  }
+
   // The driver's velocity command for joint i at time t, from the measured posture.
   double command(const Episode& e, int i, double t) const {
     const double q = d_->qpos[qadr_[i]];
@@ -464,7 +940,7 @@ class Loop {
     } else {
       // Straight at the colliding posture, at full commanded speed until near it.
       const double err = e.q_target[i] - q;
-      v_cmd = std::clamp(8.0 * err, -1.0, 1.0) * e.speed * kVelocityLimit[i];
+      v_cmd = std::clamp(8.0 * err, -1.0, 1.0) * e.speed * robot_.velocity_limit[i];
     }
     // Never into a joint limit: the speed from which the weakest brake the model allows
     // (deceleration / safety factor) still stops before it; the margin covers the latency.
@@ -474,36 +950,77 @@ class Loop {
     return std::clamp(v_cmd, -down, up);
   }
 
+  // The driver's (v, ω) for the base: random, or at the target's position, turning toward
+  // it and driving forward or in reverse, whichever faces it.
+  std::array<double, 2> base_command(const Episode& e, double t) const {
+    if (e.kind == Kind::Random) {
+      const std::size_t seg = std::min(e.random_base.size() - 1, static_cast<std::size_t>(t / e.segment_s));
+      return e.random_base[seg];
+    }
+    const Pose2 p = base_pose();
+    const double dx = e.base_target.x - p.x, dy = e.base_target.y - p.y;
+    const double dist = std::hypot(dx, dy);
+    double heading_err = std::remainder(std::atan2(dy, dx) - p.yaw, 2.0 * M_PI);
+    double dir = 1.0;
+    if (std::abs(heading_err) > M_PI / 2) {  // reverse toward it
+      heading_err = std::remainder(heading_err - M_PI, 2.0 * M_PI);
+      dir = -1.0;
+    }
+    if (dist < 0.01) return {0.0, 0.0};
+    const double v = dir * std::clamp(4.0 * dist, 0.0, 1.0) * std::max(0.0, std::cos(heading_err)) * e.speed * robot_.base_speed;
+    const double w = std::clamp(3.0 * heading_err, -1.0, 1.0) * e.speed * robot_.base_yaw_rate;
+    return {v, w};
+  }
+
   // Computed torque tau = b + alpha * M * qacc_des, b = bias - passive. Where a motor's
-  // limit would clip it, the whole acceleration is scaled down (largest alpha in [0, 1]
+  // limit would clip it, the arm's acceleration is scaled down (largest alpha in [0, 1]
   // that fits every motor), so that no joint is pushed beyond its command through the
   // coupling in M: the drive's accelerations stay within the model's latency acceleration.
-  void step(const std::array<double, kArm>& qacc_des, bool braking, RunResult& r) {
+  // The base's motors have no limit: it follows its (v, ω) exactly, and its accelerations
+  // enter the arm's torques as part of b.
+  void step(bool braking, RunResult& r) {
+    const std::vector<double>& qacc_des = qacc_;
+    const int nv = sim_->nv;
     mj_step1(sim_, d_);
     mj_fullM(sim_, M_.data(), d_->qM);
-    std::array<double, kArm> b{}, m{};
+    std::vector<double>& b = b_;
+    std::vector<double>& m = m_;
     double alpha = 1.0;
-    for (int row = 0; row < kArm; ++row) {
+    for (int row = 0; row < nv; ++row) {
       b[row] = d_->qfrc_bias[row] - d_->qfrc_passive[row];
-      for (int col = 0; col < kArm; ++col) m[row] += M_[row * kArm + col] * qacc_des[col];
+      m[row] = 0.0;
+      for (int col = 0; col < nb_; ++col) b[row] += M_[row * nv + col] * qacc_des[col];
+      for (int col = nb_; col < nv; ++col) m[row] += M_[row * nv + col] * qacc_des[col];
       const int u = motor_of_dof_[row];
+      if (!sim_->actuator_ctrllimited[u]) continue;
       const double lo = sim_->actuator_ctrlrange[2 * u], hi = sim_->actuator_ctrlrange[2 * u + 1];
       if (b[row] + m[row] > hi) alpha = std::min(alpha, std::max(0.0, (hi - b[row]) / m[row]));
       if (b[row] + m[row] < lo) alpha = std::min(alpha, std::max(0.0, (lo - b[row]) / m[row]));
     }
-    for (int row = 0; row < kArm; ++row) {
+    for (int row = 0; row < nv; ++row) {
       const int u = motor_of_dof_[row];
-      d_->ctrl[u] = std::clamp(b[row] + alpha * m[row], sim_->actuator_ctrlrange[2 * u], sim_->actuator_ctrlrange[2 * u + 1]);
+      const double tau = b[row] + alpha * m[row];
+      d_->ctrl[u] = sim_->actuator_ctrllimited[u]
+                        ? std::clamp(tau, sim_->actuator_ctrlrange[2 * u], sim_->actuator_ctrlrange[2 * u + 1])
+                        : tau;
     }
     if (alpha < 1.0) ++(braking ? r.saturated_brake_steps : r.saturated_drive_steps);
-    std::array<double, kArm> v_before{};
-    for (int i = 0; i < kArm; ++i) v_before[i] = d_->qvel[vadr_[i]];
+    for (int i = 0; i < n_; ++i) v_before_[i] = d_->qvel[vadr_[i]];
+    const double base_v_before = nb_ > 0 ? base_v() : 0.0, base_w_before = nb_ > 0 ? base_w() : 0.0;
     mj_step2(sim_, d_);
-    if (!braking)
-      for (int i = 0; i < kArm; ++i)
-        r.max_drive_accel = std::max(r.max_drive_accel, std::abs(d_->qvel[vadr_[i]] - v_before[i]) / kDt);
+    if (!braking) {
+      for (int i = 0; i < n_; ++i)
+        r.max_drive_accel = std::max(r.max_drive_accel, std::abs(d_->qvel[vadr_[i]] - v_before_[i]) / kDt);
+      if (nb_ > 0) {
+        r.max_base_accel = std::max(r.max_base_accel, std::abs(base_v() - base_v_before) / kDt);
+        r.max_base_yaw_accel = std::max(r.max_base_yaw_accel, std::abs(base_w() - base_w_before) / kDt);
+      }
+    }
   }
 
+  const Robot& robot_;
+  int n_;   // arm joints
+  int nb_;  // base dofs (0 or 3)
   const kinsweep::Model& model_;
   mjModel* sim_;
   mjData* d_;
@@ -517,60 +1034,107 @@ class Loop {
   kinsweep::SpeedScalingOptions scaling_;
   Limits limits_;
   std::vector<double> M_;
-  std::array<int, kArm> input_{}, qadr_{}, vadr_{}, motor_of_dof_{};
-  std::array<double, kArm> decel_{};
+  std::vector<int> input_, qadr_, vadr_, motor_of_dof_;
+  std::vector<double> decel_;
+  int vehicle_ = -1;
+  std::array<int, 3> base_qadr_{};
+  std::array<double, 2> base_decel_{};  // the vehicle's configured [m/s^2], [rad/s^2]
   double safety_factor_ = 1.0;
+  std::vector<double> qacc_, b_, m_, v_before_, a_brake_;  // per step, allocated once
   std::vector<double> cycle_us_, query_us_;
 };
 
 // ---------------------------------------------------------------------------------------
 // Seeded episodes.
 
-std::array<double, kArm> sample_posture(std::mt19937_64& rng, const Limits& l, double shrink) {
-  std::array<double, kArm> q{};
-  for (int i = 0; i < kArm; ++i) q[i] = std::uniform_real_distribution<double>(l.lo[i] + shrink, l.hi[i] - shrink)(rng);
+std::vector<double> sample_posture(std::mt19937_64& rng, const Limits& l, double shrink) {
+  std::vector<double> q(l.lo.size());
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q[i] = std::uniform_real_distribution<double>(l.lo[i] + shrink, l.hi[i] - shrink)(rng);
   return q;
 }
 
-std::vector<double> qpos_of(const mjModel* sim, const std::array<double, kArm>& q) {
+Pose2 sample_pose(std::mt19937_64& rng, const std::array<double, 2>& x, const std::array<double, 2>& y) {
+  Pose2 p;
+  p.x = std::uniform_real_distribution<double>(x[0], x[1])(rng);
+  p.y = std::uniform_real_distribution<double>(y[0], y[1])(rng);
+  p.yaw = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+  return p;
+}
+
+std::vector<double> qpos_of(const Robot& robot, const mjModel* sim, const std::vector<double>& q, const Pose2& base) {
   std::vector<double> qpos(static_cast<std::size_t>(sim->nq), 0.0);
-  for (int i = 0; i < kArm; ++i) qpos[sim->jnt_qposadr[mj_name2id(sim, mjOBJ_JOINT, kJointNames[i])]] = q[i];
+  for (std::size_t i = 0; i < q.size(); ++i)
+    qpos[sim->jnt_qposadr[mj_name2id(sim, mjOBJ_JOINT, robot.joints[i].c_str())]] = q[i];
+  if (!robot.vehicle.empty()) {
+    qpos[sim->jnt_qposadr[mj_name2id(sim, mjOBJ_JOINT, (robot.vehicle + "_x").c_str())]] = base.x;
+    qpos[sim->jnt_qposadr[mj_name2id(sim, mjOBJ_JOINT, (robot.vehicle + "_y").c_str())]] = base.y;
+    qpos[sim->jnt_qposadr[mj_name2id(sim, mjOBJ_JOINT, (robot.vehicle + "_yaw").c_str())]] = base.yaw;
+  }
   return qpos;
 }
 
-Episode make_episode(int index, std::uint64_t seed, const mjModel* sim, Loop& loop, const Limits& l, double duration) {
+Episode make_episode(const Robot& robot, int index, std::uint64_t seed, const mjModel* sim, Loop& loop, const Limits& l,
+                     double duration) {
   std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const bool base = !robot.vehicle.empty();
+  const std::size_t n = robot.joints.size();
   Episode e;
   e.index = index;
   e.kind = static_cast<Kind>(index % 3);
-  // A start 0.1 m clear of everything that the monitor finds SAFE at rest.
+  // A start clear of everything (0.1 m for the Panda) that the monitor finds SAFE at rest.
   for (int tries = 0;; ++tries) {
-    if (tries > 10000) fail("no clear start posture");
-    e.q_start = sample_posture(rng, l, 0.1);
-    if (loop.judge()(qpos_of(sim, e.q_start).data()).min() > 0.1 && loop.safe_at_rest(e.q_start)) break;
+    if (tries > 100000) fail("no clear start posture");
+    if (robot.start_home.empty()) {
+      e.q_start = sample_posture(rng, l, 0.1);
+    } else {
+      e.q_start.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        e.q_start[i] = std::clamp(robot.start_home[i] + robot.start_spread[i] * (2.0 * unit(rng) - 1.0), l.lo[i] + 0.1,
+                                  l.hi[i] - 0.1);
+    }
+    if (base) e.base_start = sample_pose(rng, robot.start_x, robot.start_y);
+    if (loop.judge()(qpos_of(robot, sim, e.q_start, e.base_start).data()).min() > robot.start_clearance &&
+        loop.safe_at_rest(e.q_start, e.base_start))
+      break;
   }
   e.speed = 0.5 + 0.5 * unit(rng);
   if (e.kind == Kind::Random) {
     e.segment_s = 0.2 + 0.4 * unit(rng);
     const int segments = static_cast<int>(duration / e.segment_s) + 1;
     for (int s = 0; s < segments; ++s) {
-      std::array<double, kArm> v{};
-      for (int i = 0; i < kArm; ++i) v[i] = (2.0 * unit(rng) - 1.0) * kVelocityLimit[i];
+      std::vector<double> v(n);
+      for (std::size_t i = 0; i < n; ++i) v[i] = (2.0 * unit(rng) - 1.0) * robot.velocity_limit[i];
       e.random_velocity.push_back(v);
+      if (base) {
+        const double v_base = (2.0 * unit(rng) - 1.0) * robot.base_speed;
+        e.random_base.push_back({v_base, (2.0 * unit(rng) - 1.0) * robot.base_yaw_rate});
+      }
     }
   } else {
     // A target posture in contact of the kind asked for, not too far to reach in time.
     for (int tries = 0;; ++tries) {
       if (tries > 100000) fail("no colliding target posture");
-      std::array<double, kArm> q = sample_posture(rng, l, 0.05);
+      std::vector<double> q = sample_posture(rng, l, 0.05);
       // Pull it toward the start so that the motion is a short, fast one.
       const double pull = 0.3 + 0.7 * unit(rng);
-      for (int i = 0; i < kArm; ++i) q[i] = e.q_start[i] + pull * (q[i] - e.q_start[i]);
-      const Clearance c = loop.judge()(qpos_of(sim, q).data());
+      for (std::size_t i = 0; i < n; ++i) q[i] = e.q_start[i] + pull * (q[i] - e.q_start[i]);
+      Pose2 b = e.base_start;
+      if (base) {
+        // The base drives at the target's position; it arrives facing along its way there.
+        const Pose2 far = sample_pose(rng, robot.target_x, robot.target_y);
+        b.x = e.base_start.x + pull * (far.x - e.base_start.x);
+        b.y = e.base_start.y + pull * (far.y - e.base_start.y);
+        const double way = std::atan2(b.y - e.base_start.y, b.x - e.base_start.x);
+        const bool reverse = std::abs(std::remainder(way - e.base_start.yaw, 2.0 * M_PI)) > M_PI / 2;
+        b.yaw = reverse ? std::remainder(way + M_PI, 2.0 * M_PI) : way;
+      }
+      const Clearance c = loop.judge()(qpos_of(robot, sim, q, b).data());
       const double d = e.kind == Kind::TowardEnvironment ? c.environment : c.self;
       if (d < -0.02) {
         e.q_target = q;
+        e.base_target = b;
         break;
       }
     }
@@ -604,8 +1168,8 @@ int main(int argc, char** argv) {
   int episodes = 1000;
   double duration = 2.0;
   std::uint64_t seed = 1;
-  std::string model_path = "bench/closed_loop/panda_scene.yaml";
-  std::string mjcf_path = "bench/closed_loop/panda_scene.xml";
+  Robot robot = panda();
+  std::string model_path, mjcf_path;  // the robot's unless given
   std::string csv_path;
   std::vector<double> sensitivity = {1.0, 0.75, 0.5, 0.4, 0.3, 0.2, 0.1};
   bool episodes_set = false, duration_set = false, sensitivity_set = false;
@@ -616,6 +1180,12 @@ int main(int argc, char** argv) {
       return argv[++a];
     };
     if (arg == "--small") small = true;
+    else if (arg == "--robot") {
+      const std::string name = value();
+      if (name == "panda") robot = panda();
+      else if (name == "justin_like") robot = justin_like();
+      else fail("unknown robot " + name + " (panda, justin_like)");
+    }
     else if (arg == "--episodes") { episodes = std::stoi(value()); episodes_set = true; }
     else if (arg == "--duration") { duration = std::stod(value()); duration_set = true; }
     else if (arg == "--seed") seed = std::stoull(value());
@@ -631,6 +1201,9 @@ int main(int argc, char** argv) {
     if (!sensitivity_set) sensitivity = {1.0, 0.5};
   }
   if (sensitivity.empty() || sensitivity.front() != 1.0) sensitivity.insert(sensitivity.begin(), 1.0);
+  if (model_path.empty()) model_path = robot.model_path;
+  if (mjcf_path.empty()) mjcf_path = robot.mjcf_path;
+  const bool has_base = !robot.vehicle.empty();
 
   kinsweep::Model model = [&] {
     try {
@@ -646,18 +1219,32 @@ int main(int argc, char** argv) {
 
   Limits limits;
   double safety_factor = 0.0;
-  for (int i = 0; i < kArm; ++i) {
-    const int j = mj_name2id(sim, mjOBJ_JOINT, kJointNames[i]);
-    if (j < 0) fail(std::string("no joint ") + kJointNames[i] + " in " + mjcf_path);
-    limits.lo[i] = sim->jnt_range[2 * j];
-    limits.hi[i] = sim->jnt_range[2 * j + 1];
-    const auto& b = model.inputs()[model.find_input(kJointNames[i])].braking;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    const int j = mj_name2id(sim, mjOBJ_JOINT, robot.joints[i].c_str());
+    if (j < 0 || model.find_input(robot.joints[i]) < 0) fail("no joint " + robot.joints[i] + " in " + mjcf_path);
+    limits.lo.push_back(sim->jnt_range[2 * j]);
+    limits.hi.push_back(sim->jnt_range[2 * j + 1]);
+    const auto& b = model.inputs()[model.find_input(robot.joints[i])].braking;
     safety_factor = b.safety_factor;
     if (b.latency + 1e-12 < kDt + kActuatorLatency) fail("the model's braking latency is shorter than cycle + actuator");
-    if (b.latency_acceleration + 1e-12 < kAccelLimit[i]) fail("the model's latency_acceleration is below the drive's");
+    if (b.latency_acceleration + 1e-12 < robot.accel_limit[i]) fail("the model's latency_acceleration is below the drive's");
+    if (std::abs(b.deceleration - robot.accel_limit[i]) > 1e-12) fail("the drive's acceleration limits must be the configured decelerations");
+  }
+  if (has_base) {
+    // The vehicle model holds (v, ω) during the latency; the drive may still accelerate the
+    // base at its limits (= the configured decelerations) until the brake acts, which the
+    // velocity uncertainties must cover.
+    const int veh = model.find_input(robot.vehicle);
+    if (veh < 0) fail("no vehicle input " + robot.vehicle + " in " + model_path);
+    const kinsweep::VehicleBraking& vb = model.inputs()[veh].vehicle_braking;
+    safety_factor = vb.safety_factor;
+    if (vb.latency + 1e-12 < kDt + kActuatorLatency) fail("the vehicle's braking latency is shorter than cycle + actuator");
+    if (vb.linear_velocity_uncertainty + 1e-12 < vb.linear_deceleration * (kDt + kActuatorLatency) ||
+        vb.angular_velocity_uncertainty + 1e-12 < vb.angular_deceleration * (kDt + kActuatorLatency))
+      fail("the vehicle's velocity uncertainties do not cover the drive's acceleration during the latency");
   }
 
-  Loop loop(model, sim, limits);
+  Loop loop(robot, model, sim, limits);
   {
     // The judge compares the pairs kinsweep checks, no more and no fewer (the scene's
     // frame is MuJoCo's world body).
@@ -665,7 +1252,7 @@ int main(int argc, char** argv) {
     for (const kinsweep::BodyPair& p : model.pairs()) {
       auto link = [&](int body) {
         const std::string& f = model.frames()[model.bodies()[body].frame].name;
-        return f == "scene" ? std::string("world") : f;
+        return f == "scene" ? std::string("world") : f;  // the root link "world" is MuJoCo's too
       };
       checked.insert(std::minmax(link(p.a), link(p.b)));
     }
@@ -686,28 +1273,41 @@ int main(int argc, char** argv) {
     // more than the judge's capsule growth (make_mjcf.py, under 0.1 mm).
     double above = 0.0, below = 0.0;
     int compared = 0;
-    for (int i = 0; i < 300; ++i) {
-      const std::array<double, kArm> q = sample_posture(rng, limits, 0.0);
-      postures.push_back(qpos_of(sim, q));
-      const double judged = loop.judge()(postures.back().data()).min();
+    // 300 postures for the judge's check; a robot with many joints is rarely clear at a
+    // random posture, so its static distances go on sampling until 100 are compared.
+    for (int i = 0; i < 300 || (has_base && compared < 100 && i < 100000); ++i) {
+      const std::vector<double> q = sample_posture(rng, limits, 0.0);
+      const Pose2 base = has_base ? sample_pose(rng, robot.target_x, robot.target_y) : Pose2{};
+      const std::vector<double> qpos = qpos_of(robot, sim, q, base);
+      if (i < 300) postures.push_back(qpos);
+      const double judged = loop.judge()(qpos.data()).min();
       if (judged > 1e-3 && judged < kJudgeMarginM - 1e-3) {
         ++compared;
-        const double ks = loop.static_distance(q);
+        const double ks = loop.static_distance(q, base);
         above = std::max(above, ks - judged);
         below = std::max(below, judged - ks);
       }
     }
     const Judge::Check c = loop.judge().self_check(postures);
-    std::printf("judge against closed forms at %zu postures: %d pairs nearer than %.1f m, worst |error| %.2g m, missed %d\n",
-                postures.size(), c.pairs, kJudgeMarginM, c.worst, c.missed);
+    if (loop.judge().own_distances()) {
+      std::printf("judge: own distances on MuJoCo's kinematics (closed forms; GJK with a separating plane for boxes and "
+                  "cylinders) at %zu postures: %d pairs nearer than %.1f m, each certified to within "
+                  "%.2g m; MuJoCo's mj_collision at the same pairs off by up to %.2g m, missed %d\n",
+                  postures.size(), c.pairs, kJudgeMarginM, c.certified, c.worst, c.missed);
+    } else {
+      std::printf("judge against closed forms at %zu postures: %d pairs nearer than %.1f m, worst |error| %.2g m, missed %d\n",
+                  postures.size(), c.pairs, kJudgeMarginM, c.worst, c.missed);
+    }
     std::printf("kinsweep's static distance against the judge's at %d of them: at most %.2g m above, %.2g m below\n",
                 compared, above, below);
-    if (c.missed > 0 || c.worst > 1e-6) fail("the judge disagrees with the closed forms");
+    // Own distances are lower bounds: a wider interval only makes the judge harsher.
+    if (loop.judge().own_distances() ? c.certified > 1e-5 : c.missed > 0 || c.worst > 1e-6)
+      fail("the judge disagrees with the closed forms");
     if (above > 1e-4) fail("kinsweep's model misses geometry of the MuJoCo scene");
   }
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<Episode> eps;
-  for (int i = 0; i < episodes; ++i) eps.push_back(make_episode(i, seed, sim, loop, limits, duration));
+  for (int i = 0; i < episodes; ++i) eps.push_back(make_episode(robot, i, seed, sim, loop, limits, duration));
 
   std::FILE* csv = nullptr;
   if (!csv_path.empty()) {
@@ -743,6 +1343,7 @@ int main(int argc, char** argv) {
     int contacts = 0, stops = 0, standstills = 0, brake_limited = 0, drive_limited = 0, limit_hits = 0;
     std::vector<double> standstill_clearance;
     double min_clearance = kContactMarginM, max_brake_time_ratio = 0.0, max_drive_accel = 0.0;
+    double max_base_accel = 0.0, max_base_yaw_accel = 0.0;
     double path = 0.0;  // joint-space path before the brake acts, summed [rad]
   };
   std::vector<Row> rows;
@@ -767,6 +1368,8 @@ int main(int argc, char** argv) {
       row.min_clearance = std::min(row.min_clearance, r.min_clearance);
       row.max_brake_time_ratio = std::max(row.max_brake_time_ratio, r.brake_time_ratio);
       row.max_drive_accel = std::max(row.max_drive_accel, r.max_drive_accel);
+      row.max_base_accel = std::max(row.max_base_accel, r.max_base_accel);
+      row.max_base_yaw_accel = std::max(row.max_base_yaw_accel, r.max_base_yaw_accel);
       row.path += r.path_rad;
       if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
         ++failures;
@@ -787,6 +1390,7 @@ int main(int argc, char** argv) {
     int contacts = 0, stops = 0, stops_by_query = 0;
     std::vector<double> standstill_clearance;
     double min_clearance = kContactMarginM, max_drive_accel = 0.0;
+    double max_base_accel = 0.0, max_base_yaw_accel = 0.0;
     long cycles = 0, slowed = 0;
     double scale_sum = 0.0, path_scaled = 0.0, path_stop_only = 0.0;
     int max_query_cycles = 0;
@@ -815,6 +1419,8 @@ int main(int argc, char** argv) {
       if (r.standstill) row.standstill_clearance.push_back(r.clearance_standstill);
       row.min_clearance = std::min(row.min_clearance, r.min_clearance);
       row.max_drive_accel = std::max(row.max_drive_accel, r.max_drive_accel);
+      row.max_base_accel = std::max(row.max_base_accel, r.max_base_accel);
+      row.max_base_yaw_accel = std::max(row.max_base_yaw_accel, r.max_base_yaw_accel);
       row.cycles += r.scaled_cycles;
       row.slowed += r.slowed_cycles;
       row.scale_sum += r.scale_sum;
@@ -860,9 +1466,9 @@ int main(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (csv) std::fclose(csv);
 
-  std::printf("closed loop, Panda in MuJoCo %s: %d episodes of %.1f s (seed %llu), safety factor %g, latency %.0f ms "
+  std::printf("closed loop, %s in MuJoCo %s: %d episodes of %.1f s (seed %llu), safety factor %g, latency %.0f ms "
               "(1 ms cycle + %.0f ms actuator), safety distance %.3f m\n",
-              mj_versionString(), episodes, duration, static_cast<unsigned long long>(seed), safety_factor,
+              robot.title.c_str(), mj_versionString(), episodes, duration, static_cast<unsigned long long>(seed), safety_factor,
               1000.0 * (kDt + kActuatorLatency), 1000.0 * kActuatorLatency, model.safety_distance());
   std::printf("without the monitor: %d of %d episodes in contact (random %d/%d, toward the environment %d/%d, toward "
               "the robot %d/%d)\n",
@@ -876,6 +1482,29 @@ int main(int argc, char** argv) {
     std::printf("| %g | %d | %d | %.1f | %.1f | %.1f | %d | %.2f | %d |\n", row.scale, row.contacts, row.stops,
                 1000.0 * mn, 1000.0 * percentile(row.standstill_clearance, 0.5), 1000.0 * row.min_clearance,
                 row.brake_limited, row.max_brake_time_ratio, row.limit_hits);
+  }
+  if (has_base) {
+    // What the monitor stopped for (configured brake): its closest link pair at the STOP.
+    std::map<std::pair<std::string, std::string>, int> by_pair;
+    std::vector<double> t_stops;
+    for (const RunResult& r : with_nominal) {
+      if (!r.stopped) continue;
+      t_stops.push_back(r.t_stop);
+      if (r.stop_pair < 0) continue;
+      const kinsweep::BodyPair& p = model.pairs()[static_cast<std::size_t>(r.stop_pair)];
+      auto link = [&](int body) { return model.frames()[model.bodies()[body].frame].name; };
+      ++by_pair[std::minmax(link(p.a), link(p.b))];
+    }
+    std::vector<std::pair<int, std::pair<std::string, std::string>>> sorted;
+    for (const auto& [pair, count] : by_pair) sorted.push_back({count, pair});
+    std::sort(sorted.rbegin(), sorted.rend());
+    std::printf("\nstops (configured brake) at a median %.3f s into the episode, %.3f s at the earliest; closest pair at "
+                "the STOP:",
+                percentile(t_stops, 0.5), percentile(t_stops, 0.0));
+    for (std::size_t k = 0; k < sorted.size() && k < 8; ++k)
+      std::printf("%s %s-%s %d", k ? "," : "", sorted[k].second.first.c_str(), sorted[k].second.second.c_str(),
+                  sorted[k].first);
+    std::printf(" (%zu pairs in all)\n", sorted.size());
   }
   std::printf("\nfalse stops: of %d stops, still contact-free (at least the safety distance apart) with the brake "
               "delayed by\n\n| real brake |",
@@ -909,8 +1538,15 @@ int main(int argc, char** argv) {
   const Row& nominal = rows.front();
   std::printf("drive: largest joint acceleration before the brake acts %.2f rad/s^2 (model's latency_acceleration %g), "
               "torque-limited in %d episodes\n",
-              nominal.max_drive_accel, model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration,
+              nominal.max_drive_accel, model.inputs()[model.find_input(robot.joints[0])].braking.latency_acceleration,
               nominal.drive_limited);
+  if (has_base) {
+    const auto& vb = model.inputs()[model.find_input(robot.vehicle)].vehicle_braking;
+    std::printf("base: largest acceleration before the brake acts %.3f m/s^2 and %.3f rad/s^2 (configured "
+                "decelerations %g and %g, velocity uncertainties %g m/s and %g rad/s)\n",
+                nominal.max_base_accel, nominal.max_base_yaw_accel, vb.linear_deceleration, vb.angular_deceleration,
+                vb.linear_velocity_uncertainty, vb.angular_velocity_uncertainty);
+  }
   const std::vector<double>& cyc = nominal_cycles_us;
   std::printf("monitor cycle (wall clock, shared machine): median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",
               percentile(cyc, 0.5), percentile(cyc, 0.99), percentile(cyc, 1.0), cyc.size());
@@ -920,12 +1556,24 @@ int main(int argc, char** argv) {
     std::printf("FAIL: %d contacts with the monitor within the safety factor\n", failures);
     return 1;
   }
-  const double latency_acceleration = model.inputs()[model.find_input(kJointNames[0])].braking.latency_acceleration;
+  const double latency_acceleration = model.inputs()[model.find_input(robot.joints[0])].braking.latency_acceleration;
   double max_drive_accel = nominal.max_drive_accel;
   for (const ScaledRow& row : scaled_rows) max_drive_accel = std::max(max_drive_accel, row.max_drive_accel);
   if (max_drive_accel > latency_acceleration * (1.0 + 1e-6)) {
     std::printf("FAIL: the drive accelerated beyond the braking model's latency acceleration\n");
     return 1;
+  }
+  if (has_base) {
+    const auto& vb = model.inputs()[model.find_input(robot.vehicle)].vehicle_braking;
+    double lin = nominal.max_base_accel, ang = nominal.max_base_yaw_accel;
+    for (const ScaledRow& row : scaled_rows) {
+      lin = std::max(lin, row.max_base_accel);
+      ang = std::max(ang, row.max_base_yaw_accel);
+    }
+    if (lin > vb.linear_deceleration * (1.0 + 1e-6) || ang > vb.angular_deceleration * (1.0 + 1e-6)) {
+      std::printf("FAIL: the base accelerated beyond what the velocity uncertainties cover\n");
+      return 1;
+    }
   }
   if (contacts_without == 0 || stops_nominal == 0) {
     std::printf("FAIL: the episodes prove nothing (%d contacts without the monitor, %d stops)\n", contacts_without,

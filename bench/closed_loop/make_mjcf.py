@@ -3,6 +3,8 @@
 
     /usr/bin/python3 bench/closed_loop/make_mjcf.py bench/closed_loop/panda_scene.yaml \
         > bench/closed_loop/panda_scene.xml
+    /usr/bin/python3 bench/closed_loop/make_mjcf.py bench/closed_loop/justin_scene.yaml \
+        --density 100 > bench/closed_loop/justin_scene.xml
 
 The robot is the model file's URDF: its bodies, joints (range, damping), inertials and
 motors with the URDF's effort limits. Its collision geometry becomes MuJoCo geoms: every
@@ -12,7 +14,16 @@ its radius grows by the farthest distance of a cylinder end centre from that seg
 URDF whose rpy is rounded (1.57 for pi/2) still lies inside. Other shapes are kept as they
 are. The model file's boxes become static geoms, its SRDF's disabled pairs contact
 excludes. Prismatic joints (the fingers) are welded at 0, as the benchmark holds them.
+
+A planar joint (a mobile base) becomes two slides (x, y) and a hinge (yaw) of its child,
+named <joint>_x, <joint>_y, <joint>_yaw, each with an unlimited motor: the base is velocity
+controlled, the benchmark's drive decides its accelerations. A root link named "world" is
+MuJoCo's world body. Links without an inertial get one from their geoms (--density, kg/m^3,
+for all geoms; MuJoCo's default is water). Where the model file keeps kinsweep's default
+pairs.skip_adjacent, links joined by one moving joint are excluded too (the SRDF's pairs
+already hold the Panda's), and so are the link pairs of its pairs.disable.
 """
+import argparse
 import math
 import os
 import sys
@@ -103,7 +114,11 @@ def link_geoms(link):
 
 
 def main():
-    model_path = sys.argv[1]
+    ap = argparse.ArgumentParser()
+    ap.add_argument("model")
+    ap.add_argument("--density", type=float, help="geom density [kg/m^3] for links without an inertial")
+    args = ap.parse_args()
+    model_path = args.model
     base = os.path.dirname(os.path.abspath(model_path))
     with open(model_path) as f:
         mf = yaml.safe_load(f)
@@ -117,7 +132,10 @@ def main():
         children.setdefault(j.find("parent").get("link"), []).append(j)
         child_links.add(j.find("child").get("link"))
     root = next(n for n in links if n not in child_links)
+    world_root = root == "world"  # MuJoCo's world body: the root's children hang on it directly
     motors = []
+    base_motors = []  # the MuJoCo joints of planar joints (slides and hinge)
+    adjacent = []     # link pairs joined by one moving joint
 
     def body(name, indent, joint=None):
         link = links[name]
@@ -141,6 +159,15 @@ def main():
             I = R @ I @ R.T
             full = [I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]
             lines.append(f'{pad}  <inertial pos="{fmt(p)}" mass="{mass:.9g}" fullinertia="{fmt(full)}"/>')
+        if joint is not None and joint.get("type") == "planar":
+            ax = joint.find("axis")
+            if ax is None or [float(v) for v in ax.get("xyz").split()] != [0.0, 0.0, 1.0]:
+                sys.exit(f"make_mjcf: planar joint {joint.get('name')}: the plane normal must be +z")
+            n = joint.get("name")
+            lines.append(f'{pad}  <joint name="{n}_x" type="slide" axis="1 0 0"/>')
+            lines.append(f'{pad}  <joint name="{n}_y" type="slide" axis="0 1 0"/>')
+            lines.append(f'{pad}  <joint name="{n}_yaw" type="hinge" axis="0 0 1"/>')
+            base_motors.extend([f"{n}_x", f"{n}_y", f"{n}_yaw"])
         if joint is not None and joint.get("type") in ("revolute", "continuous"):
             ax = joint.find("axis").get("xyz")
             lim = joint.find("limit")
@@ -152,21 +179,34 @@ def main():
         for g in link_geoms(link):
             lines.append(f"{pad}  {g}")
         for cj in children.get(name, []):
+            if cj.get("type") in ("revolute", "continuous", "planar", "prismatic") and not (world_root and name == root):
+                adjacent.append((name, cj.find("child").get("link")))
             lines += body(cj.find("child").get("link"), indent + 2, cj)
         lines.append(f"{pad}</body>")
         return lines
 
-    robot = body(root, 4)
+    if world_root:
+        if links[root].findall("collision"):
+            sys.exit("make_mjcf: the world link has collision geometry")
+        robot = []
+        for cj in children.get(root, []):
+            robot += body(cj.find("child").get("link"), 4, cj)
+    else:
+        robot = body(root, 4)
+    needs_inertia = any(links[j.find("child").get("link")].find("inertial") is None
+                        for j in joints if j.get("type") in ("revolute", "continuous", "planar"))
     out = [
         f"<!-- Written by bench/closed_loop/make_mjcf.py from {os.path.basename(model_path)}; do not edit. -->",
         f'<mujoco model="{mf.get("name", "scene")}">',
-        '  <compiler angle="radian"/>',
+        '  <compiler angle="radian" inertiafromgeom="auto"/>' if needs_inertia else '  <compiler angle="radian"/>',
         # Contacts exert no force: the benchmark judges distances, it does not simulate
         # the impact. Every body pair the SRDF does not disable is a candidate.
         '  <option timestep="0.001" integrator="Euler"><flag contact="disable" filterparent="disable"/></option>',
         '  <size nconmax="4000" njmax="4000"/>',
-        "  <worldbody>",
     ]
+    if args.density is not None:
+        out.append(f'  <default><geom density="{args.density:g}"/></default>')
+    out.append("  <worldbody>")
     # Frames the model file fixes to the root, for its bodies.
     fixed = {root: (np.zeros(3), np.eye(3))}
     for j in mf.get("joints", []):
@@ -185,14 +225,28 @@ def main():
         out.append(f'    <geom name="{b["name"]}" type="box" pos="{fmt(p)}" quat="{fmt(quat(R))}" size="{fmt(np.array(b["box"]) / 2)}"/>')
     out += robot
     out.append("  </worldbody>")
+    excluded = []
     if srdf is not None:
-        out.append("  <contact>")
         for d in srdf.findall("disable_collisions"):
             l1, l2 = d.get("link1"), d.get("link2")
             if l1 in links and l2 in links:
-                out.append(f'    <exclude body1="{l1}" body2="{l2}"/>')
+                excluded.append((l1, l2))
+    if (mf.get("pairs") or {}).get("skip_adjacent", True):
+        excluded += [p for p in adjacent if p not in excluded and p[::-1] not in excluded]
+    # pairs.disable naming two links of the URDF: their bodies are never checked.
+    for l1, l2 in (mf.get("pairs") or {}).get("disable", []):
+        if l1 not in links or l2 not in links:
+            sys.exit(f"make_mjcf: pairs.disable [{l1}, {l2}]: only pairs of URDF links")
+        if (l1, l2) not in excluded and (l2, l1) not in excluded:
+            excluded.append((l1, l2))
+    if srdf is not None or excluded:
+        out.append("  <contact>")
+        for l1, l2 in excluded:
+            out.append(f'    <exclude body1="{l1}" body2="{l2}"/>')
         out.append("  </contact>")
     out.append("  <actuator>")
+    for name in base_motors:
+        out.append(f'    <motor name="{name}" joint="{name}" ctrllimited="false"/>')
     for name, effort in motors:
         out.append(f'    <motor name="{name}" joint="{name}" ctrllimited="true" ctrlrange="{-effort:g} {effort:g}"/>')
     out.append("  </actuator>")

@@ -4,6 +4,7 @@ left, the clearance at standstill with the monitor at the configured deceleratio
 right, contacts and the clearance at standstill against the real deceleration."""
 import argparse
 import csv
+import os
 from collections import defaultdict
 
 import matplotlib
@@ -16,7 +17,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("csv")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--title", help="the robot, in the left panel's title (default: from the CSV's name)")
     args = ap.parse_args()
+    title = args.title or ("Justin-class model" if "justin" in os.path.basename(args.csv) else "Panda")
     with open(args.csv) as f:
         rows = list(csv.DictReader(f))
     with_runs = [r for r in rows if r["run"] == "with"]
@@ -38,9 +41,10 @@ def main():
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
     a.hist(standstill, bins=40, color="#4c72b0")
-    a.set_xlabel("clearance at standstill [mm] (true geometry, MuJoCo)")
+    judge = "MuJoCo" if title == "Panda" else "judged on MuJoCo's kinematics"
+    a.set_xlabel(f"clearance at standstill [mm] (true geometry, {judge})")
     a.set_ylabel("episodes")
-    a.set_title(f"Panda, monitor on: {len(standstill)} stops in {episodes} episodes\n"
+    a.set_title(f"{title}, monitor on: {len(standstill)} stops in {episodes} episodes\n"
                 f"min {min(standstill):.1f} mm, without monitor {contacts_without} contacts" if standstill else "no stops")
 
     b.plot(scales, median_clear, "s--", color="#55a868", label="median clearance at standstill [mm]")
