@@ -9,4 +9,8 @@ if(KINSWEEP_BUILD_TESTS)
   add_test(NAME closed_loop_small_justin COMMAND kinsweep_closed_loop --robot justin_like --small
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(closed_loop_small_justin PROPERTIES TIMEOUT 120)
+  # Measurement noise at the declared uncertainty: still no contact.
+  add_test(NAME closed_loop_small_noise COMMAND kinsweep_closed_loop --robot justin_like --small --noise 1
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop_small_noise PROPERTIES TIMEOUT 120)
 endif()

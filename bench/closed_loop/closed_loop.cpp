@@ -6,6 +6,7 @@
 //
 //   kinsweep_closed_loop [--robot panda|justin_like] [--small] [--episodes N] [--duration S]
 //                        [--seed S] [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
+//                        [--noise K]
 //
 // --robot: the Panda (default, panda_scene.yaml/.xml) or the Justin-class model with its
 // planar base as a velocity-controlled, non-holonomic vehicle (justin_scene.yaml/.xml): in
@@ -15,8 +16,13 @@
 // --small: 9 episodes of 1 s at the configured deceleration and at half of it, stops
 // replayed 20 ms late only (the ctest run). Defaults: 1000 episodes of 2 s, sensitivity
 // 1,0.75,0.5,0.4,0.3,0.2,0.1 (the real deceleration as a fraction of the configured one).
-// --csv: one line per episode and run. Exit 1 when an episode with the monitor and a real
-// deceleration of at least the configured one over the safety factor touches anything,
+// --noise K: the monitor reads every joint's position and velocity with seeded uniform
+// noise of up to K times the braking model's declared position and velocity uncertainty
+// (default 0; the base's state stays exact, its velocity uncertainties cover the drive's
+// latency).
+// --csv: one line per episode and run. Exit 1 when an episode with the monitor, a real
+// deceleration of at least the configured one over the safety factor and noise within the
+// declared uncertainty (K <= 1) touches anything,
 // when the drive accelerated beyond the braking model's latency acceleration (the base:
 // beyond what the vehicle's velocity uncertainties cover over the latency), or when the
 // run proves nothing (no contact without the monitor, or no stop); 2 on an input error or
@@ -675,6 +681,8 @@ class Loop {
       const auto& b = model.inputs()[input_[i]].braking;
       decel_[i] = b.deceleration;
       safety_factor_ = b.safety_factor;
+      position_sigma_.push_back(b.position_uncertainty);
+      velocity_sigma_.push_back(b.velocity_uncertainty);
     }
     if (nb_ > 0) {
       vehicle_ = model.find_input(robot.vehicle);
@@ -710,6 +718,7 @@ class Loop {
     m_.resize(static_cast<std::size_t>(sim->nv));
     v_before_.resize(static_cast<std::size_t>(sim->nv));
     a_brake_.resize(static_cast<std::size_t>(n_));
+    measured_q_.resize(static_cast<std::size_t>(n_));
   }
   ~Loop() { mj_deleteData(d_); }
   Loop(const Loop&) = delete;
@@ -753,8 +762,20 @@ class Loop {
     return d;
   }
 
+  // Measurement noise: up to `k` times each joint's declared uncertainty, drawn per episode
+  // from `seed` (the same draws in every row of an episode).
+  void set_noise(double k, std::uint64_t seed) {
+    bool declared = false;
+    for (int i = 0; i < n_; ++i) declared = declared || position_sigma_[i] > 0.0 || velocity_sigma_[i] > 0.0;
+    if (k > 0.0 && !declared) fail("--noise: the model declares no position or velocity uncertainty to scale");
+    noise_ = k;
+    noise_seed_ = seed;
+  }
+
   RunResult run(const Episode& e, const RunOptions& o) {
     mj_resetData(sim_, d_);
+    std::mt19937_64 noise_rng(noise_seed_ * 1000003ULL + 7919ULL * static_cast<std::uint64_t>(e.index) + 1ULL);
+    std::uniform_real_distribution<double> unit_noise(-1.0, 1.0);
     sws_.reset();
     double scale = 1.0;  // λ of the drive's command (1 without speed scaling)
     for (int i = 0; i < n_; ++i) d_->qpos[qadr_[i]] = e.q_start[i];
@@ -809,8 +830,11 @@ class Loop {
       }
       if (o.monitor && !braking_requested) {
         for (int i = 0; i < n_; ++i) {
-          state_.inputs[input_[i]].position = d_->qpos[qadr_[i]];
-          state_.inputs[input_[i]].velocity = d_->qvel[vadr_[i]];
+          // Drawn also without noise, so that every run of an episode takes the same draws.
+          const double up = unit_noise(noise_rng), uv = unit_noise(noise_rng);
+          measured_q_[i] = d_->qpos[qadr_[i]] + noise_ * position_sigma_[i] * up;
+          state_.inputs[input_[i]].position = measured_q_[i];
+          state_.inputs[input_[i]].velocity = d_->qvel[vadr_[i]] + noise_ * velocity_sigma_[i] * uv;
         }
         if (nb_ > 0) set_vehicle(state_.inputs[vehicle_], base_pose(), base_v(), base_w());
         const auto t0 = std::chrono::steady_clock::now();
@@ -827,7 +851,7 @@ class Loop {
           // The next command, slowed to what braking is certified from (docs/speed-scaling.md):
           // the cycle above on the measured state stays the safety function.
           for (int i = 0; i < n_; ++i) {
-            query_.inputs[input_[i]].position = d_->qpos[qadr_[i]];
+            query_.inputs[input_[i]].position = measured_q_[i];
             query_.inputs[input_[i]].velocity = command(e, i, t);
           }
           if (nb_ > 0) {
@@ -1040,6 +1064,10 @@ class Loop {
   std::array<int, 3> base_qadr_{};
   std::array<double, 2> base_decel_{};  // the vehicle's configured [m/s^2], [rad/s^2]
   double safety_factor_ = 1.0;
+  double noise_ = 0.0;  // --noise
+  std::uint64_t noise_seed_ = 1;
+  std::vector<double> position_sigma_, velocity_sigma_;  // the declared uncertainties
+  std::vector<double> measured_q_;  // this cycle's measured positions
   std::vector<double> qacc_, b_, m_, v_before_, a_brake_;  // per step, allocated once
   std::vector<double> cycle_us_, query_us_;
 };
@@ -1173,6 +1201,7 @@ int main(int argc, char** argv) {
   std::string csv_path;
   std::vector<double> sensitivity = {1.0, 0.75, 0.5, 0.4, 0.3, 0.2, 0.1};
   bool episodes_set = false, duration_set = false, sensitivity_set = false;
+  double noise = 0.0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto value = [&]() -> std::string {
@@ -1193,6 +1222,10 @@ int main(int argc, char** argv) {
     else if (arg == "--mjcf") mjcf_path = value();
     else if (arg == "--csv") csv_path = value();
     else if (arg == "--sensitivity") { sensitivity = parse_list(value()); sensitivity_set = true; }
+    else if (arg == "--noise") {
+      noise = std::stod(value());
+      if (!(noise >= 0.0) || !std::isfinite(noise)) fail("--noise must be a finite number >= 0");
+    }
     else fail("unknown option " + arg);
   }
   if (small) {
@@ -1245,6 +1278,7 @@ int main(int argc, char** argv) {
   }
 
   Loop loop(robot, model, sim, limits);
+  loop.set_noise(noise, seed);
   {
     // The judge compares the pairs kinsweep checks, no more and no fewer (the scene's
     // frame is MuJoCo's world body).
@@ -1371,7 +1405,7 @@ int main(int argc, char** argv) {
       row.max_base_accel = std::max(row.max_base_accel, r.max_base_accel);
       row.max_base_yaw_accel = std::max(row.max_base_yaw_accel, r.max_base_yaw_accel);
       row.path += r.path_rad;
-      if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
+      if (r.contact && scale * safety_factor >= 1.0 - 1e-12 && noise <= 1.0) {
         ++failures;
         std::fprintf(stderr, "CONTACT with the monitor: episode %d (%s), real deceleration %g of configured, t = %.3f s\n",
                      eps[i].index, kind_name(eps[i].kind), scale, r.t_contact);
@@ -1467,9 +1501,9 @@ int main(int argc, char** argv) {
   if (csv) std::fclose(csv);
 
   std::printf("closed loop, %s in MuJoCo %s: %d episodes of %.1f s (seed %llu), safety factor %g, latency %.0f ms "
-              "(1 ms cycle + %.0f ms actuator), safety distance %.3f m\n",
+              "(1 ms cycle + %.0f ms actuator), safety distance %.3f m, measurement noise %g x the declared uncertainty\n",
               robot.title.c_str(), mj_versionString(), episodes, duration, static_cast<unsigned long long>(seed), safety_factor,
-              1000.0 * (kDt + kActuatorLatency), 1000.0 * kActuatorLatency, model.safety_distance());
+              1000.0 * (kDt + kActuatorLatency), 1000.0 * kActuatorLatency, model.safety_distance(), noise);
   std::printf("without the monitor: %d of %d episodes in contact (random %d/%d, toward the environment %d/%d, toward "
               "the robot %d/%d)\n",
               contacts_without, episodes, contacts_without_kind[0], episodes_kind[0], contacts_without_kind[1],
