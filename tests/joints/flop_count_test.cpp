@@ -46,17 +46,8 @@ TEST(FlopCount, EveryBuiltInCountsEveryRegime) {
 
 // A user type that does not count reports nothing, and the sweep names it.
 TEST(FlopCount, UserTypesWithoutACountReportNone) {
-  struct Still final : PointwiseOperation {
-    JointKind motion_kind() const override { return JointKind::Custom; }
-    std::string name() const override { return "test_still"; }
-    int max_points() const override { return 1; }
-    PointSweep apply_point(const JointMotion&, const Vec3& p, Vec3* out) const override {
-      out[0] = p;
-      return {1, 0.0};
-    }
-  };
   const Vec3 p(1.0, 2.0, 3.0);
-  EXPECT_FALSE(Still().flops(JointMotion{}, nullptr, std::span<const Vec3>(&p, 1)));
+  EXPECT_FALSE(testing::StillOperation().flops(JointMotion{}, nullptr, std::span<const Vec3>(&p, 1)));
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
-#include "kinsweep/joints/pointwise_operation.hpp"
 #include "kinsweep/joints/revolute.hpp"
+#include "support/operations.hpp"
 #include "kinsweep/joints/vehicle.hpp"
 #include "support/scratch.hpp"
 
@@ -50,20 +50,7 @@ TEST(OperationRegistry, EveryTypeBuildsAndRoundTrips) {
 }
 
 // A user operation: the point does not move (JointKind::Custom reads q only).
-class Still final : public PointwiseOperation {
- public:
-  explicit Still(JointKind kind) : kind_(kind) {}
-  std::string name() const override { return "test_still"; }
-  JointKind motion_kind() const override { return kind_; }
-  int max_points() const override { return 1; }
-  PointSweep apply_point(const JointMotion&, const Vec3& p, Vec3* out) const override {
-    out[0] = p;
-    return {1, 0.0};
-  }
-
- private:
-  JointKind kind_;
-};
+using Still = testing::StillOperation;
 
 TEST(OperationRegistry, UserTypesWorkWhereBuiltInsDo) {
   register_operation_type({"test_still", JointKind::Custom, OperationParameter::Segments,

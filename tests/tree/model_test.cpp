@@ -8,10 +8,10 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
-#include "kinsweep/joints/pointwise_operation.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 #include "support/models.hpp"
+#include "support/operations.hpp"
 
 namespace kinsweep {
 namespace {
@@ -144,23 +144,14 @@ TEST(Workspace, PointExplosionIsRefusedUpFront) {
 
 namespace kind_match {
 
-// A user operation that reads the coordinate q of a joint whose kinematics the tree
-// does not know (a screw, a cam).
-struct CustomLift final : PointwiseOperation {
-  JointKind motion_kind() const override { return JointKind::Custom; }
-  std::string name() const override { return "custom_lift"; }
-  int max_points() const override { return 1; }
-  PointSweep apply_point(const JointMotion&, const Vec3& p, Vec3* out) const override {
-    out[0] = p;
-    return {1, 1.0};
-  }
-};
 
 std::vector<JointOperationPtr> every_operation() {
   std::vector<JointOperationPtr> ops;
   for (const std::string& type : operation_types())
     if (type != "fixed") ops.push_back(make_operation(OperationSpec{type}, Vec3::UnitZ()));
-  ops.push_back(std::make_shared<CustomLift>());
+  // A user operation that reads the coordinate q of a joint whose kinematics the tree
+  // does not know (a screw, a cam).
+  ops.push_back(std::make_shared<testing::StillOperation>(JointKind::Custom, 1.0, "custom_lift"));
   return ops;
 }
 
