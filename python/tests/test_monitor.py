@@ -218,7 +218,10 @@ def test_cycle_releases_the_gil():
     # A pure-Python thread runs while cycle() is inside C++. With a switch interval far
     # longer than the whole loop below, the spinning thread cannot take the GIL from a
     # thread that holds it, so it advances during the loop only if cycle() releases it.
+    # The loop runs for up to 1 s, so that a busy machine (ctest -j) still schedules the
+    # thread in some cycle.
     import sys
+    import time
     from pathlib import Path
 
     model = kinsweep.load_model(Path(__file__).resolve().parents[2] / "models" / "justin_like" / "justin_like.yaml")
@@ -232,12 +235,13 @@ def test_cycle_releases_the_gil():
             count[0] += 1
 
     interval = sys.getswitchinterval()
-    sys.setswitchinterval(0.5)
+    sys.setswitchinterval(2.0)
     thread = threading.Thread(target=spin)
     thread.start()
     try:
         before = count[0]
-        for _ in range(40):  # ~1 ms each: well within the switch interval
+        deadline = time.monotonic() + 1.0  # well within the switch interval
+        while time.monotonic() < deadline:
             monitor.cycle()
             if count[0] != before:
                 break
