@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/core/flop_count.hpp"
@@ -78,17 +79,23 @@ int x_max_points(int max_subarcs) {
 }
 
 // A ⊕ D of docs/joints.md#vehicle-x; `direction` is the range of travel directions
-// relative to the start heading (H for VehicleX, phi + H for VehicleXOmni).
+// relative to the start heading (H for VehicleX, phi + H for VehicleXOmni). With `flops`,
+// adds what it computes (core/flop_count.hpp): its Circ2 calls' own counts, the
+// direction range 2, a sum of A ⊕ D 3 per point written, the radius 1.
 PointSweep vehicle_x(const Circ2& arc, const JointMotion& motion, const Interval& phi, const Vec3& p,
-                     Vec3* out) {
+                     Vec3* out, double* flops = nullptr) {
   const Interval alpha = ordered(motion.alpha), s = ordered(motion.s), ph = ordered(phi);
   const Interval heading{std::min(0.0, alpha.lo), std::max(0.0, alpha.hi)};
   const double s_max = std::max(0.0, s.hi), s_min = std::min(0.0, s.lo);
+  const auto count_arc = [&](const JointMotion& m, const Vec3& x) {
+    if (flops) *flops += *arc.flops(m, nullptr, std::span<const Vec3>(&x, 1));
+  };
 
   JointMotion m;
   m.q = heading;
   std::array<Vec3, 2 * kMaxXSubarcs> a_pts;
   const PointSweep a = arc.apply(m, p, a_pts.data());
+  count_arc(m, p);
 
   std::array<Vec3, 1 + 4 * kMaxXSubarcs> d_pts;
   d_pts[0] = Vec3::Zero();
@@ -97,7 +104,9 @@ PointSweep vehicle_x(const Circ2& arc, const JointMotion& motion, const Interval
   m.q = {ph.lo + heading.lo, ph.hi + heading.hi};
   for (const double side : {s_max, s_min}) {
     if (side == 0.0) continue;
-    const PointSweep d = arc.apply(m, Vec3(side, 0.0, 0.0), d_pts.data() + nd);
+    const Vec3 reference(side, 0.0, 0.0);
+    const PointSweep d = arc.apply(m, reference, d_pts.data() + nd);
+    count_arc(m, reference);
     if (d.count == 1 && d.radius > 0.0) {
       // Direction range beyond the capacity: the arc fell back to the disc about 0,
       // which already holds the other side too.
@@ -112,29 +121,16 @@ PointSweep vehicle_x(const Circ2& arc, const JointMotion& motion, const Interval
   int count = 0;
   for (int i = 0; i < a.count; ++i)
     for (int j = 0; j < nd; ++j) out[count++] = a_pts[i] + d_pts[j];
+  if (flops) *flops += 2 + 3.0 * count + 1;
   return {count, a.radius + rd};
 }
 
-// The flops of vehicle_x() on p, along the same branches: its Circ2 calls' own counts,
-// the direction range 2, a sum of A ⊕ D 3 per point written, the radius 1.
+// vehicle_x()'s flops on p, into scratch it discards.
 double vehicle_x_flops(const Circ2& arc, const JointMotion& motion, const Interval& phi, const Vec3& p) {
-  const Interval alpha = ordered(motion.alpha), s = ordered(motion.s), ph = ordered(phi);
-  const Interval heading{std::min(0.0, alpha.lo), std::max(0.0, alpha.hi)};
-  const double s_max = std::max(0.0, s.hi), s_min = std::min(0.0, s.lo);
-  JointMotion m;
-  m.q = heading;
-  double f = *arc.flops(m, nullptr, std::span<const Vec3>(&p, 1)) + 2;
-  m.q = {ph.lo + heading.lo, ph.hi + heading.hi};
-  std::array<Vec3, 2 * kMaxXSubarcs> d_pts;
-  for (const double side : {s_max, s_min}) {
-    if (side == 0.0) continue;
-    const Vec3 reference(side, 0.0, 0.0);
-    f += *arc.flops(m, nullptr, std::span<const Vec3>(&reference, 1));
-    const PointSweep d = arc.apply(m, reference, d_pts.data());
-    if (d.count == 1 && d.radius > 0.0) break;
-  }
   std::array<Vec3, 2 * kMaxXSubarcs * (1 + 4 * kMaxXSubarcs)> out;
-  return f + 3.0 * vehicle_x(arc, motion, phi, p, out.data()).count + 1;
+  double f = 0.0;
+  vehicle_x(arc, motion, phi, p, out.data(), &f);
+  return f;
 }
 
 // ---- Vehicle_circ ------------------------------------------------------------------
@@ -237,10 +233,12 @@ void plan_vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Inter
 }
 
 // Eq. (22) for the point p (already in the frame whose x axis is the travel direction).
+// With `flops`, adds the plan's and the point's counts.
 CircResult vehicle_circ(int L, int max_subarcs, const Interval& s_in, const Interval& a_in,
-                        const Vec3& p, Vec3* out) {
+                        const Vec3& p, Vec3* out, double* flops = nullptr) {
   CircPlan plan;
   plan_vehicle_circ(L, max_subarcs, s_in, a_in, plan);
+  if (flops) *flops += plan.flops + plan.apply_flops();
   return {plan.apply(p, out), plan.fallback};
 }
 
@@ -350,8 +348,15 @@ OmniDirections omni_directions(const JointMotion& motion, int max_subarcs) {
 
 }  // namespace
 
-PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  const auto [phi, s, s_ext, w, m] = omni_directions(motion, max_subarcs_);
+namespace {
+
+// VehicleCircOmni's sweep of one point; with `flops`, adds what it computes: w and the
+// direction count 2; per direction φ_k 3, the rotations of p and of the points written,
+// and Vehicle_circ's own counts; the radius of the directions in between 8.
+PointSweep omni_sweep(int L, int max_subarcs, const JointMotion& motion, const Vec3& p_child, Vec3* out,
+                      double* flops = nullptr) {
+  const auto [phi, s, s_ext, w, m] = omni_directions(motion, max_subarcs);
+  if (flops) *flops += 1 + (m > 0 ? 1 : 0);
 
   // Per direction φ_k: VehicleCirc of R_z(−φ_k)·p, mapped back by R_z(φ_k). Every set
   // starts with p itself; it is kept once.
@@ -361,12 +366,14 @@ PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p
     const double phi_k = m == 0 ? phi.lo : phi.lo + w * k / m;
     Vec3* dst = out + count - (k > 0 ? 1 : 0);  // overwrite the repeated start point
     const Vec3 saved = k > 0 ? dst[0] : Vec3::Zero();
-    const CircResult r = vehicle_circ(L_, max_subarcs_, s, motion.alpha, rotate_z(-phi_k, p_child), dst);
+    const CircResult r = vehicle_circ(L, max_subarcs, s, motion.alpha, rotate_z(-phi_k, p_child), dst, flops);
+    if (flops) *flops += (m > 0 ? 3 : 0) + kRotateZFlops;
     if (r.fallback) {
       out[0] = Vec3(0.0, 0.0, p_child.z());
       return r.sweep;
     }
     for (int i = 0; i < r.sweep.count; ++i) dst[i] = rotate_z(phi_k, dst[i]);
+    if (flops) *flops += kRotateZFlops * r.sweep.count;
     if (k > 0) dst[0] = saved;
     count += r.sweep.count - (k > 0 ? 1 : 0);
     radius = std::max(radius, r.sweep.radius);
@@ -374,26 +381,22 @@ PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p
   if (m > 0) {
     const double sh = std::sin(0.5 * std::min(0.5 * w / m, kPi));
     radius += s_ext * 2.0 * sh * sh;
+    if (flops) *flops += 8;
   }
   return {count, radius};
 }
 
-// Along apply_point()'s branches: w and the direction count 2; per direction φ_k 3, the
-// rotations of p and of the points written, and the plan's own counts; the radius of the
-// directions in between 8.
+}  // namespace
+
+PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
+  return omni_sweep(L_, max_subarcs_, motion, p_child, out);
+}
+
 std::optional<double> VehicleCircOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
-  (void)p_child;
-  const OmniDirections d = omni_directions(motion, max_subarcs_);
-  const int m = d.m;
-  double f = 1 + (m > 0 ? 1 : 0);
-  for (int k = 0; k <= m; ++k) {
-    CircPlan plan;
-    plan_vehicle_circ(L_, max_subarcs_, d.s, motion.alpha, plan);
-    f += (m > 0 ? 3 : 0) + kRotateZFlops + plan.flops + plan.apply_flops();
-    if (plan.fallback) return f;
-    f += kRotateZFlops * plan.points();
-  }
-  return f + (m > 0 ? 8 : 0);
+  std::vector<Vec3> out(static_cast<std::size_t>(max_points()));
+  double f = 0.0;
+  omni_sweep(L_, max_subarcs_, motion, p_child, out.data(), &f);
+  return f;
 }
 
 }  // namespace kinsweep
