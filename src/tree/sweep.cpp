@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <optional>
 
-#include "kinsweep/core/flop_count.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
 #include "kinsweep/tree/model.hpp"
@@ -70,7 +69,7 @@ void sweep(const Model& model, Workspace& ws) {
         const Vec3* in = pool + from.offset;
         Vec3* dst = pool + (&from)[1].offset;
         for (std::size_t k = 0; k < from.count; ++k) dst[k] = X * in[k];
-        if (ws.flops_) ws.flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
+        ws.count_transforms(from.count);
         finish(s, from.count, 0.0);
       }
       continue;
@@ -129,7 +128,7 @@ void Workspace::lift(const Model& model, const LiftStep& s) {
   } else {
     for (std::size_t k = 0; k < from.count; ++k) dst[k] = s.X_joint_parent * src[k];
   }
-  if (flops_) flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
+  count_transforms(from.count);
   // A lifted volume is a few clusters (each point's arc through the vehicle's inverse
   // motion) far apart: the reduction fills the cap, which tightens it many times.
   finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
@@ -184,7 +183,7 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
       r = task.result;
     } else {
       for (std::size_t k = 0; k < from.count; ++k) dst[k] = joint.X_parent_joint * in[k];
-      if (ws.flops_) ws.flops_->transforms += flop_cost::kTransform * static_cast<double>(from.count);
+      ws.count_transforms(from.count);
     }
     // Filled at the common frame only: a filled volume would cost every joint after it.
     ws.finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, ws.fill_on_demand_ && slot + 1 == target);

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "kinsweep/core/flop_count.hpp"
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
@@ -220,6 +221,10 @@ class Workspace {
   const JointOperation& swept_operation(const JointOperation& op, std::size_t count) const;
   // One step of a lift: the volume in s.from carried through the joint's inverse motion.
   void lift(const Model& model, const LiftStep& s);
+  // With count_flops() set: `points` points mapped by a fixed transform.
+  void count_transforms(std::size_t points) {
+    if (flops_) [[unlikely]] flops_->transforms += flop_cost::kTransform * static_cast<double>(points);
+  }
   // With count_flops() set: the volume just finished, and op.flops() of one call on `in`.
   void count_slot(const Slot& to, std::size_t count, double reduction_before);
   void count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
