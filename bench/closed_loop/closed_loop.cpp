@@ -148,6 +148,11 @@ Robot justin_like() {
   std::exit(2);
 }
 
+// The distance between two points given as MuJoCo's 3-arrays.
+double distance3(const double a[3], const double b[3]) {
+  return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+}
+
 // ---------------------------------------------------------------------------------------
 // The judge: exact distances on the true collision geometry, by MuJoCo.
 
@@ -219,7 +224,7 @@ class Judge {
       for (const auto& [g1, g2] : pairs_) {
         const double* c1 = d_->geom_xpos + 3 * g1;
         const double* c2 = d_->geom_xpos + 3 * g2;
-        const double centres = std::sqrt(std::pow(c1[0] - c2[0], 2) + std::pow(c1[1] - c2[1], 2) + std::pow(c1[2] - c2[2], 2));
+        const double centres = distance3(c1, c2);
         if (centres - bound_[g1] - bound_[g2] >= margin_) continue;
         const double dist = distance(g1, g2);
         if (dist >= margin_) continue;
@@ -342,13 +347,13 @@ class Judge {
     }
     if (m_->geom_type[g] == mjGEOM_SPHERE) {
       const double* c = d_->geom_xpos + 3 * g;
-      return std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2)) -
+      return distance3(p, c) -
              m_->geom_size[3 * g];
     }
     if (m_->geom_type[g] == mjGEOM_CYLINDER) {
       double q[3];
       project(g, p, q);
-      return std::sqrt(std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2) + std::pow(p[2] - q[2], 2));
+      return distance3(p, q);
     }
     double a[3], b[3];
     segment(g, a, b);
