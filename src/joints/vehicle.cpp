@@ -252,6 +252,25 @@ Isometry vehicle_transform(double s, double alpha) {
   return X;
 }
 
+bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start) {
+  const double lo = std::max(m.fraction.lo, 0.0), hi = std::min(m.fraction.hi, 1.0);
+  if ((lo <= 0.0 && hi >= 1.0) || !(lo <= hi) || m.phi.lo != 0.0 || m.phi.hi != 0.0) return false;
+  *X_start = vehicle_transform(lo * m.s.lo, lo * m.alpha.lo);
+  *part = m;
+  const double w = hi - lo;
+  part->s = {w * m.s.lo, w * m.s.hi};
+  part->alpha = {w * m.alpha.lo, w * m.alpha.hi};
+  part->fraction = {0.0, 1.0};
+  return true;
+}
+
+double vehicle_arc_part_slack(const JointMotion& m, double reach) {
+  const double lo = std::max(m.fraction.lo, 0.0);
+  const double ws = m.s.hi - m.s.lo, wa = m.alpha.hi - m.alpha.lo;
+  const double s_max = std::max(std::abs(m.s.lo), std::abs(m.s.hi));
+  return lo * (ws + lo * s_max * wa * 0.5) + lo * wa * reach;
+}
+
 Isometry omni_vehicle_transform(double phi, double s, double alpha) {
   Isometry X = vehicle_transform(s, alpha);
   X.translation() = rotate_z(phi, X.translation());

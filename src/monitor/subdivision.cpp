@@ -27,6 +27,22 @@ struct OpenBoxes {
   void pop() { std::pop_heap(data, data + size--, [this](int x, int y) { return after(x, y); }); }
 };
 
+// The interval a box splits of a joint of kind `kind` under motion `m` (null: none): a
+// revolute or prismatic joint's coordinate; a vehicle's part of its braking arcs
+// (vehicle_arc_part; where phi = [0, 0]), else its heading change. Q_circ (eq. (21)) over s × A is
+// the union over A = ∪ A_i and over the arc's parts, and every vehicle operation covers
+// Q_circ of the box it is given, so the halves cover the motions as a coordinate's halves
+// do (docs/subdivision.md#vehicles).
+Interval JointMotion::*split_field(const JointMotion& m, JointKind kind) {
+  switch (kind) {
+    case JointKind::Revolute:
+    case JointKind::Prismatic: return &JointMotion::q;
+    case JointKind::Vehicle:
+      return m.phi.lo == 0.0 && m.phi.hi == 0.0 ? &JointMotion::fraction : &JointMotion::alpha;
+    default: return nullptr;
+  }
+}
+
 }  // namespace
 
 SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
@@ -45,18 +61,18 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
     return frames[static_cast<std::size_t>(model.body_path(body)[static_cast<std::size_t>(level)])].parent_joint;
   };
 
-  // The candidates: the moving 1-DOF joints of the two chains (disjoint below the
-  // lowest common frame). Their motions are copied; a box sets their intervals.
+  // The candidates: the moving 1-DOF joints and the vehicles of the two chains (disjoint
+  // below the lowest common frame). Their motions are copied; a box sets one interval of each.
   int n = 0;
   for (int side = 0; side < 2; ++side) {
     const int body = side == 0 ? bp.a : bp.b;
     for (int l = 0; l < (side == 0 ? la : lb); ++l) {
       const int j = joint_below(body, l);
       d.motions[static_cast<std::size_t>(j)] = motions[static_cast<std::size_t>(j)];
-      const JointKind k = joints[static_cast<std::size_t>(j)].kind;
-      if ((k == JointKind::Revolute || k == JointKind::Prismatic) && joints[static_cast<std::size_t>(j)].op &&
-          d.joint_slot[static_cast<std::size_t>(j)] < 0) {
+      Interval JointMotion::*field = split_field(motions[static_cast<std::size_t>(j)], joints[static_cast<std::size_t>(j)].kind);
+      if (field && joints[static_cast<std::size_t>(j)].op && d.joint_slot[static_cast<std::size_t>(j)] < 0) {
         d.joint_slot[static_cast<std::size_t>(j)] = n;
+        d.fields[static_cast<std::size_t>(n)] = field;
         d.joints[static_cast<std::size_t>(n++)] = j;
       }
     }
@@ -69,7 +85,8 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   // A sub-box lies in its parent's box, so the parent's bound holds for it too: the
   // larger of the two is kept, and splitting never lowers the pair's bound.
   const auto evaluate = [&](int box, double inherited) {
-    for (int k = 0; k < n; ++k) d.motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].q = q(box, k);
+    for (int k = 0; k < n; ++k)
+      d.motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)] = q(box, k);
     const SschView va = chain.sweep(model, ws, bp.a, la, d.motions, 0, d.spread_a.data());
     const SschView vb = chain.sweep(model, ws, bp.b, lb, d.motions, 1, d.spread_b.data());
     d.result[static_cast<std::size_t>(box)] = ssch_distance(va, vb, DistanceOptions{}, nullptr);
@@ -92,7 +109,8 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
     d.split[static_cast<std::size_t>(box)] = best;
   };
 
-  for (int k = 0; k < n; ++k) q(0, k) = motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].q;
+  for (int k = 0; k < n; ++k)
+    q(0, k) = motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)];
   d.depth[0] = 0;
   evaluate(0, 0.0);
   int used = 1;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kinsweep/joints/vehicle.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/workspace.hpp"
 
@@ -52,7 +53,7 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
     const JointMotion& m = motions[static_cast<std::size_t>(j)];
     const Vec3* in = bufs[cur].data();
     Vec3* out = bufs[1 - cur].data();
-    double s = 0.0;
+    double s = 0.0, rho = 0.0;
     PointSweep r{static_cast<int>(count), 0.0};
     if (joint.op) {
       if (joint.kind == JointKind::Revolute) {
@@ -60,6 +61,16 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
         double far = 0.0;
         for (std::size_t k = 0; k < count; ++k) far = std::max(far, (in[k] - in[k].dot(joint.axis) * joint.axis).squaredNorm());
         s = (m.q.hi - m.q.lo) * std::sqrt(far);
+      } else if (joint.kind == JointKind::Vehicle) {
+        // A point at ρ from the vehicle's z axis travels at most max|s| + max|α|·ρ along an
+        // arc, times the part of the arc; a heading interval turns it by its width × ρ.
+        double far = 0.0;
+        for (std::size_t k = 0; k < count; ++k) far = std::max(far, in[k].head<2>().squaredNorm());
+        rho = std::sqrt(far);
+        s = m.phi.lo == 0.0 && m.phi.hi == 0.0
+                ? (m.fraction.hi - m.fraction.lo) * (std::max(std::abs(m.s.lo), std::abs(m.s.hi)) +
+                                                     std::max(std::abs(m.alpha.lo), std::abs(m.alpha.hi)) * rho)
+                : (m.alpha.hi - m.alpha.lo) * rho;
       } else if (joint.kind == JointKind::Prismatic) {
         s = m.q.hi - m.q.lo;
       }
@@ -68,7 +79,20 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
       if (count * static_cast<std::size_t>(op.max_points()) > bufs[0].size())
         return SschView{{}, std::numeric_limits<double>::infinity()};
       SweepTask task{std::span<const Vec3>(in, count), out, {}};
-      op.sweep_batch(m, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      // A part of a vehicle's arc (the subdivision's boxes): the whole arc of the part
+      // from where it starts.
+      JointMotion part;
+      Isometry X_start;
+      if (joint.kind == JointKind::Vehicle && vehicle_arc_part(m, &part, &X_start)) {
+        const Isometry X_parent_start = joint.X_parent_joint * X_start;
+        op.sweep_batch(part, &X_parent_start, std::span<SweepTask>(&task, 1));
+        // The part's motions stay within max|s| of the points' reach (|X_veh(σ, a)·y|_xy
+        // <= |σ| + |y_xy|), whose volume reaches ρ + radius.
+        const double reach = rho + radius + std::max(std::abs(part.s.lo), std::abs(part.s.hi));
+        task.result.radius += vehicle_arc_part_slack(m, reach);
+      } else {
+        op.sweep_batch(m, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
+      }
       r = task.result;
     } else {
       for (std::size_t k = 0; k < count; ++k) out[k] = joint.X_parent_joint * in[k];

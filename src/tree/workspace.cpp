@@ -355,6 +355,7 @@ void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& opt
   d.result.assign(boxes, DistanceResult{});
   d.motions.assign(model.joints().size(), JointMotion{});
   d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
+  d.fields.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), &JointMotion::q);
   d.joint_slot.assign(model.joints().size(), -1);
   d.spread_a.assign(longest, 0.0);
   d.spread_b.assign(longest, 0.0);

@@ -54,14 +54,15 @@ TEST(ChainSweep, ReproducesTheCycleSweep) {
   EXPECT_GT(compared, 200);
 }
 
-// A sub-box: each 1-DOF interval shrunk to a random sub-interval (sometimes a point,
-// sometimes an end of the interval), as the subdivision's halvings produce.
+// A sub-box: each 1-DOF interval, and each vehicle's part of its arcs and its heading
+// change, shrunk to a random sub-interval (sometimes a point, sometimes an end of the
+// interval), as the subdivision's halvings produce.
 std::vector<JointMotion> random_sub_box(Rng& rng, const Model& model, std::span<const JointMotion> box) {
   std::vector<JointMotion> sub(box.begin(), box.end());
   for (std::size_t j = 0; j < sub.size(); ++j) {
     const JointKind k = model.joints()[j].kind;
-    if (k != JointKind::Revolute && k != JointKind::Prismatic) continue;
-    Interval& q = sub[j].q;
+    if (k != JointKind::Revolute && k != JointKind::Prismatic && k != JointKind::Vehicle) continue;
+    Interval& q = k != JointKind::Vehicle ? sub[j].q : rng() % 2 ? sub[j].fraction : sub[j].alpha;
     const double w = q.hi - q.lo;
     const int cut = static_cast<int>(rng() % 4);
     if (cut == 0) continue;

@@ -53,7 +53,9 @@ Isometry sample_joint(Rng& rng, const Joint& j, const JointMotion& m) {
       break;
     }
     case JointKind::Vehicle: {
-      const double lambda = (rng() % 4 == 0) ? double(rng() % 2) : uniform(rng, 0, 1);
+      // λ in the part of the arcs (the whole arc by default), an end a quarter of the time.
+      const Interval& f = m.fraction;
+      const double lambda = (rng() % 4 == 0) ? ((rng() % 2) ? f.hi : f.lo) : f.lo + uniform(rng, 0, 1) * f.width();
       // Only the omnidirectional operations read phi; the others travel along x.
       const bool omni = j.op && j.op->name().find("omni") != std::string::npos;
       X = vehicle_pose(lambda * pick(m.s), lambda * pick(m.alpha), omni ? pick(m.phi) : 0.0);

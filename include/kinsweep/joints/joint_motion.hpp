@@ -31,6 +31,11 @@ struct JointMotion {
   /// vehicle's x axis, in [phi.lo, phi.hi] (eq. (23)). Ignored by the
   /// non-omnidirectional operations.
   Interval phi;
+  /// Vehicle joint: the part λ ∈ [fraction.lo, fraction.hi] ⊆ [0, 1] of eq. (21)'s
+  /// arcs. The operations sweep the whole arcs, which contain every part;
+  /// vehicle_arc_part() (joints/vehicle.hpp) turns a part into a motion they sweep
+  /// exactly. Only the subdivision of a stopping pair sets it.
+  Interval fraction{0.0, 1.0};
 };
 
 // The motion sets of the inverse transforms, {X(q)^-1 : q ∈ Q}, for the joint kinds

@@ -28,6 +28,24 @@ Isometry vehicle_transform(double s, double alpha);
 /// the vehicle frame: X_veh+(φ, s, α) = R_z(φ)·X_veh(s, α)·R_z(−φ).
 Isometry omni_vehicle_transform(double phi, double s, double alpha);
 
+/// A part λ ∈ [λ0, λ1] of eq. (21)'s arcs as whole arcs from a later start. Arcs of one
+/// curvature compose (a one-parameter group):
+///   X_veh(λs', λα') = X_veh(λ0·s', λ0·α')·X_veh(μs', μα'),  μ = λ − λ0 ∈ [0, λ1 − λ0],
+/// so a point's part lies in X_veh(λ0·s', λ0·α')·Y, Y = Q_circ of `part` (the arcs
+/// (λ1 − λ0)·(s × alpha)), which every vehicle operation covers. X_start is the start of
+/// the lowest corner's part, X_veh(λ0·s.lo, λ0·alpha.lo); the other corners' starts lie
+/// within vehicle_arc_part_slack() of it, for the points of Y. Applies when phi = [0, 0]
+/// (where the plain and omnidirectional transforms agree) and m.fraction is not the
+/// whole arc; returns false otherwise: then sweep m itself (its whole arcs contain the part).
+bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start);
+
+/// How far the start of any corner's part, X_veh(λ0·s', λ0·α'), moves a point y of the
+/// part's motions from X_start·y, for |y_xy| <= reach (the vehicle frame's x-y distance):
+///   λ0·(w_s + λ0·max|s|·w_α/2) + λ0·w_α·reach
+/// (the translation's derivatives are at most 1 in s and |s|/2 in α; the rotation turns
+/// y by at most λ0·w_α). 0 for point intervals. docs/subdivision.md#vehicles.
+double vehicle_arc_part_slack(const JointMotion& m, double reach);
+
 /// Vehicle_x, eq. (19) as corrected in docs/joints.md#vehicle-x (the printed
 /// Circ2 ∘ Trans2 misses circular braking of points away from the reference point).
 ///

@@ -20,7 +20,7 @@ struct SubdivisionOptions {
   int max_boxes_per_cycle = 32;
   /// Most halvings of one box (a joint interval halves per level).
   int max_depth = 24;
-  /// Revolute [rad] and prismatic [m] intervals narrower than this are not split.
+  /// Revolute [rad], prismatic [m] and heading [rad] intervals narrower than this are not split.
   double min_width = 1e-6;
 };
 
@@ -42,8 +42,8 @@ struct SubdivisionResult {
 /// volume most (interval width × reach), until every sub-box is farther than `safety`
 /// (certified), a box cannot be split (max_depth, min_width, no moving 1-DOF joint), the
 /// limit is reached, or clock_us() passes deadline_us (read before each split; null:
-/// steady_clock). Location, orientation and vehicle joints are swept whole. Never
-/// allocates, never throws.
+/// steady_clock). A vehicle's heading change is split as a 1-DOF interval is; its arc
+/// length, location and orientation joints are swept whole. Never allocates, never throws.
 SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)());

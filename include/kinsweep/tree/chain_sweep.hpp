@@ -40,8 +40,9 @@ class ChainSweep {
   /// its level-0 volume in `ws` under `motions` (one per joint of the model), into buffer
   /// `which` (0 or 1: the two sides of a pair). With `spread`, spread[l] receives how far
   /// the joint between levels l and l+1 moves the volume: interval width × farthest
-  /// point from the axis for a revolute joint, the width for a prismatic one, 0 for the
-  /// others. The view is valid until the next sweep into the same buffer. Never allocates.
+  /// point from the axis for a revolute joint, the width for a prismatic one; for a vehicle, the
+  /// path of its farthest point from the z axis (|s| + |α|·ρ) × the part of its arc
+  /// where (s, α) is a point, else the heading change's width × ρ; 0 for the others. The view is valid until the next sweep into the same buffer. Never allocates.
   /// A ChainSweep without buffers (default-constructed: a Workspace without subdivision)
   /// returns an empty view of infinite radius, which any distance query reads as contact.
   SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
@@ -70,6 +71,7 @@ struct SubdivisionScratch {
   std::vector<DistanceResult> result;  ///< per box
   std::vector<JointMotion> motions;    ///< the cycle's motions with one box's intervals
   std::vector<int> joints;             ///< the pair's candidates (joint indices)
+  std::vector<Interval JointMotion::*> fields;  ///< per candidate: the interval a box sets
   std::vector<int> joint_slot;         ///< per joint of the model: its candidate index, -1
   std::vector<double> spread_a, spread_b;  ///< per level of the two chains
 };
