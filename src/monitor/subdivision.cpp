@@ -73,6 +73,8 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
       if (field && joints[static_cast<std::size_t>(j)].op && d.joint_slot[static_cast<std::size_t>(j)] < 0) {
         d.joint_slot[static_cast<std::size_t>(j)] = n;
         d.fields[static_cast<std::size_t>(n)] = field;
+        d.side[static_cast<std::size_t>(n)] = side;
+        d.level[static_cast<std::size_t>(n)] = l;
         d.joints[static_cast<std::size_t>(n++)] = j;
       }
     }
@@ -81,22 +83,45 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   auto q = [&](int box, int k) -> Interval& { return d.q[static_cast<std::size_t>(box) * mj + static_cast<std::size_t>(k)]; };
 
   ChainSweep& chain = ws.chain_sweep();
-  // Sweeps box `box`, records its bound and the candidate that moves its volumes most.
-  // A sub-box lies in its parent's box, so the parent's bound holds for it too: the
-  // larger of the two is kept, and splitting never lowers the pair's bound.
-  const auto evaluate = [&](int box, double inherited) {
+  const auto set_motions = [&](int box) {
     for (int k = 0; k < n; ++k)
       d.motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)] = q(box, k);
-    const SschView va = chain.sweep(model, ws, bp.a, la, d.motions, 0, d.spread_a.data());
-    const SschView vb = chain.sweep(model, ws, bp.b, lb, d.motions, 1, d.spread_b.data());
-    d.result[static_cast<std::size_t>(box)] = ssch_distance(va, vb, DistanceOptions{}, nullptr);
+  };
+  // The boxes' volumes, copied out of the chain sweep's buffers (which the next sweep of
+  // the same side overwrites) with their spreads.
+  int volumes = 0;
+  const auto volume = [&](int v) {
+    const auto u = static_cast<std::size_t>(v);
+    return SschView{std::span<const Vec3>(d.volume_points.data() + u * d.cap, d.volume_count[u]), d.volume_radius[u]};
+  };
+  const auto spreads = [&](int v) { return d.volume_spread.data() + static_cast<std::size_t>(v) * d.levels; };
+  const auto keep = [&](SschView v, const double* spread, int levels) {
+    const int k = volumes++;
+    const auto u = static_cast<std::size_t>(k);
+    std::copy(v.points.begin(), v.points.end(), d.volume_points.begin() + static_cast<std::ptrdiff_t>(u * d.cap));
+    d.volume_count[u] = v.points.size();
+    d.volume_radius[u] = v.radius;
+    std::copy(spread, spread + levels, spreads(k));
+    return k;
+  };
+  const auto sweep_side = [&](int side) {
+    const SschView v = side == 0 ? chain.sweep(model, ws, bp.a, la, d.motions, 0, d.spread_a.data())
+                                 : chain.sweep(model, ws, bp.b, lb, d.motions, 1, d.spread_b.data());
+    return keep(v, side == 0 ? d.spread_a.data() : d.spread_b.data(), side == 0 ? la : lb);
+  };
+  // Records box `box`'s bound (its volumes are kept) and the candidate that moves its
+  // volumes most. A sub-box lies in its parent's box, so the parent's bound holds for it
+  // too: the larger of the two is kept, and splitting never lowers the pair's bound.
+  const auto evaluate = [&](int box, double inherited) {
+    const int v[2] = {d.box_volume[static_cast<std::size_t>(2 * box)], d.box_volume[static_cast<std::size_t>(2 * box + 1)]};
+    d.result[static_cast<std::size_t>(box)] = ssch_distance(volume(v[0]), volume(v[1]), DistanceOptions{}, nullptr);
     const double lbd = d.result[static_cast<std::size_t>(box)].lower_bound;
     d.bound[static_cast<std::size_t>(box)] = std::max(lbd >= 0.0 ? lbd : 0.0, inherited);  // NaN becomes 0: it stops
     int best = -1;
     double best_spread = 0.0;
     for (int side = 0; side < 2; ++side) {
       const int body = side == 0 ? bp.a : bp.b;
-      const double* spread = side == 0 ? d.spread_a.data() : d.spread_b.data();
+      const double* spread = spreads(v[side]);
       for (int l = 0; l < (side == 0 ? la : lb); ++l) {
         const int k = d.joint_slot[static_cast<std::size_t>(joint_below(body, l))];
         if (k < 0) continue;
@@ -112,6 +137,9 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   for (int k = 0; k < n; ++k)
     q(0, k) = motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)];
   d.depth[0] = 0;
+  set_motions(0);
+  d.box_volume[0] = sweep_side(0);
+  d.box_volume[1] = sweep_side(1);
   evaluate(0, 0.0);
   int used = 1;
   OpenBoxes open{d.heap.data(), 0, d.bound.data()};
@@ -133,12 +161,39 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
     const int k = d.split[static_cast<std::size_t>(top)];
     const Interval w = q(top, k);
     const double mid = w.lo + 0.5 * (w.hi - w.lo);  // in [lo, hi]: the halves cover w
+    // The split joint's chain: the volume entering the joint is the parent's (the joints
+    // below it keep their intervals), swept once for both halves.
+    const int side = d.side[static_cast<std::size_t>(k)], level = d.level[static_cast<std::size_t>(k)];
+    const int body = side == 0 ? bp.a : bp.b, end = side == 0 ? la : lb;
+    SschView entry;
+    if (options.reuse_chains) {
+      set_motions(top);
+      const SschView below = chain.sweep_from(model, body, ws.shape_volume(body), 0, level, d.motions, side, nullptr, false);
+      std::copy(below.points.begin(), below.points.end(), d.entry.begin());
+      entry = SschView{std::span<const Vec3>(d.entry.data(), below.points.size()), below.radius};
+    }
     for (int c = 0; c < 2; ++c) {
       const int box = used++;
       for (int i = 0; i < n; ++i) q(box, i) = q(top, i);
       q(box, k) = c == 0 ? Interval{w.lo, mid} : Interval{mid, w.hi};
       d.depth[static_cast<std::size_t>(box)] = d.depth[static_cast<std::size_t>(top)] + 1;
       out.depth = std::max(out.depth, d.depth[static_cast<std::size_t>(box)]);
+      set_motions(box);
+      auto& own = d.box_volume[static_cast<std::size_t>(2 * box + side)];
+      auto& other = d.box_volume[static_cast<std::size_t>(2 * box + 1 - side)];
+      if (options.reuse_chains) {
+        double* spread = side == 0 ? d.spread_a.data() : d.spread_b.data();
+        const int parent = d.box_volume[static_cast<std::size_t>(2 * top + side)];
+        std::copy(spreads(parent), spreads(parent) + level, spread);  // the levels below keep theirs
+        const SschView v = std::isfinite(entry.radius)
+                               ? chain.sweep_from(model, body, entry, level, end, d.motions, side, spread)
+                               : SschView{{}, std::numeric_limits<double>::infinity()};  // unbounded: stops
+        own = keep(v, spread, end);
+        other = d.box_volume[static_cast<std::size_t>(2 * top + 1 - side)];
+      } else {
+        own = sweep_side(side);
+        other = sweep_side(1 - side);
+      }
       evaluate(box, d.bound[static_cast<std::size_t>(top)]);
       close_or_open(box);
     }

@@ -36,7 +36,7 @@ SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, in
 }
 
 SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
-                                std::span<const JointMotion> motions, int which, double* spread) {
+                                std::span<const JointMotion> motions, int which, double* spread, bool chain_end) {
   auto& bufs = buffer_[which];
   // Without buffers (a workspace without subdivision): an unbounded volume, which stops.
   if (bufs[0].size() < v.points.size()) return SschView{{}, std::numeric_limits<double>::infinity()};
@@ -100,7 +100,7 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
     if (spread) spread[l] = s;
     double growth = 0.0;
     // Filled at the last level only: a filled volume would cost every joint after it.
-    count = reducer_.reduce(out, static_cast<std::size_t>(r.count), &growth, fill_ && l + 1 == to_level);
+    count = reducer_.reduce(out, static_cast<std::size_t>(r.count), &growth, fill_ && chain_end && l + 1 == to_level);
     radius = radius + r.radius + growth;  // summed as sweep() does: bit-identical volumes
     cur = 1 - cur;
   }

@@ -359,6 +359,18 @@ void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& opt
   d.joint_slot.assign(model.joints().size(), -1);
   d.spread_a.assign(longest, 0.0);
   d.spread_b.assign(longest, 0.0);
+  d.side.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), 0);
+  d.level.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), 0);
+  // Two volumes per box: enough when every box sweeps both sides (SubdivisionOptions::
+  // reuse_chains false); reusing, a box adds one.
+  d.cap = cap;
+  d.levels = longest;
+  d.volume_points.assign(2 * boxes * cap, Vec3::Zero());
+  d.volume_count.assign(2 * boxes, 0);
+  d.volume_radius.assign(2 * boxes, 0.0);
+  d.volume_spread.assign(2 * boxes * longest, 0.0);
+  d.box_volume.assign(2 * boxes, 0);
+  d.entry.assign(cap, Vec3::Zero());
 }
 
 int Workspace::pair_pieces(int pair) const {

@@ -233,6 +233,38 @@ TEST(Subdivision, EveryStoppingPairIsSubdividedOnRequest) {
   EXPECT_GT(raised, 2);
 }
 
+// SubdivisionOptions::reuse_chains: re-sweeping only the split joint's chain, from the
+// volume entering it, gives every pair the bound, witnesses, boxes and depth that
+// sweeping every box whole gives, bit for bit.
+TEST(Subdivision, ReusedChainsGiveTheResultsOfWholeSweeps) {
+  Rng rng(78);
+  long compared = 0, deep = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RandomTree t = make_tree(rng, 3 + trial % 5, trial % 2 == 1);
+    Workspace a(t.model), b(t.model);
+    CycleOptions reuse = subdivided(64);
+    reuse.subdivide_every_stopping_pair = true;
+    CycleOptions whole = reuse;
+    whole.subdivision.reuse_chains = false;
+    const CycleResult ra = run_cycle(t.model, t.state, a, reuse);
+    const CycleResult rb = run_cycle(t.model, t.state, b, whole);
+    ASSERT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
+    ASSERT_EQ(ra.subdivision_boxes, rb.subdivision_boxes) << "trial " << trial;
+    for (std::size_t p = 0; p < a.pairs().size(); ++p) {
+      const PairResult &x = a.pairs()[p], &y = b.pairs()[p];
+      ASSERT_EQ(x.distance.lower_bound, y.distance.lower_bound) << "trial " << trial << " pair " << p;
+      ASSERT_EQ(x.distance.witness_a, y.distance.witness_a);
+      ASSERT_EQ(x.distance.witness_b, y.distance.witness_b);
+      ASSERT_EQ(x.subdivision_boxes, y.subdivision_boxes);
+      ASSERT_EQ(x.subdivision_depth, y.subdivision_depth);
+      compared += x.subdivision_boxes > 0;
+      deep += x.subdivision_depth >= 3;
+    }
+  }
+  EXPECT_GT(compared, 20);
+  EXPECT_GT(deep, 5);  // not vacuous: boxes split several times reuse their parents' chains
+}
+
 TEST(Subdivision, PerCycleBoxLimitBoundsTheWork) {
   Rng rng(75);
   for (int trial = 0; trial < 30; ++trial) {

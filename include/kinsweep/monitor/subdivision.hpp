@@ -22,6 +22,11 @@ struct SubdivisionOptions {
   int max_depth = 24;
   /// Revolute [rad], prismatic [m] and heading [rad] intervals narrower than this are not split.
   double min_width = 1e-6;
+  /// A split box's halves re-sweep only the chain that holds the split joint, from the
+  /// volume entering that joint (the levels below it, and the other chain, are the
+  /// parent's). The volumes are bit-identical to sweeping every box whole (false), at a
+  /// fraction of the cost.
+  bool reuse_chains = true;
 };
 
 /// What the subdivision of one pair found.

@@ -49,9 +49,11 @@ class ChainSweep {
                  int which, double* spread = nullptr);
   /// The same from `v`, a volume of `body` at `from_level` (it must fit the buffers),
   /// down to `to_level`: the rest of a chain whose first levels are already swept.
-  /// `spread` (when given) is indexed by level as in sweep(). Never allocates.
+  /// `spread` (when given) is indexed by level as in sweep(). `chain_end` false: to_level
+  /// is not where the volume is used (a part of a longer sweep), so its reduction is not
+  /// filled, as an intermediate level of the whole sweep is not. Never allocates.
   SschView sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
-                      std::span<const JointMotion> motions, int which, double* spread = nullptr);
+                      std::span<const JointMotion> motions, int which, double* spread = nullptr, bool chain_end = true);
 
  private:
   std::size_t cap_ = 0;
@@ -72,6 +74,16 @@ struct SubdivisionScratch {
   std::vector<JointMotion> motions;    ///< the cycle's motions with one box's intervals
   std::vector<int> joints;             ///< the pair's candidates (joint indices)
   std::vector<Interval JointMotion::*> fields;  ///< per candidate: the interval a box sets
+  std::vector<int> side, level;        ///< per candidate: its chain (0: a, 1: b) and level there
+  /// The boxes' volumes (WorkspaceOptions::max_points_per_volume points each): a box
+  /// refers to one per side, a child shares its parent's for the side it does not split.
+  std::size_t cap = 0, levels = 0;     ///< points per volume; spreads per volume (the longest path)
+  std::vector<Vec3> volume_points;     ///< volume v's points: [v·cap, v·cap + volume_count[v])
+  std::vector<std::size_t> volume_count;
+  std::vector<double> volume_radius;
+  std::vector<double> volume_spread;   ///< volume v's spreads per level: [v·levels, (v+1)·levels)
+  std::vector<int> box_volume;         ///< per box and side: box_volume[2·box + side]
+  std::vector<Vec3> entry;             ///< the volume entering the split joint (cap points)
   std::vector<int> joint_slot;         ///< per joint of the model: its candidate index, -1
   std::vector<double> spread_a, spread_b;  ///< per level of the two chains
 };
