@@ -3,7 +3,7 @@
 // for a configuration at or below the safety distance (docs/false-stops.md).
 //
 //   kinsweep_false_stops [--small] [--states N] [--seed S] [--json FILE] [--refined] [--report] [--robot NAME]
-//                        [--search-scale K] [--boxes N] [--cycle-boxes M]
+//                        [--search-scale K] [--boxes N] [--cycle-boxes M] [--whole-sweeps] [--verdict]
 //
 // --small: 8 states per robot (the ctest run); default 300. --refined: every variant also
 // in the monitor's refinement mode (cycle_options(true)), in columns of its own. --robot:
@@ -12,7 +12,8 @@
 // --boxes, --cycle-boxes: the refined mode's sub-boxes per pair and per cycle
 // (SubdivisionOptions; default 64 and 32). --report: the refined mode re-checks and
 // subdivides every stopping pair (CycleOptions::recheck_every_lifted_pair,
-// subdivide_every_stopping_pair), as `kinsweep sweep` reports do.
+// subdivide_every_stopping_pair), as `kinsweep sweep` reports do. --whole-sweeps and
+// --verdict: see their flags below.
 //
 // A state is a collision-free posture at rest plus random velocities; the braking model
 // (joints/braking.hpp) turns them into the motion set: a box of input intervals, and for
@@ -73,9 +74,19 @@ int refined_cycle_boxes = SubdivisionOptions{}.max_boxes_per_cycle;
 // report does, instead of stopping at the first that confirms STOP (the verdict is the
 // same; its loose-pair count then measures the report's table).
 bool report_mode = false;
+// --whole-sweeps: the refined mode's stopping cycles are timed a second time, interleaved,
+// with every sub-box swept whole (SubdivisionOptions::reuse_chains false): the gain of
+// re-sweeping only the split joint's chain, side by side.
+bool compare_whole_sweeps = false;
+// --verdict: the timed cycles refine only the pairs at or below the safety distance
+// (CycleOptions::refine_below), the verdict cycle of `kinsweep bench`'s Fig. 8 rows, instead
+// of every pair. The verdicts are the same; the stop cycles then show what a stopping
+// cycle costs the real-time loop.
+bool verdict_cycle = false;
 
-CycleOptions cycle_options(bool refined) {
+CycleOptions cycle_options(bool refined, double refine_below = std::numeric_limits<double>::infinity()) {
   CycleOptions options;
+  options.refine_below = refine_below;
   options.subdivision.max_boxes = refined ? refined_boxes : 0;
   options.subdivision.max_boxes_per_cycle = refined_cycle_boxes;
   options.recheck_every_lifted_pair = options.subdivide_every_stopping_pair = refined && report_mode;
@@ -630,6 +641,7 @@ struct ModeStats {
   std::map<std::string, Loose> loose_by_pair = {};
   double cycle_us = 0.0;           ///< median over the states
   double stop_cycle_us = 0.0;      ///< median over the states the one-shot cycle stops
+  double whole_stop_cycle_us = std::numeric_limits<double>::quiet_NaN();  ///< the same, --whole-sweeps
 };
 
 struct Row {
@@ -689,11 +701,11 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
   struct Run {
     std::size_t variant, mode;
     Workspace ws;
-    std::vector<double> cycle_us, stop_cycle_us;
+    std::vector<double> cycle_us, stop_cycle_us, whole_stop_cycle_us;
   };
   std::vector<Run> runs;
   for (std::size_t v = 0; v < variants.size(); ++v)
-    for (std::size_t m = 0; m < modes.size(); ++m) runs.push_back({v, m, Workspace(variants[v].model), {}, {}});
+    for (std::size_t m = 0; m < modes.size(); ++m) runs.push_back({v, m, Workspace(variants[v].model), {}, {}, {}});
   out.rows.resize(variants.size());
   for (std::size_t v = 0; v < variants.size(); ++v) {
     out.rows[v].revolute_op = variants[v].revolute_op;
@@ -710,7 +722,8 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
       Run& run = runs[k];
       const Model& m = variants[run.variant].model;
       const State state = monitor_state(m, kin, s, false);
-      const CycleOptions options = cycle_options(modes[run.mode]);
+      const CycleOptions options =
+          cycle_options(modes[run.mode], verdict_cycle ? m.safety_distance() : std::numeric_limits<double>::infinity());
       const CycleResult r = run_cycle(m, state, run.ws, options);
       if (r.error != StateError::None) throw Error("false_stops: " + robot.name + ": " + describe_error(m, r));
       verdicts[k].stop = r.verdict == Verdict::Stop;
@@ -728,7 +741,16 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
       for (int i = 0; i < kRepeat; ++i) run_cycle(m, state, run.ws, options);
       run.cycle_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / kRepeat);
       // The one-shot run of this variant comes first: its verdict is known here.
-      if (verdicts[k - run.mode].stop) run.stop_cycle_us.push_back(run.cycle_us.back());
+      if (verdicts[k - run.mode].stop) {
+        run.stop_cycle_us.push_back(run.cycle_us.back());
+        if (compare_whole_sweeps && modes[run.mode]) {
+          CycleOptions whole = options;
+          whole.subdivision.reuse_chains = false;
+          const auto t1 = Clock::now();
+          for (int i = 0; i < kRepeat; ++i) run_cycle(m, state, run.ws, whole);
+          run.whole_stop_cycle_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t1).count() / kRepeat);
+        }
+      }
     }
     const auto t0 = Clock::now();
     // The search draws from a stream of its own, so the states do not depend on its size.
@@ -783,6 +805,8 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
   for (const Run& run : runs) {
     out.rows[run.variant].modes[run.mode].cycle_us = median(run.cycle_us);
     out.rows[run.variant].modes[run.mode].stop_cycle_us = median(run.stop_cycle_us);
+    if (!run.whole_stop_cycle_us.empty())
+      out.rows[run.variant].modes[run.mode].whole_stop_cycle_us = median(run.whole_stop_cycle_us);
   }
   return out;
 }
@@ -829,6 +853,17 @@ void print_table(const std::vector<RobotResult>& results) {
               " set, over the pairs that stopped it [mm]; cycle_us: median run_cycle wall time over the states;\n"
               " stop_us: the same over the states the one-shot cycle stops; loose/pairs: stopping pairs the search\n"
               " finds more than 5 cm farther apart than reported, of the stopping pairs searched)\n\n");
+  if (compare_whole_sweeps) {
+    for (const RobotResult& r : results)
+      for (const Row& row : r.rows)
+        for (const ModeStats& m : row.modes)
+          if (m.refined)
+            std::printf("refined stop cycle, %s %s: %.1f us re-sweeping the split chain, %.1f us sweeping every box whole "
+                        "(%.2fx), interleaved\n",
+                        r.robot.name.c_str(), variant_label(row).c_str(), m.stop_cycle_us, m.whole_stop_cycle_us,
+                        m.whole_stop_cycle_us / m.stop_cycle_us);
+    std::printf("\n");
+  }
   // The loose pairs, most frequent first (the issue's §3 tolerance: which pairs remain).
   for (const RobotResult& r : results)
     for (const Row& row : r.rows)
@@ -933,6 +968,10 @@ int main(int argc, char** argv) {
       small = true;
     } else if (!std::strcmp(argv[i], "--report")) {
       report_mode = true;
+    } else if (!std::strcmp(argv[i], "--whole-sweeps")) {
+      compare_whole_sweeps = true;
+    } else if (!std::strcmp(argv[i], "--verdict")) {
+      verdict_cycle = true;
     } else if (!std::strcmp(argv[i], "--refined")) {
       refined = true;
     } else if (!std::strcmp(argv[i], "--states") && i + 1 < argc) {
@@ -951,7 +990,7 @@ int main(int argc, char** argv) {
       refined_cycle_boxes = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr, "usage: %s [--small] [--states N] [--seed S] [--json FILE] [--refined] [--report] [--robot NAME] "
-                   "[--search-scale K] [--boxes N] [--cycle-boxes M]\n",
+                   "[--search-scale K] [--boxes N] [--cycle-boxes M] [--whole-sweeps] [--verdict]\n",
                    argv[0]);
       return 2;
     }
