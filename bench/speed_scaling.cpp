@@ -5,7 +5,8 @@
 // base driving at m·(0.1 m/s, 0.05 rad/s). For each m: the full cycle's verdict, the λ
 // found, the cycles it took and the query's cost, cold (no warm start) and warm (the
 // same query again, the steady state of a slowly changing scene), with every pair exact
-// and with the verdict cycle (exact distances only below the safety distance).
+// with the verdict cycle (exact distances only below the safety distance), and with the
+// verdict cycle ending at the first pair that settles a STOP (CycleOptions::verdict_only).
 //
 //   kinsweep_speed_scaling [--reps N]     (run from the source tree)
 #include <algorithm>
@@ -93,6 +94,18 @@ Figures measure(const Model& model, const State& state, Workspace& ws, const Spe
 
 }  // namespace
 
+// The query's cycles: every pair exact; the verdict cycle (exact only below the safety
+// distance); and the verdict cycle that also ends at the first pair settling a STOP
+// (CycleOptions::verdict_only).
+enum class CycleKind { Exact, Verdict, VerdictOnly };
+const char* name(CycleKind k) { return k == CycleKind::Exact ? "exact" : k == CycleKind::Verdict ? "verdict" : "v-only"; }
+SpeedScalingOptions query_options(const Model& model, CycleKind kind) {
+  SpeedScalingOptions o;
+  if (kind != CycleKind::Exact) o.cycle.refine_below = model.safety_distance();
+  o.cycle.verdict_only = kind == CycleKind::VerdictOnly;
+  return o;
+}
+
 int main(int argc, char** argv) {
   int reps = 200;
   for (int i = 1; i < argc; ++i)
@@ -122,12 +135,11 @@ int main(int argc, char** argv) {
     for (const double m : {0.5, 1.0, 2.0, 4.0, 8.0, 32.0}) {
       const State state = fig8_state(model, doc, m);
       const bool full_safe = run_cycle(model, state, ws).verdict == Verdict::Safe;
-      for (const bool verdict_cycle : {false, true}) {
-        SpeedScalingOptions o;
-        if (verdict_cycle) o.cycle.refine_below = model.safety_distance();
+      for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly}) {
+        const SpeedScalingOptions o = query_options(model, kind);
         const Figures cold = measure(model, state, ws, o, false, reps), warm = measure(model, state, ws, o, true, reps);
         std::printf("%5g %-8s %6s | %-7s %7.4f %6d %10.1f %10.1f | %-7s %7.4f %6d %10.1f %10.1f\n", m,
-                    verdict_cycle ? "verdict" : "exact", full_safe ? "SAFE" : "STOP", "", cold.scale, cold.max_cycles_seen,
+                    name(kind), full_safe ? "SAFE" : "STOP", "", cold.scale, cold.max_cycles_seen,
                     cold.median_us, cold.max_us, "", warm.scale, warm.cycles, warm.median_us, warm.max_us);
       }
     }
@@ -140,12 +152,11 @@ int main(int argc, char** argv) {
     const Model stop_model = load_model("models/justin_like/justin_like.yaml", far);
     Workspace stop_ws(stop_model);
     const State state = fig8_state(stop_model, doc, 1.0);
-    for (const bool verdict_cycle : {false, true}) {
-      SpeedScalingOptions o;
-      if (verdict_cycle) o.cycle.refine_below = stop_model.safety_distance();
+    for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly}) {
+      const SpeedScalingOptions o = query_options(stop_model, kind);
       const Figures cold = measure(stop_model, state, stop_ws, o, false, reps);
       std::printf("%5s %-8s %6s | %-7s %7.4f %6d %10.1f %10.1f |  (safety distance 1 m: nothing certified)\n", "1",
-                  verdict_cycle ? "verdict" : "exact", "STOP", "", cold.scale, cold.max_cycles_seen, cold.median_us,
+                  name(kind), "STOP", "", cold.scale, cold.max_cycles_seen, cold.median_us,
                   cold.max_us);
     }
   } catch (const Error& e) {

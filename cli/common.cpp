@@ -95,6 +95,8 @@ void add_cycle_options(CLI::App& app, CycleOptions& cycle) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--refine-below", cycle.refine_below,
                  "Exact distances only for pairs whose lower bound is at most this [m] (default: all)");
+  app.add_flag("--verdict-only", cycle.verdict_only,
+               "End refinement at the first pair that settles a STOP; later pairs keep certified lower bounds");
   app.add_option("--subdivide", cycle.subdivision.max_boxes,
                  "Split the joint intervals of pairs that would stop into at most this many sub-boxes per pair "
                  "(certified; docs/subdivision.md)")

@@ -593,8 +593,9 @@ class Monitor {
 
 // The cycle keywords of cycle() and speed_scale() as CycleOptions.
 CycleOptions cycle_options(double budget_us, int max_refinements, double refine_below, int subdivide,
-                           int subdivide_cycle) {
+                           int subdivide_cycle, bool verdict_only) {
   CycleOptions o{.budget_us = budget_us, .max_refinements = max_refinements, .refine_below = refine_below};
+  o.verdict_only = verdict_only;
   o.subdivision.max_boxes = subdivide;
   o.subdivision.max_boxes_per_cycle = subdivide_cycle;
   return o;
@@ -762,8 +763,9 @@ The values themselves are checked by cycle() (see the class documentation).
       .def(
           "cycle",
           [](Monitor& self, const std::optional<py::dict>& state, double budget_us, int max_refinements,
-             double refine_below, int subdivide, int subdivide_cycle, bool every_pair, std::optional<double> now) {
-            CycleOptions o = cycle_options(budget_us, max_refinements, refine_below, subdivide, subdivide_cycle);
+             double refine_below, int subdivide, int subdivide_cycle, bool every_pair, bool verdict_only,
+             std::optional<double> now) {
+            CycleOptions o = cycle_options(budget_us, max_refinements, refine_below, subdivide, subdivide_cycle, verdict_only);
             o.recheck_every_lifted_pair = o.subdivide_every_stopping_pair = every_pair;
             return self.cycle(state, o, now);
           },
@@ -771,7 +773,7 @@ The values themselves are checked by cycle() (see the class documentation).
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
           py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
           py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("every_pair") = false,
-          py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
+          py::arg("verdict_only") = false, py::arg("now") = py::none(), R"doc(Runs one monitor cycle on the current state (first set_state(state) when a state
 dict is given): braking intervals, swept volumes, pair distances, verdict.
 The GIL is released while the cycle runs. Returns a kinsweep.CycleResult.
 
@@ -788,6 +790,9 @@ exact distance in order of increasing lower bound, until one of these limits
     every_pair: re-check and subdivide every stopping pair, not only until one
         confirms 'stop' (the verdict is the same; each pair's distance is then as
         tight as the cycle can make it, for reports and planners; it costs more).
+    verdict_only: end the refinement at the first pair that settles 'stop' (not
+        lifted, no subdivision); the pairs after it keep their lower bounds. The same
+        verdict, a cheaper 'stop' cycle.
     now: the current time [s] on the clock of set_point_cloud's capture_time (default:
         the age given there, or time.monotonic()).
 With a point cloud set, every checked body is also checked against it
@@ -797,12 +802,13 @@ With a point cloud set, every checked body is also checked against it
       .def(
           "speed_scale",
           [](Monitor& self, const std::optional<py::dict>& state, int max_cycles, double tolerance, double budget_us,
-             double cycle_budget_us, int max_refinements, double refine_below, int subdivide, int subdivide_cycle) {
+             double cycle_budget_us, int max_refinements, double refine_below, int subdivide, int subdivide_cycle,
+             bool verdict_only) {
             SpeedScalingOptions o;
             o.max_cycles = max_cycles;
             o.tolerance = tolerance;
             o.budget_us = budget_us;
-            o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle);
+            o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle, verdict_only);
             return self.speed_scale(state, o);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("max_cycles") = SpeedScalingOptions{}.max_cycles,
@@ -810,7 +816,7 @@ With a point cloud set, every checked body is also checked against it
           py::arg("cycle_budget_us") = 0.0, py::arg("max_refinements") = -1,
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
           py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
-          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle,
+          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("verdict_only") = false,
           R"doc(The largest fraction λ in [0, 1] of the state's velocities (every joint and the
 vehicle's (v, omega), scaled together) from which braking is certified safe, found by
 bisection over full cycles (docs/speed-scaling.md). First set_state(state) when a state
@@ -824,8 +830,9 @@ or the message naming the joint).
     max_cycles: most cycles evaluated (default 8: λ = 1, six halvings, λ = 0).
     tolerance: stop once the certified λ is this close to an uncertified one above it.
     budget_us: wall-clock budget of the search [µs]; 0: none.
-    cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle: every
-        cycle's options, as budget_us, ... of cycle().
+    cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle,
+        verdict_only: every cycle's options, as budget_us, ... of cycle(). verdict_only
+        makes the uncertified λ cheaper and finds the same λ.
 The monitor keeps the last λ as the next call's warm start (reset_speed_scale()
 forgets it). Afterwards call cycle() before volumes() or sweep_json(). Raises
 kinsweep.Error with a point cloud or tracked objects set (it checks the model's pairs).

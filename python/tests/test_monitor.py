@@ -277,3 +277,13 @@ def test_every_pair_keeps_the_verdict_and_never_lowers_a_distance(monitor):
     assert every.stop == rt.stop
     assert every.pairs_subdivided >= rt.pairs_subdivided
     assert np.all(every.distances >= rt.distances - 1e-12)
+
+
+def test_verdict_only_keeps_the_verdict_with_certified_bounds(monitor):
+    # verdict_only ends the refinement at the first pair that settles 'stop': the same
+    # verdict, and every pair's bound at most the full cycle's exact distance.
+    state = panda_state(velocity=6.0)
+    full = monitor.cycle(state)
+    fast = monitor.cycle(state, verdict_only=True)
+    assert fast.stop == full.stop
+    assert np.all(fast.distances <= full.distances + 1e-12)

@@ -92,3 +92,12 @@ def test_cli_reports_the_same_scale(monitor, tmp_path):
     run = subprocess.run([os.environ["KINSWEEP_CLI"], "check", *common], capture_output=True, text=True, timeout=60)
     assert f"speed scale: {ours['scale']:.4f} of the velocities certified SAFE ({ours['cycles']} cycles" in run.stdout
     assert run.stdout.rstrip().endswith("verdict: STOP")
+
+
+def test_verdict_only_cycles_find_the_same_scale(monitor):
+    state = panda_state(4.0)
+    monitor.reset_speed_scale()
+    plain = monitor.speed_scale(state)
+    monitor.reset_speed_scale()
+    fast = monitor.speed_scale(state, verdict_only=True)
+    assert (fast["scale"], fast["cycles"], fast["verdict"]) == (plain["scale"], plain["cycles"], plain["verdict"])

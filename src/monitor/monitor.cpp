@@ -258,7 +258,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     }
   }
   const bool limited = options.budget_us > 0 || options.max_refinements >= 0;
-  if (limited) {
+  if (limited || options.verdict_only) {
     // Refinement may stop early: refine the smallest bound first. Ties go by index, so
     // the order is deterministic.
     std::sort(order.begin(), order.begin() + candidates,
@@ -273,16 +273,24 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
                       (options.budget_us > 0 && now_us() - start_us >= options.budget_us);
     return out_of_budget;
   };
+  // verdict_only: a pair that stops the robot and that neither the lifted re-check nor a
+  // subdivision can raise settles the verdict (STOP); the rest keep their cheap bounds.
+  const bool may_settle = options.verdict_only && !(options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0);
+  bool settled = false;
   for (int c = 0; c < candidates; ++c) {
     const int p = order[static_cast<std::size_t>(c)];
     PairResult& pr = results[static_cast<std::size_t>(p)];
     // The budget is read before each refinement: a cycle overruns it by at most one GJK run.
-    const bool budget_left = !budget_spent();
+    const bool budget_left = !settled && !budget_spent();
     pr.in_common_frame = false;
     if (budget_left) {
       pr.distance = ssch_distance(volume(p, true), volume(p, false), DistanceOptions{}, &pr.cache);
       ++refined;
       if (!is_exact(pr.distance.status)) pr.distance.distance = pr.distance.lower_bound = std::max(pr.distance.lower_bound, lower[p]);
+      settled = may_settle && !ws.pair_lifted(p) && !(pr.distance.lower_bound > safety);
+    } else if (settled) {
+      pr.distance.status = DistanceStatus::LowerBoundOnly;
+      pr.distance.distance = pr.distance.lower_bound = lower[p];
     } else {
       // Out of budget. Where the sphere bound cannot clear the safety distance, one
       // support scan along the last direction often can: O(points), no iteration.

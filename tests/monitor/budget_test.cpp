@@ -9,7 +9,9 @@
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
 #include "kinsweep/monitor/monitor.hpp"
+#include "support/allocation_count.hpp"
 #include "support/models.hpp"
+#include "support/random_tree.hpp"
 #include "support/sampling.hpp"
 
 namespace kinsweep {
@@ -126,6 +128,35 @@ TEST(Budget, RefineBelowSkipsFarPairsButKeepsTheVerdict) {
     const CycleResult fast = run_cycle(m, s, b, o);
     EXPECT_EQ(full.verdict, fast.verdict);
   }
+}
+
+// CycleOptions::verdict_only: the same verdict as the full cycle on random trees (with
+// lifted pairs on mobile ones) and the Panda, every bound at most the full cycle's exact
+// distance, fewer refinements where a pair settles a STOP, and no allocation.
+TEST(Budget, VerdictOnlyKeepsTheVerdictAndCertifiedBounds) {
+  testing::Rng rng(9);
+  long settled = 0, stops = 0, saved = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    testing::RandomTree t = trial % 4 == 3 ? testing::RandomTree{panda(), random_state(rng, panda())}
+                                           : testing::make_tree(rng, 3 + trial % 5, trial % 2 == 1);
+    Workspace a(t.model), b(t.model);
+    CycleOptions o;
+    o.verdict_only = true;
+    const CycleResult full = run_cycle(t.model, t.state, a);
+    run_cycle(t.model, t.state, b, o);  // warm, as a running monitor is
+    const long before = testing::allocations.load();
+    const CycleResult fast = run_cycle(t.model, t.state, b, o);
+    ASSERT_EQ(testing::allocations.load() - before, 0) << "trial " << trial;
+    ASSERT_EQ(full.verdict, fast.verdict) << "trial " << trial;
+    for (std::size_t p = 0; p < a.pairs().size(); ++p)
+      ASSERT_LE(b.pairs()[p].distance.lower_bound, a.pairs()[p].distance.distance + 1e-12) << "trial " << trial;
+    stops += full.verdict == Verdict::Stop;
+    settled += fast.pairs_bounded > 0;
+    saved += full.pairs_converged - fast.pairs_converged;
+  }
+  std::printf("verdict only: %ld of %ld STOP cycles settled early, %ld refinements saved\n", settled, stops, saved);
+  EXPECT_GT(settled, stops / 3);  // not vacuous: STOP cycles end early
+  EXPECT_GT(saved, 0);
 }
 
 TEST(Budget, WallClockBudgetStillCertifiesEveryPair) {

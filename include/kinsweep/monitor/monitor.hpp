@@ -62,6 +62,12 @@ struct CycleOptions {
   /// stopping pairs, within the same box and time budget, so that each reported distance
   /// is as tight as its boxes make it (reports and planners).
   bool subdivide_every_stopping_pair = false;
+  /// Only the verdict is needed (a speed-scaling probe, a planner's yes/no): refinement
+  /// ends at the first pair whose exact bound stops the robot and that no later step can
+  /// raise (not lifted, and no subdivision), and the pairs after it keep their cheap
+  /// bounds (LowerBoundOnly). The verdict is the same as without; a STOP cycle costs less.
+  /// Candidates are refined smallest bound first, as under a budget, so that pair comes early.
+  bool verdict_only = false;
 };
 
 /// Human-readable description of a cycle error, naming the input.
