@@ -206,6 +206,14 @@ TEST(Subdivision, CycleAllocatesNothingAndIsDeterministic) {
   EXPECT_GT(subdivided_cycles, 3);
 }
 
+// One tree's cycle under two option sets, each in a workspace of its own.
+struct TwoCycles {
+  Workspace a, b;
+  CycleResult ra, rb;
+  TwoCycles(const RandomTree& t, const CycleOptions& oa, const CycleOptions& ob)
+      : a(t.model), b(t.model), ra(run_cycle(t.model, t.state, a, oa)), rb(run_cycle(t.model, t.state, b, ob)) {}
+};
+
 // CycleOptions::subdivide_every_stopping_pair: the pairs after the first one the boxes
 // cannot clear are subdivided too. The verdict is the same, no bound falls (each pair keeps
 // the larger of two certified bounds), and some rise.
@@ -214,12 +222,12 @@ TEST(Subdivision, EveryStoppingPairIsSubdividedOnRequest) {
   int raised = 0, more_pairs = 0;
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 3 + trial % 4, trial % 2 == 1);
-    Workspace a(t.model), b(t.model);
     const CycleOptions o = subdivided(32);
     CycleOptions every = o;
     every.subdivide_every_stopping_pair = true;
-    const CycleResult ra = run_cycle(t.model, t.state, a, o);
-    const CycleResult rb = run_cycle(t.model, t.state, b, every);
+    const TwoCycles two(t, o, every);
+    const Workspace &a = two.a, &b = two.b;
+    const CycleResult &ra = two.ra, &rb = two.rb;
     EXPECT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
     EXPECT_GE(rb.pairs_subdivided, ra.pairs_subdivided);
     more_pairs += rb.pairs_subdivided > ra.pairs_subdivided;
@@ -241,13 +249,13 @@ TEST(Subdivision, ReusedChainsGiveTheResultsOfWholeSweeps) {
   long compared = 0, deep = 0;
   for (int trial = 0; trial < 60; ++trial) {
     RandomTree t = make_tree(rng, 3 + trial % 5, trial % 2 == 1);
-    Workspace a(t.model), b(t.model);
     CycleOptions reuse = subdivided(64);
     reuse.subdivide_every_stopping_pair = true;
     CycleOptions whole = reuse;
     whole.subdivision.reuse_chains = false;
-    const CycleResult ra = run_cycle(t.model, t.state, a, reuse);
-    const CycleResult rb = run_cycle(t.model, t.state, b, whole);
+    const TwoCycles two(t, reuse, whole);
+    const Workspace &a = two.a, &b = two.b;
+    const CycleResult &ra = two.ra, &rb = two.rb;
     ASSERT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
     ASSERT_EQ(ra.subdivision_boxes, rb.subdivision_boxes) << "trial " << trial;
     for (std::size_t p = 0; p < a.pairs().size(); ++p) {
