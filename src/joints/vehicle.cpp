@@ -254,7 +254,7 @@ Isometry vehicle_transform(double s, double alpha) {
 
 bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start) {
   const double lo = std::max(m.fraction.lo, 0.0), hi = std::min(m.fraction.hi, 1.0);
-  if ((lo <= 0.0 && hi >= 1.0) || !(lo <= hi) || m.phi.lo != 0.0 || m.phi.hi != 0.0) return false;
+  if ((lo <= 0.0 && hi >= 1.0) || !(lo <= hi) || !splits_vehicle_arcs(m)) return false;
   *X_start = vehicle_transform(lo * m.s.lo, lo * m.alpha.lo);
   *part = m;
   const double w = hi - lo;

@@ -275,7 +275,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   };
   // verdict_only: a pair that stops the robot and that neither the lifted re-check nor a
   // subdivision can raise settles the verdict (STOP); the rest keep their cheap bounds.
-  const bool may_settle = options.verdict_only && !(options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0);
+  const bool subdividing = options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0;
+  const bool may_settle = options.verdict_only && !subdividing;
   bool settled = false;
   for (int c = 0; c < candidates; ++c) {
     const int p = order[static_cast<std::size_t>(c)];
@@ -336,7 +337,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   // first. One pair that cannot be cleared keeps the verdict at STOP, so the rest stops
   // (unless a report asks for every pair).
   for (PairResult& pr : results) pr.subdivision_boxes = pr.subdivision_depth = 0;
-  if (options.subdivision.max_boxes > 0 && ws.subdivision().max_boxes > 0) {
+  if (subdividing) {
     int stopping = 0;
     for (std::size_t p = 0; p < pairs.size(); ++p)
       if (!(results[p].distance.lower_bound > safety)) order[static_cast<std::size_t>(stopping++)] = static_cast<int>(p);

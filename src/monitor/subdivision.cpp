@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "kinsweep/joints/vehicle.hpp"
+
 namespace kinsweep {
 namespace {
 
@@ -28,17 +30,17 @@ struct OpenBoxes {
 };
 
 // The interval a box splits of a joint of kind `kind` under motion `m` (null: none): a
-// revolute or prismatic joint's coordinate; a vehicle's part of its braking arcs
-// (vehicle_arc_part; where phi = [0, 0]), else its heading change. Q_circ (eq. (21)) over s × A is
-// the union over A = ∪ A_i and over the arc's parts, and every vehicle operation covers
-// Q_circ of the box it is given, so the halves cover the motions as a coordinate's halves
-// do (docs/subdivision.md#vehicles).
+// revolute or prismatic joint's coordinate; a vehicle's part of its braking arcs where
+// vehicle_arc_part() applies, else its heading change. Q_circ (eq. (21)) over s × A is the
+// union over A = ∪ A_i and over the arcs' parts, and every vehicle operation covers Q_circ
+// of the box it is given, so the halves cover the motions as a coordinate's halves do
+// (docs/subdivision.md#vehicles).
 Interval JointMotion::*split_field(const JointMotion& m, JointKind kind) {
   switch (kind) {
     case JointKind::Revolute:
     case JointKind::Prismatic: return &JointMotion::q;
     case JointKind::Vehicle:
-      return m.phi.lo == 0.0 && m.phi.hi == 0.0 ? &JointMotion::fraction : &JointMotion::alpha;
+      return splits_vehicle_arcs(m) ? &JointMotion::fraction : &JointMotion::alpha;
     default: return nullptr;
   }
 }

@@ -67,7 +67,7 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
         double far = 0.0;
         for (std::size_t k = 0; k < count; ++k) far = std::max(far, in[k].head<2>().squaredNorm());
         rho = std::sqrt(far);
-        s = m.phi.lo == 0.0 && m.phi.hi == 0.0
+        s = splits_vehicle_arcs(m)
                 ? (m.fraction.hi - m.fraction.lo) * (std::max(std::abs(m.s.lo), std::abs(m.s.hi)) +
                                                      std::max(std::abs(m.alpha.lo), std::abs(m.alpha.hi)) * rho)
                 : (m.alpha.hi - m.alpha.lo) * rho;

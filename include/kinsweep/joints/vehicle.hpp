@@ -39,6 +39,10 @@ Isometry omni_vehicle_transform(double phi, double s, double alpha);
 /// whole arc; returns false otherwise: then sweep m itself (its whole arcs contain the part).
 bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start);
 
+/// Whether vehicle_arc_part() can split m's arcs into parts: phi = [0, 0]. Otherwise a
+/// subdivision splits the heading change instead.
+inline bool splits_vehicle_arcs(const JointMotion& m) { return m.phi.lo == 0.0 && m.phi.hi == 0.0; }
+
 /// How far the start of any corner's part, X_veh(λ0·s', λ0·α'), moves a point y of the
 /// part's motions from X_start·y, for |y_xy| <= reach (the vehicle frame's x-y distance):
 ///   λ0·(w_s + λ0·max|s|·w_α/2) + λ0·w_α·reach

@@ -47,8 +47,9 @@ struct SubdivisionResult {
 /// volume most (interval width × reach), until every sub-box is farther than `safety`
 /// (certified), a box cannot be split (max_depth, min_width, no moving 1-DOF joint), the
 /// limit is reached, or clock_us() passes deadline_us (read before each split; null:
-/// steady_clock). A vehicle's heading change is split as a 1-DOF interval is; its arc
-/// length, location and orientation joints are swept whole. Never allocates, never throws.
+/// steady_clock). A vehicle splits the part of its braking arcs (vehicle_arc_part), or its
+/// heading change where it travels in a direction φ ≠ 0; location and orientation joints
+/// are swept whole. Never allocates, never throws.
 SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)());

@@ -40,9 +40,11 @@ class ChainSweep {
   /// its level-0 volume in `ws` under `motions` (one per joint of the model), into buffer
   /// `which` (0 or 1: the two sides of a pair). With `spread`, spread[l] receives how far
   /// the joint between levels l and l+1 moves the volume: interval width × farthest
-  /// point from the axis for a revolute joint, the width for a prismatic one; for a vehicle, the
-  /// path of its farthest point from the z axis (|s| + |α|·ρ) × the part of its arc
-  /// where (s, α) is a point, else the heading change's width × ρ; 0 for the others. The view is valid until the next sweep into the same buffer. Never allocates.
+  /// point from the axis for a revolute joint, the width for a prismatic one; for a
+  /// vehicle, the width of its part of the arcs × the path of its farthest point ρ from
+  /// the z axis (max|s| + max|α|·ρ) where splits_vehicle_arcs(), else the heading change's
+  /// width × ρ; 0 for the others. The view is valid until the next sweep into the same
+  /// buffer. Never allocates.
   /// A ChainSweep without buffers (default-constructed: a Workspace without subdivision)
   /// returns an empty view of infinite radius, which any distance query reads as contact.
   SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
