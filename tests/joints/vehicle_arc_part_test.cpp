@@ -9,34 +9,21 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "kinsweep/joints/vehicle.hpp"
+#include "support/circular_braking.hpp"
 #include "support/containment.hpp"
 
 namespace kinsweep {
 namespace {
 
+using testing::circular;
 using testing::ContainmentStats;
 using testing::log_uniform;
 using testing::uniform_real;
-constexpr double kPi = std::numbers::pi;
-
-// The braking arc as a rotation about the instantaneous centre, independent of
-// vehicle_transform's sinc form; the Taylor series for tiny turns.
-Vec3 on_arc(double s, double a, const Vec3& p) {
-  Vec3 c;
-  if (std::abs(a) < 1e-5) {
-    c = Vec3(s * (1 - a * a / 6), s * (a / 2 - a * a * a / 24), 0);
-  } else {
-    const double h = std::sin(a / 2);
-    c = Vec3(s / a * std::sin(a), s / a * 2 * h * h, 0);
-  }
-  return Vec3(std::cos(a) * p.x() - std::sin(a) * p.y(), std::sin(a) * p.x() + std::cos(a) * p.y(), p.z()) + c;
-}
 
 Interval draw_box_side(std::mt19937_64& rng, int c, double extent) {
   const double a = uniform_real(rng, -extent, extent), b = uniform_real(rng, -extent, extent);
@@ -122,7 +109,7 @@ ContainmentStats arc_part_monte_carlo(const std::string& label, const JointOpera
       const double lambda = pick(rng, m.fraction, k % 3);
       const double s = pick(rng, m.s, (k / 3) % 3), a = pick(rng, m.alpha, (k / 9) % 3);
       ContainmentStats one;
-      one.check(v.view(), on_arc(lambda * s, lambda * a, p), scale);
+      one.check(v.view(), circular(0.0, lambda * s, lambda * a, p), scale);
       total.merge(one);
       if (k % 3 == 2 && m.fraction.hi > m.fraction.lo) interior.merge(one);
     }

@@ -13,36 +13,21 @@
 #include "kinsweep/joints/prismatic.hpp"
 #include "kinsweep/joints/revolute.hpp"
 #include "kinsweep/joints/vehicle.hpp"
+#include "support/circular_braking.hpp"
 #include "support/containment.hpp"
 
 namespace kinsweep {
 namespace {
 
 using testing::apply_checked;
+using testing::circular;
+using testing::rot_z;
 using testing::ContainmentStats;
 using testing::log_uniform;
 using testing::ssch_excess;
 using testing::SweepResult;
 using testing::uniform_real;
 constexpr double kPi = std::numbers::pi;
-
-Vec3 rot_z(double a, const Vec3& p) {
-  return {std::cos(a) * p.x() - std::sin(a) * p.y(), std::sin(a) * p.x() + std::cos(a) * p.y(), p.z()};
-}
-
-// Circular braking in ICR form: the reference point runs on a circle of radius s/a
-// tangent to direction φ; for tiny a, the Taylor series. Independent of eq. (20)'s
-// sinc form used by the library.
-Vec3 circular(double phi, double s, double a, const Vec3& p) {
-  Vec3 c;
-  if (std::abs(a) < 1e-5) {
-    c = Vec3(s * (1 - a * a / 6), s * (a / 2 - a * a * a / 24), 0);
-  } else {
-    const double h = std::sin(a / 2);
-    c = Vec3(s / a * std::sin(a), s / a * 2 * h * h, 0);  // 1 − cos a without cancellation
-  }
-  return rot_z(a, p) + rot_z(phi, c);
-}
 
 JointMotion vehicle_motion(Interval s, Interval alpha, Interval phi = {}) {
   JointMotion m;
