@@ -12,7 +12,7 @@ void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, doubl
   Vec3* dst = pool_.data() + to.offset;
   double growth = 0.0;
   const double reduction_before = flops_ ? reducer_.work().flops() : 0.0;
-  to.count = reducer_.reduce(dst, count, &growth, fill);
+  to.count = to.unreduced && count <= to.capacity ? count : reducer_.reduce(dst, count, &growth, fill);
   to.radius = from.radius + extra + growth;
   if (to.bounded) to.bounds = bounding_sphere(SschView{std::span<const Vec3>(dst, to.count), to.radius}, &to.box);
   if (flops_) [[unlikely]] count_slot(to, count, reduction_before);

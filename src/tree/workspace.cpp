@@ -15,6 +15,8 @@ namespace kinsweep {
 
 namespace {
 
+constexpr std::size_t kPieceUnreduced = 4;  // a lifted piece keeps up to this many times the cap
+
 // Joint kinds a fixed body is lifted through: the mobile-base chain, whose operations
 // multiply the points of every body riding on it.
 bool liftable_kind(JointKind kind) {
@@ -246,6 +248,11 @@ Workspace::SlotPlan Workspace::plan_slots(const Model& model, const WorkspaceOpt
       plan.piece_bases.emplace_back(base, std::move(piece));
       const int last = lift_chain(l, base, capacity, false, piece_steps_);  // on demand: lifted_pieces()
       slots_[static_cast<std::size_t>(last)].bounded = true;
+      // A piece is a few points, lifted only in stopping cycles: up to kPieceUnreduced × the
+      // cap, its last volume keeps every point, which costs its distance query less than
+      // the reduction would cost, and adds no growth.
+      Slot& lifted = slots_[static_cast<std::size_t>(last)];
+      lifted.unreduced = plan.cap != 0 && lifted.capacity <= kPieceUnreduced * plan.cap;
       piece_slot_.push_back(last);
     }
     set.steps = static_cast<int>(piece_steps_.size()) - set.first_step;

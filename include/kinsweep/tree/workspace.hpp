@@ -196,6 +196,7 @@ class Workspace {
     BoundingBox box;
     bool swept = false;  // computed by sweep() (or constant, level 0)
     bool bounded = false;  // its bounding sphere is kept (the pair table reads it)
+    bool unreduced = false;  // keeps every point written (its capacity holds them)
     int epoch = -1;        // on-demand volumes (swept == false): the cycle that computed it
   };
   SschView slot_view(int slot) const;
