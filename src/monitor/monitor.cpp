@@ -366,7 +366,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
           pr.distance.lower_bound = pr.distance.distance = sub.lower_bound;
           pr.distance.status = DistanceStatus::LowerBoundOnly;
         }
-        pr.in_common_frame = true;
+        pr.in_common_frame = !sub.in_pair_frame;
         pr.lifted_pieces = 0;
       }
       if (!sub.certified && !options.subdivide_every_stopping_pair) break;

@@ -81,6 +81,18 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
       }
     }
   }
+  // A lifted pair (SubdivisionOptions::lifted_frame): the moving side, the level of the
+  // pair's frame in its path, and the lifted obstacle there (swept by sweep()).
+  int lift_side = -1, lift_level = 0;
+  SschView lifted_obstacle;
+  if (options.lifted_frame && ws.pair_lifted(pair)) {
+    lift_side = ws.pair_lifted_body(pair) == bp.a ? 1 : 0;
+    const auto path = model.body_path(lift_side == 0 ? bp.a : bp.b);
+    const int end = lift_side == 0 ? la : lb;
+    while (lift_level < end && path[static_cast<std::size_t>(lift_level)] != ws.pair_frame(pair)) ++lift_level;
+    lifted_obstacle = lift_side == 0 ? ws.pair_volume_b(pair) : ws.pair_volume_a(pair);
+    if (lift_level == end) lift_side = -1;  // the pair's frame is not below the common frame
+  }
   const auto mj = static_cast<std::size_t>(std::max(d.max_joints, 1));
   auto q = [&](int box, int k) -> Interval& { return d.q[static_cast<std::size_t>(box) * mj + static_cast<std::size_t>(k)]; };
 
@@ -117,6 +129,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   const auto evaluate = [&](int box, double inherited) {
     const int v[2] = {d.box_volume[static_cast<std::size_t>(2 * box)], d.box_volume[static_cast<std::size_t>(2 * box + 1)]};
     d.result[static_cast<std::size_t>(box)] = ssch_distance(volume(v[0]), volume(v[1]), DistanceOptions{}, nullptr);
+    d.in_pair_frame[static_cast<std::size_t>(box)] = 0;
     const double lbd = d.result[static_cast<std::size_t>(box)].lower_bound;
     d.bound[static_cast<std::size_t>(box)] = std::max(lbd >= 0.0 ? lbd : 0.0, inherited);  // NaN becomes 0: it stops
     int best = -1;
@@ -134,6 +147,28 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
       }
     }
     d.split[static_cast<std::size_t>(box)] = best;
+  };
+
+  // The moving body's volume `v` in the pair's frame against the lifted obstacle, and
+  // against its pieces where the whole one is not enough: the larger of the two bounds.
+  // Each holds for every configuration of the box, since the lifted obstacle and the
+  // union of its pieces contain every inverse motion of the base's whole intervals, of
+  // which the box's are a part (docs/subdivision.md#lifted-pairs).
+  const auto lifted_check = [&](SschView v) {
+    const bool moving_a = lift_side == 0;
+    DistanceResult best = moving_a ? ssch_distance(v, lifted_obstacle, DistanceOptions{}, nullptr)
+                                   : ssch_distance(lifted_obstacle, v, DistanceOptions{}, nullptr);
+    if (best.lower_bound > safety) return best;
+    const auto pieces = lifted_pieces(model, ws, pair);
+    DistanceResult least;
+    bool raised = !pieces.empty();
+    for (std::size_t i = 0; i < pieces.size() && raised; ++i) {
+      const DistanceResult r = moving_a ? ssch_distance(v, pieces[i].volume, DistanceOptions{}, nullptr)
+                                        : ssch_distance(pieces[i].volume, v, DistanceOptions{}, nullptr);
+      raised = r.lower_bound > best.lower_bound;  // else the pieces cannot raise it (NaN too)
+      if (i == 0 || r.lower_bound < least.lower_bound) least = r;
+    }
+    return raised ? least : best;
   };
 
   for (int k = 0; k < n; ++k)
@@ -187,11 +222,31 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
         double* spread = side == 0 ? d.spread_a.data() : d.spread_b.data();
         const int parent = d.box_volume[static_cast<std::size_t>(2 * top + side)];
         std::copy(spreads(parent), spreads(parent) + level, spread);  // the levels below keep theirs
-        const SschView v = std::isfinite(entry.radius)
-                               ? chain.sweep_from(model, body, entry, level, end, d.motions, side, spread)
-                               : SschView{{}, std::numeric_limits<double>::infinity()};  // unbounded: stops
-        own = keep(v, spread, end);
         other = d.box_volume[static_cast<std::size_t>(2 * top + 1 - side)];
+        double inherited = d.bound[static_cast<std::size_t>(top)];
+        if (!std::isfinite(entry.radius)) {
+          own = keep(SschView{{}, std::numeric_limits<double>::infinity()}, spread, end);  // unbounded: stops
+        } else if (side == lift_side && level < lift_level) {
+          // Split below the pair's frame: the lifted check first, on the way.
+          const SschView low = chain.sweep_from(model, body, entry, level, lift_level, d.motions, side, spread, false);
+          const DistanceResult lifted = lifted_check(low);
+          if (lifted.lower_bound > safety) {  // the parent's bound is at most the safety distance
+            own = keep(low, spread, end);  // certified: never split again, so its spreads are not read
+            d.result[static_cast<std::size_t>(box)] = lifted;
+            d.in_pair_frame[static_cast<std::size_t>(box)] = 1;
+            d.bound[static_cast<std::size_t>(box)] = lifted.lower_bound;
+            d.split[static_cast<std::size_t>(box)] = -1;
+            close_or_open(box);
+            continue;
+          }
+          if (lifted.lower_bound > inherited) inherited = lifted.lower_bound;  // NaN is not
+          own = keep(chain.sweep_from(model, body, low, lift_level, end, d.motions, side, spread), spread, end);
+        } else {
+          own = keep(chain.sweep_from(model, body, entry, level, end, d.motions, side, spread), spread, end);
+        }
+        evaluate(box, inherited);
+        close_or_open(box);
+        continue;
       } else {
         own = sweep_side(side);
         other = sweep_side(1 - side);
@@ -209,6 +264,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   out.certified = open.size == 0;
   out.distance = d.result[static_cast<std::size_t>(nearest)];
   out.lower_bound = d.bound[static_cast<std::size_t>(nearest)];
+  out.in_pair_frame = d.in_pair_frame[static_cast<std::size_t>(nearest)] != 0;
   for (int k = 0; k < n; ++k) d.joint_slot[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])] = -1;
   return out;
 }

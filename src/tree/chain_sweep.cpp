@@ -41,7 +41,7 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
   // Without buffers (a workspace without subdivision): an unbounded volume, which stops.
   if (bufs[0].size() < v.points.size()) return SschView{{}, std::numeric_limits<double>::infinity()};
   int cur = 0;
-  std::copy(v.points.begin(), v.points.end(), bufs[cur].begin());
+  if (v.points.data() != bufs[cur].data()) std::copy(v.points.begin(), v.points.end(), bufs[cur].begin());
   std::size_t count = v.points.size();
   double radius = v.radius;
   const auto path = model.body_path(body);

@@ -360,6 +360,7 @@ void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& opt
   d.split.assign(boxes, -1);
   d.heap.assign(boxes, 0);
   d.result.assign(boxes, DistanceResult{});
+  d.in_pair_frame.assign(boxes, 0);
   d.motions.assign(model.joints().size(), JointMotion{});
   d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
   d.fields.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), &JointMotion::q);

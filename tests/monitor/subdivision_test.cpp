@@ -251,6 +251,7 @@ TEST(Subdivision, ReusedChainsGiveTheResultsOfWholeSweeps) {
     RandomTree t = make_tree(rng, 3 + trial % 5, trial % 2 == 1);
     CycleOptions reuse = subdivided(64);
     reuse.subdivide_every_stopping_pair = true;
+    reuse.subdivision.lifted_frame = false;  // the whole sweeps have no lifted check
     CycleOptions whole = reuse;
     whole.subdivision.reuse_chains = false;
     const TwoCycles two(t, reuse, whole);
@@ -271,6 +272,61 @@ TEST(Subdivision, ReusedChainsGiveTheResultsOfWholeSweeps) {
   }
   EXPECT_GT(compared, 20);
   EXPECT_GT(deep, 5);  // not vacuous: boxes split several times reuse their parents' chains
+}
+
+// SubdivisionOptions::lifted_frame on mobile bases with fixed obstacles: sub-boxes that
+// split the arm are checked in the frame below the base, against the lifted obstacle and
+// its pieces, first. No sampled configuration of the whole motion box comes nearer than
+// a subdivided lifted pair's bound, and some pairs end with a bound from that frame.
+TEST(Subdivision, LiftedPairsCheckedBelowTheBaseStayConservative) {
+  Rng rng(79);
+  long checks = 0, lifted_pairs = 0, in_pair_frame = 0, stops_on = 0, stops_off = 0;
+  std::vector<double> gaps;  // per pair: the nearest sampled distance above the bound
+  const int per_pair = scaled(200, 20);
+  for (int trial = 0; trial < 120; ++trial) {
+    RandomTree t = make_tree(rng, 2 + trial % 5, true);
+    CycleOptions on = subdivided(64);
+    on.subdivide_every_stopping_pair = true;
+    CycleOptions off = on;
+    off.subdivision.lifted_frame = false;
+    const TwoCycles two(t, on, off);
+    const Workspace& ws = two.a;
+    stops_on += two.ra.verdict == Verdict::Stop;
+    stops_off += two.rb.verdict == Verdict::Stop;
+    if (two.ra.verdict == Verdict::Safe) {
+      for (const PairResult& pr : ws.pairs()) ASSERT_GT(pr.distance.lower_bound, t.model.safety_distance());
+    }
+    const auto joints = t.model.joints();
+    const auto pairs = t.model.pairs();
+    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+      const PairResult& pr = ws.pairs()[p];
+      if (pr.subdivision_boxes == 0 || !ws.pair_lifted(p)) continue;
+      ++lifted_pairs;
+      if (!pr.in_common_frame) {
+        ++in_pair_frame;
+        EXPECT_EQ(ws.distance_frame(p), ws.pair_frame(p));
+      }
+      const double reported = pr.distance.lower_bound;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < per_pair; ++k) {
+        std::vector<Isometry> config(joints.size(), Isometry::Identity());
+        for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
+        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
+        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        ASSERT_GE(exact, reported - 1e-9 * (1.0 + exact)) << "trial " << trial << " pair " << p;
+        nearest = std::min(nearest, exact);
+        ++checks;
+      }
+      gaps.push_back(nearest - reported);
+    }
+  }
+  std::sort(gaps.begin(), gaps.end());
+  const double median_gap = gaps.empty() ? 0.0 : gaps[gaps.size() / 2];
+  std::printf("lifted subdivision: %ld lifted pairs subdivided, %ld ending with a bound below the base; stops %ld "
+              "with the lifted check, %ld without; %ld distance checks, sampled minus bound: least %.4f, median %.4f m\n",
+              lifted_pairs, in_pair_frame, stops_on, stops_off, checks, gaps.empty() ? 0.0 : gaps.front(), median_gap);
+  EXPECT_GE(lifted_pairs, 10);
+  EXPECT_GT(in_pair_frame, 0);  // not vacuous: boxes are certified below the base
 }
 
 TEST(Subdivision, PerCycleBoxLimitBoundsTheWork) {

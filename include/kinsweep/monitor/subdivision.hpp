@@ -27,6 +27,13 @@ struct SubdivisionOptions {
   /// parent's). The volumes are bit-identical to sweeping every box whole (false), at a
   /// fraction of the cost.
   bool reuse_chains = true;
+  /// A lifted pair's sub-box that splits only joints below the pair's frame (the arm, not
+  /// the mobile base) is first checked in that frame, against the lifted obstacle and its
+  /// pieces: the moving chain then stops below the base, whose operation and reduction
+  /// cost most of a sub-box. Only a box that check leaves at or below the safety distance
+  /// is swept on to the common frame, keeping the larger bound (docs/subdivision.md#lifted-pairs).
+  /// With reuse_chains only.
+  bool lifted_frame = true;
 };
 
 /// What the subdivision of one pair found.
@@ -40,6 +47,9 @@ struct SubdivisionResult {
   int boxes = 0;            ///< sub-boxes swept (the unsplit box counts as one)
   int depth = 0;            ///< most halvings of a sub-box
   bool certified = false;   ///< every sub-box is farther than the safety distance
+  /// `distance` is in the pair's frame (Workspace::pair_frame), from a box certified there
+  /// (SubdivisionOptions::lifted_frame), not in the common frame.
+  bool in_pair_frame = false;
 };
 
 /// Splits pair `pair`'s motion box (from ws.motions(), after sweep()) into at most

@@ -73,6 +73,7 @@ struct SubdivisionScratch {
   std::vector<double> bound;           ///< per box: certified lower bound of the pair's distance
   std::vector<int> depth, split, heap;  ///< per box: halvings, candidate to split next (-1: none); open boxes
   std::vector<DistanceResult> result;  ///< per box
+  std::vector<unsigned char> in_pair_frame;  ///< per box: result is in the pair's frame (a lifted check)
   std::vector<JointMotion> motions;    ///< the cycle's motions with one box's intervals
   std::vector<int> joints;             ///< the pair's candidates (joint indices)
   std::vector<Interval JointMotion::*> fields;  ///< per candidate: the interval a box sets
