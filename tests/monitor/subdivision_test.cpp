@@ -26,6 +26,16 @@ namespace {
 
 using namespace kinsweep::testing;
 
+// The exact distance of pair `pair` in one configuration sampled from `motions`.
+double sampled_distance(Rng& rng, const Model& model, std::span<const JointMotion> motions, int pair) {
+  const auto joints = model.joints();
+  std::vector<Isometry> config(joints.size(), Isometry::Identity());
+  for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], motions[j]);
+  const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
+  const Ssch a = placed(model, bp.a, config), b = placed(model, bp.b, config);
+  return std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+}
+
 CycleOptions subdivided(int boxes) {
   CycleOptions o;
   o.subdivision.max_boxes = boxes;
@@ -126,7 +136,6 @@ TEST(Subdivision, SubdividedBoundsAreAtMostTheSampledDistance) {
     if (r.verdict == Verdict::Safe) {
       for (const PairResult& pr : ws.pairs()) ASSERT_GT(pr.distance.lower_bound, t.model.safety_distance());
     }
-    const auto joints = t.model.joints();
     const auto pairs = t.model.pairs();
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
       const PairResult& pr = ws.pairs()[p];
@@ -137,10 +146,7 @@ TEST(Subdivision, SubdividedBoundsAreAtMostTheSampledDistance) {
       if (reported > one.pairs()[p].distance.lower_bound + 1e-12) ++raised, gained += reported - one.pairs()[p].distance.lower_bound;
       if (reported > t.model.safety_distance()) ++cleared;
       for (int k = 0; k < per_pair; ++k) {
-        std::vector<Isometry> config(joints.size(), Isometry::Identity());
-        for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
-        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
-        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        const double exact = sampled_distance(rng, t.model, ws.motions(), p);
         ASSERT_GE(exact, reported - 1e-9 * (1.0 + exact)) << "trial " << trial << " pair " << p;
         ++checks;
       }
@@ -296,7 +302,6 @@ TEST(Subdivision, LiftedPairsCheckedBelowTheBaseStayConservative) {
     if (two.ra.verdict == Verdict::Safe) {
       for (const PairResult& pr : ws.pairs()) ASSERT_GT(pr.distance.lower_bound, t.model.safety_distance());
     }
-    const auto joints = t.model.joints();
     const auto pairs = t.model.pairs();
     for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
       const PairResult& pr = ws.pairs()[p];
@@ -309,10 +314,7 @@ TEST(Subdivision, LiftedPairsCheckedBelowTheBaseStayConservative) {
       const double reported = pr.distance.lower_bound;
       double nearest = std::numeric_limits<double>::infinity();
       for (int k = 0; k < per_pair; ++k) {
-        std::vector<Isometry> config(joints.size(), Isometry::Identity());
-        for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
-        const Ssch a = placed(t.model, pairs[p].a, config), b = placed(t.model, pairs[p].b, config);
-        const double exact = std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius);
+        const double exact = sampled_distance(rng, t.model, ws.motions(), p);
         ASSERT_GE(exact, reported - 1e-9 * (1.0 + exact)) << "trial " << trial << " pair " << p;
         nearest = std::min(nearest, exact);
         ++checks;
