@@ -42,8 +42,9 @@ struct SubdivisionResult {
   /// the sub-boxes of each one's bound (at least its enclosing boxes' bounds, which hold
   /// for it too), so it never decreases as boxes are split.
   double lower_bound = 0.0;
-  DistanceResult distance;  ///< of the sub-box that attains it, in the common frame (its
-                            ///< lower_bound may be below `lower_bound`: an enclosing box's is larger)
+  DistanceResult distance;  ///< of the sub-box that attains it, in the common frame unless
+                            ///< in_pair_frame (its lower_bound may be below `lower_bound`: an
+                            ///< enclosing box's is larger)
   int boxes = 0;            ///< sub-boxes swept (the unsplit box counts as one)
   int depth = 0;            ///< most halvings of a sub-box
   bool certified = false;   ///< every sub-box is farther than the safety distance
@@ -59,7 +60,8 @@ struct SubdivisionResult {
 /// limit is reached, or clock_us() passes deadline_us (read before each split; null:
 /// steady_clock). A vehicle splits the part of its braking arcs (vehicle_arc_part), or its
 /// heading change where it travels in a direction φ ≠ 0; location and orientation joints
-/// are swept whole. Never allocates, never throws.
+/// are swept whole. A lifted pair's boxes that split joints below its frame are checked
+/// there first (SubdivisionOptions::lifted_frame). Never allocates, never throws.
 SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)());

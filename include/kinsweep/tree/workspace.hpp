@@ -28,11 +28,12 @@ struct PairResult {
   /// A lifted pair (WorkspaceOptions::lift_fixed_bodies) whose lifted distance would stop
   /// the robot is checked again in its common frame, and keeps the larger bound: then
   /// true, and `distance` and its witnesses are in the common frame (so too after a
-  /// subdivision, which works in the common frame).
+  /// subdivision, unless its nearest box was certified in pair_frame(), see
+  /// SubdivisionOptions::lifted_frame).
   bool in_common_frame = false;
   DistanceCache common_cache;  ///< warm start of that check
   /// Sub-boxes this cycle's subdivision swept for the pair (0: not subdivided) and their
-  /// deepest halving; `distance` is then the subdivision's, in the common frame.
+  /// deepest halving; `distance` is then the subdivision's, in distance_frame().
   int subdivision_boxes = 0;
   int subdivision_depth = 0;
   /// Pieces the lifted body was checked as this cycle (WorkspaceOptions::lift_piece_extent;
