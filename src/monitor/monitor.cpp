@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "kinsweep/joints/braking.hpp"
+#include "pair_bounds.hpp"
 
 namespace kinsweep {
 
@@ -161,24 +162,6 @@ CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, con
 
 namespace {
 
-// Gap of the two bounding spheres: a certified lower bound of the SSCH distance, O(1).
-double sphere_lower_bound(const BoundingSphere& sa, const BoundingSphere& sb) {
-  const double lb = (sb.center - sa.center).norm() - sa.radius - sb.radius;
-  return lb > 0.0 ? lb : 0.0;  // NaN (non-finite volumes) becomes 0: refine, or stop
-}
-
-// Gap of the two bounding boxes, the same for axis-aligned boxes, O(1). The boxes are
-// padded for rounding; the sum of squares rounds by a few ulps, taken off.
-double box_lower_bound(const BoundingBox& a, const BoundingBox& b) {
-  double sum = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double gap = std::max({0.0, b.lo[i] - a.hi[i], a.lo[i] - b.hi[i]});
-    sum += gap * gap;
-  }
-  const double lb = std::sqrt(sum) * (1.0 - 1e-12);
-  return lb > 0.0 ? lb : 0.0;  // NaN becomes 0
-}
-
 // Support gap along the last separating direction: a certified lower bound for any
 // direction (docs/realtime.md), O(points). Used where no exact distance is computed.
 double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
@@ -192,31 +175,6 @@ double support_lower_bound(SschView a, SschView b, const Vec3& direction) {
   const double scale = std::max({std::abs(max_a), std::abs(min_b), 1.0});
   const double lb = min_b - max_a - a.radius - b.radius - 1e-12 * scale;
   return lb > 0.0 ? lb : 0.0;
-}
-
-// Pair `pair`'s lifted body as pieces (WorkspaceOptions::lift_piece_extent) against the
-// moving body's volume in the pair frame. The pieces cover the body, so the least of
-// their distances is a certified bound of the pair's. It is written to `out` (true) only
-// when it beats `beat`; the first piece at or below `beat` ends the check (false), as the
-// pair's bound could not rise. `runs` counts the GJK runs.
-bool piece_distance(const Model& model, Workspace& ws, int pair, double beat, DistanceResult& out, int& runs) {
-  const auto pieces = lifted_pieces(model, ws, pair);
-  if (pieces.empty()) return false;
-  const bool lifted_a = ws.pair_lifted_body(pair) == model.pairs()[static_cast<std::size_t>(pair)].a;
-  const SschView moving = lifted_a ? ws.pair_volume_b(pair) : ws.pair_volume_a(pair);
-  const BoundingSphere& sphere = lifted_a ? ws.pair_bounds_b(pair) : ws.pair_bounds_a(pair);
-  const BoundingBox& box = lifted_a ? ws.pair_box_b(pair) : ws.pair_box_a(pair);
-  double least = std::numeric_limits<double>::infinity();
-  for (const Workspace::LiftedPiece& piece : pieces) {
-    // A piece whose O(1) bound is already above the least found cannot lower it.
-    if (std::max(sphere_lower_bound(piece.bounds, sphere), box_lower_bound(piece.box, box)) >= least) continue;
-    const DistanceResult d = lifted_a ? ssch_distance(piece.volume, moving, DistanceOptions{}, nullptr)
-                                      : ssch_distance(moving, piece.volume, DistanceOptions{}, nullptr);
-    ++runs;
-    if (!(d.lower_bound > beat)) return false;  // NaN too
-    if (d.lower_bound < least) least = d.lower_bound, out = d;
-  }
-  return true;
 }
 
 }  // namespace
@@ -324,8 +282,12 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     }
     // Still stopping: the lifted body as pieces, each lifted with its own radius.
     DistanceResult by_pieces;
+    const bool lifted_a = ws.pair_lifted_body(pi) == pairs[p].a;
     if (!(pr.distance.lower_bound > safety) && ws.pair_pieces(pi) > 0 && !budget_spent() &&
-        piece_distance(model, ws, pi, pr.distance.lower_bound, by_pieces, refined)) {
+        piece_distance(lifted_pieces(model, ws, pi), lifted_a ? ws.pair_volume_b(pi) : ws.pair_volume_a(pi),
+                       lifted_a ? ws.pair_bounds_b(pi) : ws.pair_bounds_a(pi),
+                       lifted_a ? ws.pair_box_b(pi) : ws.pair_box_a(pi), lifted_a, pr.distance.lower_bound, by_pieces,
+                       refined)) {
       pr.distance = by_pieces;
       pr.in_common_frame = false;
       pr.lifted_pieces = ws.pair_pieces(pi);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "kinsweep/joints/vehicle.hpp"
+#include "pair_bounds.hpp"
 
 namespace kinsweep {
 namespace {
@@ -156,19 +157,16 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   // which the box's are a part (docs/subdivision.md#lifted-pairs).
   const auto lifted_check = [&](SschView v) {
     const bool moving_a = lift_side == 0;
-    DistanceResult best = moving_a ? ssch_distance(v, lifted_obstacle, DistanceOptions{}, nullptr)
-                                   : ssch_distance(lifted_obstacle, v, DistanceOptions{}, nullptr);
-    if (best.lower_bound > safety) return best;
-    const auto pieces = lifted_pieces(model, ws, pair);
+    const DistanceResult whole = moving_a ? ssch_distance(v, lifted_obstacle, DistanceOptions{}, nullptr)
+                                          : ssch_distance(lifted_obstacle, v, DistanceOptions{}, nullptr);
+    if (whole.lower_bound > safety) return whole;
+    BoundingBox box;
+    const BoundingSphere sphere = bounding_sphere(v, &box);
     DistanceResult least;
-    bool raised = !pieces.empty();
-    for (std::size_t i = 0; i < pieces.size() && raised; ++i) {
-      const DistanceResult r = moving_a ? ssch_distance(v, pieces[i].volume, DistanceOptions{}, nullptr)
-                                        : ssch_distance(pieces[i].volume, v, DistanceOptions{}, nullptr);
-      raised = r.lower_bound > best.lower_bound;  // else the pieces cannot raise it (NaN too)
-      if (i == 0 || r.lower_bound < least.lower_bound) least = r;
-    }
-    return raised ? least : best;
+    int runs = 0;
+    return piece_distance(lifted_pieces(model, ws, pair), v, sphere, box, !moving_a, whole.lower_bound, least, runs)
+               ? least
+               : whole;
   };
 
   for (int k = 0; k < n; ++k)
