@@ -216,12 +216,12 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
       set_motions(box);
       auto& own = d.box_volume[static_cast<std::size_t>(2 * box + side)];
       auto& other = d.box_volume[static_cast<std::size_t>(2 * box + 1 - side)];
+      double inherited = d.bound[static_cast<std::size_t>(top)];
       if (options.reuse_chains) {
         double* spread = side == 0 ? d.spread_a.data() : d.spread_b.data();
         const int parent = d.box_volume[static_cast<std::size_t>(2 * top + side)];
         std::copy(spreads(parent), spreads(parent) + level, spread);  // the levels below keep theirs
         other = d.box_volume[static_cast<std::size_t>(2 * top + 1 - side)];
-        double inherited = d.bound[static_cast<std::size_t>(top)];
         if (!std::isfinite(entry.radius)) {
           own = keep(SschView{{}, std::numeric_limits<double>::infinity()}, spread, end);  // unbounded: stops
         } else if (side == lift_side && level < lift_level) {
@@ -242,14 +242,11 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
         } else {
           own = keep(chain.sweep_from(model, body, entry, level, end, d.motions, side, spread), spread, end);
         }
-        evaluate(box, inherited);
-        close_or_open(box);
-        continue;
       } else {
         own = sweep_side(side);
         other = sweep_side(1 - side);
       }
-      evaluate(box, d.bound[static_cast<std::size_t>(top)]);
+      evaluate(box, inherited);
       close_or_open(box);
     }
   }
