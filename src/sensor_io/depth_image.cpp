@@ -55,7 +55,12 @@ std::vector<cv::Point2d> normalise(const DepthIntrinsics& k, const std::vector<c
 PointCloud read_depth_image(const std::string& path, const DepthIntrinsics& k, const DepthOptions& options) {
   check_intrinsics(path, k);
   if (!std::filesystem::is_regular_file(path)) fail(path, "file", "cannot open for reading");
-  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  cv::Mat img;
+  try {
+    img = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  } catch (const cv::Exception& e) {  // some malformed headers make the decoders throw
+    fail(path, "image", "OpenCV cannot decode it: " + e.err);
+  }
   if (img.empty()) fail(path, "image", "not an image OpenCV can read");
   if (img.channels() != 1)
     fail(path, "image type", std::to_string(img.channels()) + " channels; a depth image has one");

@@ -3,6 +3,9 @@
 // cross-check: the PCL Kinect frames' PCD clouds against their own 16-bit depth images.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -154,6 +157,12 @@ TEST(DepthImage, Errors) {
   bad = k;
   bad.distortion = {0.1, 0.2, 0.3};
   expect(ok, "distortion: 3 coefficients", bad);
+  // A TIFF header that makes OpenCV's decoder throw (found by fuzz_depth; its first byte
+  // picks the container there): an Error naming the file, not an escaping cv::Exception.
+  std::ifstream in(std::string(KINSWEEP_SOURCE_DIR) + "/fuzz/corpus/depth/regression-imread-throws", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1u);
+  expect(dir.write("throws.tiff", bytes.substr(1)), "image: OpenCV cannot decode it", k);
 }
 
 // ---- unknown space -------------------------------------------------------------------
