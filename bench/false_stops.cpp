@@ -48,7 +48,7 @@
 #include "kinsweep/joints/braking.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 using namespace kinsweep;
 

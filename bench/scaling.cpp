@@ -27,7 +27,7 @@
 #include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 using namespace kinsweep;
 

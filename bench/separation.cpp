@@ -32,7 +32,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/sensing/tracked_object.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 using namespace kinsweep;
 

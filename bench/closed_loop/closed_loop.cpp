@@ -59,7 +59,7 @@
 #include "kinsweep/monitor/speed_scaling.hpp"
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "judge.hpp"
 
 namespace {

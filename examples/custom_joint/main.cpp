@@ -22,7 +22,7 @@
 #include "kinsweep/monitor/frame_poses.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "screw_joint.hpp"
 
 using kinsweep::Interval;

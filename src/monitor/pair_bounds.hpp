@@ -6,7 +6,7 @@
 #include <span>
 
 #include "kinsweep/distance/ssch_distance.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 namespace kinsweep {
 

@@ -6,7 +6,7 @@
 
 #include "kinsweep/joints/vehicle.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/tree/swept_volumes.hpp"
 
 namespace kinsweep {
 
@@ -30,7 +30,7 @@ ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap, int hull_queries, 
     for (auto& b : side) b.assign(capacity, Vec3::Zero());
 }
 
-SschView ChainSweep::sweep(const Model& model, const Workspace& ws, int body, int level,
+SschView ChainSweep::sweep(const Model& model, const SweptVolumes& ws, int body, int level,
                            std::span<const JointMotion> motions, int which, double* spread) {
   return sweep_from(model, body, ws.shape_volume(body), 0, level, motions, which, spread);
 }

@@ -10,7 +10,7 @@
 
 namespace kinsweep {
 
-FrameVolumes::FrameVolumes(const Model& model, const Workspace& ws, std::span<const Entry> entries)
+FrameVolumes::FrameVolumes(const Model& model, const SweptVolumes& ws, std::span<const Entry> entries)
     : entries_(entries.begin(), entries.end()) {
   const std::size_t cap = ws.point_cap();
   const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
@@ -115,7 +115,7 @@ void FrameVolumes::update() {
   std::fill(full_ready_.begin(), full_ready_.end(), 0);
 }
 
-const BoundingSphere& FrameVolumes::entry_ball(const Workspace& ws, int k) {
+const BoundingSphere& FrameVolumes::entry_ball(const SweptVolumes& ws, int k) {
   const auto u = static_cast<std::size_t>(k);
   if (!ball_ready_[u]) {
     ball_[u] = bounding_sphere(ws.volume(entries_[u].body, from_[u]));
@@ -124,7 +124,7 @@ const BoundingSphere& FrameVolumes::entry_ball(const Workspace& ws, int k) {
   return ball_[u];
 }
 
-SschView FrameVolumes::sweep_ball(const Model& model, const Workspace& ws, int k, const BoundingSphere& ball,
+SschView FrameVolumes::sweep_ball(const Model& model, const SweptVolumes& ws, int k, const BoundingSphere& ball,
                                   std::size_t offset) {
   const auto u = static_cast<std::size_t>(k);
   // Every point of the ball is within `reach` of its centre, so what it sweeps lies within
@@ -139,7 +139,7 @@ SschView FrameVolumes::sweep_ball(const Model& model, const Workspace& ws, int k
   return SschView{std::span<const Vec3>(coarse_points_).subspan(offset, swept.points.size()), swept.radius};
 }
 
-SschView FrameVolumes::coarse(const Model& model, const Workspace& ws, int k) {
+SschView FrameVolumes::coarse(const Model& model, const SweptVolumes& ws, int k) {
   const auto u = static_cast<std::size_t>(k);
   if (from_[u] == entries_[u].level) return ws.volume(entries_[u].body, from_[u]);
   if (!coarse_ready_[u]) {
@@ -153,7 +153,7 @@ SschView FrameVolumes::coarse(const Model& model, const Workspace& ws, int k) {
   return SschView{std::span<const Vec3>(coarse_points_).subspan(coarse_offset_[u], coarse_count_[u]), coarse_radius_[u]};
 }
 
-const BoundingSphere& FrameVolumes::coarse_bounds(const Model& model, const Workspace& ws, int k) {
+const BoundingSphere& FrameVolumes::coarse_bounds(const Model& model, const SweptVolumes& ws, int k) {
   const auto u = static_cast<std::size_t>(k);
   if (from_[u] == entries_[u].level) {
     if (!coarse_ready_[u]) coarse_bounds_[u] = bounding_sphere(ws.volume(entries_[u].body, from_[u]));
@@ -164,7 +164,7 @@ const BoundingSphere& FrameVolumes::coarse_bounds(const Model& model, const Work
   return coarse_bounds_[u];
 }
 
-SschView FrameVolumes::cluster_coarse(const Model& model, const Workspace& ws, int c) {
+SschView FrameVolumes::cluster_coarse(const Model& model, const SweptVolumes& ws, int c) {
   const auto u = static_cast<std::size_t>(c);
   const Cluster& cl = clusters_[u];
   if (!cluster_ready_[u]) {
@@ -190,7 +190,7 @@ SschView FrameVolumes::cluster_coarse(const Model& model, const Workspace& ws, i
   return SschView{std::span<const Vec3>(coarse_points_).subspan(cluster_offset_[u], cluster_count_[u]), cluster_radius_[u]};
 }
 
-SschView FrameVolumes::full(const Model& model, const Workspace& ws, int k) {
+SschView FrameVolumes::full(const Model& model, const SweptVolumes& ws, int k) {
   const auto u = static_cast<std::size_t>(k);
   const Entry& e = entries_[u];
   const int from = from_[u];

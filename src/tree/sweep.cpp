@@ -4,11 +4,11 @@
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/tree/swept_volumes.hpp"
 
 namespace kinsweep {
 
-void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra, bool fill) {
+void SweptVolumes::finish_slot(const Slot& from, Slot& to, std::size_t count, double extra, bool fill) {
   Vec3* dst = pool_.data() + to.offset;
   double growth = 0.0;
   const double reduction_before = flops_ ? reducer_.work().flops() : 0.0;
@@ -18,7 +18,7 @@ void Workspace::finish_slot(const Slot& from, Slot& to, std::size_t count, doubl
   if (flops_) [[unlikely]] count_slot(to, count, reduction_before);
 }
 
-void Workspace::count_slot(const Slot& to, std::size_t count, double reduction_before) {
+void SweptVolumes::count_slot(const Slot& to, std::size_t count, double reduction_before) {
   ++flops_->volumes;
   flops_->points_out += count;
   flops_->radii += 2;
@@ -27,7 +27,7 @@ void Workspace::count_slot(const Slot& to, std::size_t count, double reduction_b
   if (to.bounded) flops_->bounds += bounding_sphere_flops(to.count, true);
 }
 
-void Workspace::count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
+void SweptVolumes::count_operation(const JointOperation& op, const JointMotion& motion, const Isometry* X_parent_joint,
                                 std::span<const Vec3> in) {
   flops_->operation_inputs += in.size();
   const std::optional<double> f = op.flops(motion, X_parent_joint, in);
@@ -39,33 +39,33 @@ void Workspace::count_operation(const JointOperation& op, const JointMotion& mot
   }
 }
 
-const JointOperation& Workspace::swept_operation(const JointOperation& op, std::size_t count) const {
+const JointOperation& SweptVolumes::swept_operation(const JointOperation& op, std::size_t count) const {
   return kinsweep::swept_operation(op, count, reducer_.cap());
 }
 
 // Eq. (7): V(r + max_k r_k; [T_{j<-i*} p_k^l]) contains T_{j<-i} V(r; [p_k]), applied
 // joint by joint from the body's frame to the root (eq. (8)).
-void sweep(const Model& model, Workspace& ws) {
+void sweep(const Model& model, SweptVolumes& ws) {
   const auto joints = model.joints();
-  Workspace::Slot* slots = ws.slots_.data();
+  SweptVolumes::Slot* slots = ws.slots_.data();
   Vec3* pool = ws.pool_.data();
-  const auto from_slot = [&](const Workspace::Step& s) -> Workspace::Slot& {
+  const auto from_slot = [&](const SweptVolumes::Step& s) -> SweptVolumes::Slot& {
     return slots[static_cast<std::size_t>(ws.slot_begin_[static_cast<std::size_t>(s.body)] + s.level - 1)];
   };
   ++ws.epoch_;  // on-demand volumes of the last cycle are stale now
-  // Level 0 (the static shape) was stored by the Workspace constructor; groups run
-  // deepest joint first (see Workspace), so each step's input level is ready.
-  for (const Workspace::JointGroup& g : ws.groups_) {
+  // Level 0 (the static shape) was stored by the SweptVolumes constructor; groups run
+  // deepest joint first (see SweptVolumes), so each step's input level is ready.
+  for (const SweptVolumes::JointGroup& g : ws.groups_) {
     const Joint& joint = joints[static_cast<std::size_t>(g.joint)];
     const Isometry& X = joint.X_parent_joint;
-    const auto finish = [&](const Workspace::Step& s, std::size_t count, double extra) {
-      Workspace::Slot& from = from_slot(s);
+    const auto finish = [&](const SweptVolumes::Step& s, std::size_t count, double extra) {
+      SweptVolumes::Slot& from = from_slot(s);
       ws.finish_slot(from, (&from)[1], count, extra);
     };
     if (!joint.op) {
       for (int i = g.begin; i < g.end; ++i) {
-        const Workspace::Step& s = ws.steps_[static_cast<std::size_t>(i)];
-        const Workspace::Slot& from = from_slot(s);
+        const SweptVolumes::Step& s = ws.steps_[static_cast<std::size_t>(i)];
+        const SweptVolumes::Slot& from = from_slot(s);
         const Vec3* in = pool + from.offset;
         Vec3* dst = pool + (&from)[1].offset;
         for (std::size_t k = 0; k < from.count; ++k) dst[k] = X * in[k];
@@ -78,8 +78,8 @@ void sweep(const Model& model, Workspace& ws) {
     const JointOperation* one = op->one_point_variant();
     std::size_t n_op = 0, n_one = 0;
     for (int i = g.begin; i < g.end; ++i) {
-      const Workspace::Step& s = ws.steps_[static_cast<std::size_t>(i)];
-      const Workspace::Slot& from = from_slot(s);
+      const SweptVolumes::Step& s = ws.steps_[static_cast<std::size_t>(i)];
+      const SweptVolumes::Slot& from = from_slot(s);
       const SweepTask t{std::span<const Vec3>(pool + from.offset, from.count), pool + (&from)[1].offset, {}};
       if (&ws.swept_operation(*op, from.count) != op) {
         ws.variant_tasks_[n_one] = t;
@@ -105,13 +105,13 @@ void sweep(const Model& model, Workspace& ws) {
     if (ws.flops_) ws.flops_->one_point_substitutions += n_one;
   }
 
-  for (const Workspace::LiftStep& s : ws.lift_steps_) ws.lift(model, s);
+  for (const SweptVolumes::LiftStep& s : ws.lift_steps_) ws.lift(model, s);
 }
 
 // Lifted volumes (WorkspaceOptions::lift_fixed_bodies): X(q)^-1 = M(q)^-1·X_joint_parent
 // for a joint X(q) = X_parent_joint·M(q), so a point of the parent frame is taken into
 // the joint frame and swept by the operation under the inverse motion set.
-void Workspace::lift(const Model& model, const LiftStep& s) {
+void SweptVolumes::lift(const Model& model, const LiftStep& s) {
   const Joint& joint = model.joints()[static_cast<std::size_t>(s.joint)];
   const Slot& from = slots_[static_cast<std::size_t>(s.from)];
   Slot& to = slots_[static_cast<std::size_t>(s.to)];
@@ -134,31 +134,31 @@ void Workspace::lift(const Model& model, const LiftStep& s) {
   finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
 }
 
-std::span<const Workspace::LiftedPiece> lifted_pieces(const Model& model, Workspace& ws, int pair) {
+std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, int pair) {
   const int index = ws.pair_piece_set_[static_cast<std::size_t>(pair)];
   if (index < 0) return {};
-  Workspace::PieceSet& set = ws.piece_sets_[static_cast<std::size_t>(index)];
+  SweptVolumes::PieceSet& set = ws.piece_sets_[static_cast<std::size_t>(index)];
   if (set.epoch != ws.epoch_) {
     for (int k = 0; k < set.steps; ++k) ws.lift(model, ws.piece_steps_[static_cast<std::size_t>(set.first_step + k)]);
     for (int k = 0; k < set.pieces; ++k) {
       const int slot = ws.piece_slot_[static_cast<std::size_t>(set.first_piece + k)];
-      const Workspace::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
+      const SweptVolumes::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
       ws.piece_views_[static_cast<std::size_t>(set.first_piece + k)] = {ws.slot_view(slot), s.bounds, s.box};
     }
     set.epoch = ws.epoch_;
   }
-  return std::span<const Workspace::LiftedPiece>(ws.piece_views_)
+  return std::span<const SweptVolumes::LiftedPiece>(ws.piece_views_)
       .subspan(static_cast<std::size_t>(set.first_piece), static_cast<std::size_t>(set.pieces));
 }
 
-std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair) {
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, int pair) {
   const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
   const int moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;
   const int target = moving == bp.a ? ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]
                                     : ws.pair_common_slot_b_[static_cast<std::size_t>(pair)];
   const int first = ws.slot_begin_[static_cast<std::size_t>(moving)];
   const auto ready = [&](int slot) {
-    const Workspace::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
+    const SweptVolumes::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
     return s.swept || s.epoch == ws.epoch_;
   };
   // From the last volume this cycle has, up to the common frame, as sweep() would.
@@ -167,8 +167,8 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace
   const auto path = model.body_path(moving);
   const auto joints = model.joints();
   for (; slot < target; ++slot) {
-    Workspace::Slot& from = ws.slots_[static_cast<std::size_t>(slot)];
-    Workspace::Slot& to = ws.slots_[static_cast<std::size_t>(slot + 1)];
+    SweptVolumes::Slot& from = ws.slots_[static_cast<std::size_t>(slot)];
+    SweptVolumes::Slot& to = ws.slots_[static_cast<std::size_t>(slot + 1)];
     const int j = model.frames()[static_cast<std::size_t>(path[static_cast<std::size_t>(slot - first)])].parent_joint;
     const Joint& joint = joints[static_cast<std::size_t>(j)];
     const Vec3* in = ws.pool_.data() + from.offset;

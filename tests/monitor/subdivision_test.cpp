@@ -14,7 +14,7 @@
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "support/allocation_count.hpp"
 #include "support/models.hpp"
 #include "support/random_tree.hpp"

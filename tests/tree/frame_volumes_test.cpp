@@ -13,7 +13,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/frame_volumes.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "support/random_tree.hpp"
 #include "support/sampling.hpp"
 #include "support/scale.hpp"

@@ -9,7 +9,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "support/models.hpp"
 #include "support/operations.hpp"
 

@@ -12,7 +12,7 @@
 #include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "support/containment.hpp"
 #include "support/random_tree.hpp"
 #include "support/sampling.hpp"

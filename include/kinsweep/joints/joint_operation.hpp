@@ -110,7 +110,7 @@ class JointOperation {
   /// The flops of sweep_batch() on one task of the points `in` under `motion`, with or
   /// without X_parent_joint, counted by the type next to its code under the convention
   /// of core/flop_count.hpp; empty (the default) when the type does not count them.
-  /// `kinsweep bench` sums them over the calls the sweep makes (Workspace::count_flops).
+  /// `kinsweep bench` sums them over the calls the sweep makes (SweptVolumes::count_flops).
   /// Not for the cycle: it may allocate.
   virtual std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                                       std::span<const Vec3> in) const {

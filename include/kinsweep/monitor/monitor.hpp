@@ -7,7 +7,7 @@
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/monitor/subdivision.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 namespace kinsweep {
 

@@ -8,7 +8,7 @@
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 namespace kinsweep {
 

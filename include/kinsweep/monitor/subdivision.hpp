@@ -6,7 +6,7 @@
 #pragma once
 
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 namespace kinsweep {
 

@@ -16,7 +16,7 @@
 namespace kinsweep {
 
 class Model;
-class Workspace;
+class SweptVolumes;
 
 /// What a sweep applies to `count` points under a cap of `cap` points (0: none): over
 /// the cap, the operation's one-point variant (Circ1 for Circ2), which costs less
@@ -32,7 +32,7 @@ class ChainSweep {
  public:
   ChainSweep() = default;
   /// Buffers for volumes of up to `capacity` points (before reduction), reduced to `cap`.
-  /// `hull_queries` and `fill` as the Workspace's (WorkspaceOptions::reduction_hull_queries,
+  /// `hull_queries` and `fill` as the volumes' (WorkspaceOptions::reduction_hull_queries,
   /// fill_on_demand).
   ChainSweep(std::size_t capacity, std::size_t cap, int hull_queries = 0, bool fill = false);
 
@@ -45,9 +45,9 @@ class ChainSweep {
   /// the z axis (max|s| + max|α|·ρ) where splits_vehicle_arcs(), else the heading change's
   /// width × ρ; 0 for the others. The view is valid until the next sweep into the same
   /// buffer. Never allocates.
-  /// A ChainSweep without buffers (default-constructed: a Workspace without subdivision)
+  /// A ChainSweep without buffers (default-constructed: SweptVolumes without subdivision)
   /// returns an empty view of infinite radius, which any distance query reads as contact.
-  SschView sweep(const Model& model, const Workspace& ws, int body, int level, std::span<const JointMotion> motions,
+  SschView sweep(const Model& model, const SweptVolumes& ws, int body, int level, std::span<const JointMotion> motions,
                  int which, double* spread = nullptr);
   /// The same from `v`, a volume of `body` at `from_level` (it must fit the buffers),
   /// down to `to_level`: the rest of a chain whose first levels are already swept.
@@ -65,7 +65,7 @@ class ChainSweep {
 };
 
 /// Preallocated boxes for subdividing one pair's joint intervals (monitor/subdivision.hpp):
-/// sized by the Workspace for WorkspaceOptions::subdivision_boxes.
+/// sized by the SweptVolumes for WorkspaceOptions::subdivision_boxes.
 struct SubdivisionScratch {
   int max_boxes = 0;   ///< sub-boxes one pair may be split into
   int max_joints = 0;  ///< joints on a pair's two chains, at most

@@ -14,7 +14,7 @@
 
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/tree/swept_volumes.hpp"
 
 namespace kinsweep {
 
@@ -40,7 +40,7 @@ class FrameVolumes {
   FrameVolumes() = default;
   /// Sizes every buffer for `entries` on `ws` (set-up). Throws Error naming the body for a
   /// level outside its path.
-  FrameVolumes(const Model& model, const Workspace& ws, std::span<const Entry> entries);
+  FrameVolumes(const Model& model, const SweptVolumes& ws, std::span<const Entry> entries);
 
   std::size_t size() const { return entries_.size(); }
   const Entry& entry(int k) const { return entries_[static_cast<std::size_t>(k)]; }
@@ -53,9 +53,9 @@ class FrameVolumes {
   /// Entry k's coarse volume: like full(k), it contains everything the body can sweep
   /// (not full(k) itself, which is another such set). Valid until the next update();
   /// ws's own volume where from_level(k) == level. Never allocates.
-  SschView coarse(const Model& model, const Workspace& ws, int k);
+  SschView coarse(const Model& model, const SweptVolumes& ws, int k);
   /// A sphere containing coarse(k).
-  const BoundingSphere& coarse_bounds(const Model& model, const Workspace& ws, int k);
+  const BoundingSphere& coarse_bounds(const Model& model, const SweptVolumes& ws, int k);
 
   std::span<const Cluster> clusters() const { return clusters_; }
   /// Entry indices, grouped by cluster (Cluster::first, count).
@@ -63,20 +63,20 @@ class FrameVolumes {
   /// Cluster c's coarse volume: a ball around every member's from-level volume, its centre
   /// swept through the joints they share. It contains everything each member can sweep.
   /// Valid until the next update(). Never allocates.
-  SschView cluster_coarse(const Model& model, const Workspace& ws, int c);
+  SschView cluster_coarse(const Model& model, const SweptVolumes& ws, int c);
   /// The ball cluster_coarse(c) sweeps, in the frame its members start from.
   const BoundingSphere& cluster_ball(int c) const { return cluster_ball_[static_cast<std::size_t>(c)]; }
 
   /// Entry k's volume, bit-identical to what sweep() would compute in the target frame,
   /// swept at most once per update(): valid until the next one. Never allocates.
-  SschView full(const Model& model, const Workspace& ws, int k);
+  SschView full(const Model& model, const SweptVolumes& ws, int k);
   /// Most points coarse(k) or full(k) can have: scratch for copies is sized by this.
   std::size_t largest() const { return largest_; }
 
  private:
   // The ball `ball` (a volume of entry k's body at from_level(k)) swept like that body.
-  SschView sweep_ball(const Model& model, const Workspace& ws, int k, const BoundingSphere& ball, std::size_t offset);
-  const BoundingSphere& entry_ball(const Workspace& ws, int k);
+  SschView sweep_ball(const Model& model, const SweptVolumes& ws, int k, const BoundingSphere& ball, std::size_t offset);
+  const BoundingSphere& entry_ball(const SweptVolumes& ws, int k);
 
   std::vector<Entry> entries_;
   std::vector<int> from_;

@@ -1,5 +1,5 @@
 // The flops of one sweep (step 2 of the cycle), summed over the calls the sweep really
-// makes (Workspace::count_flops): each operation's own count (JointOperation::flops), the
+// makes (SweptVolumes::count_flops): each operation's own count (JointOperation::flops), the
 // reducer's (PointReducer::Work), the bounds' and the fixed transforms'. For `kinsweep
 // bench`'s flops column; convention in core/flop_count.hpp.
 #pragma once

@@ -7,7 +7,7 @@
 
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 #include "kinsweep/viz/ssch_mesh.hpp"
 #include "kinsweep/viz/triangle_mesh.hpp"
 

@@ -6,7 +6,7 @@
 #include "kinsweep/joints/revolute.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/tree/model.hpp"
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/monitor/workspace.hpp"
 
 int main() {
   using namespace kinsweep;

@@ -1,5 +1,7 @@
-// The preallocated, mutable workspace of one monitor: every swept volume and the
-// pair table. Created once per model (set-up); the cycle never allocates.
+// The preallocated swept volumes of one monitor: every body's volume in every frame the
+// pair table reads, the volumes each pair is checked with, and their lifts and scratch.
+// Created once per model (set-up); the sweep never allocates. The per-cycle pair results
+// are the monitor's (monitor/workspace.hpp).
 #pragma once
 
 #include <cstdint>
@@ -9,7 +11,6 @@
 
 #include "kinsweep/core/flop_count.hpp"
 #include "kinsweep/core/types.hpp"
-#include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
@@ -20,26 +21,6 @@
 namespace kinsweep {
 
 class Model;
-
-/// Result of one checked pair in its common frame.
-struct PairResult {
-  DistanceResult distance;
-  DistanceCache cache;  ///< warm start kept across cycles (last separating direction)
-  /// A lifted pair (WorkspaceOptions::lift_fixed_bodies) whose lifted distance would stop
-  /// the robot is checked again in its common frame, and keeps the larger bound: then
-  /// true, and `distance` and its witnesses are in the common frame (so too after a
-  /// subdivision, unless its nearest box was certified in pair_frame(), see
-  /// SubdivisionOptions::lifted_frame).
-  bool in_common_frame = false;
-  DistanceCache common_cache;  ///< warm start of that check
-  /// Sub-boxes this cycle's subdivision swept for the pair (0: not subdivided) and their
-  /// deepest halving; `distance` is then the subdivision's, in distance_frame().
-  int subdivision_boxes = 0;
-  int subdivision_depth = 0;
-  /// Pieces the lifted body was checked as this cycle (WorkspaceOptions::lift_piece_extent;
-  /// 0: none). `distance` is then the least over the pieces, in pair_frame().
-  int lifted_pieces = 0;
-};
 
 /// A sphere containing a whole swept volume (broadphase).
 struct BoundingSphere {
@@ -101,11 +82,11 @@ struct WorkspaceOptions {
   int subdivision_boxes = 256;
 };
 
-class Workspace {
+class SweptVolumes {
  public:
   /// Sizes every buffer for the worst case of `model`. Throws Error when the worst
   /// case exceeds options.max_total_points (points multiply along chains).
-  explicit Workspace(const Model& model, const WorkspaceOptions& options = {});
+  explicit SweptVolumes(const Model& model, const WorkspaceOptions& options = {});
 
   /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
   /// valid after sweep(). Throws Error unless has_volume(body, level).
@@ -129,9 +110,8 @@ class Workspace {
   const BoundingBox& pair_box_a(int pair) const { return slots_[pair_slot_a_[pair]].box; }
   const BoundingBox& pair_box_b(int pair) const { return slots_[pair_slot_b_[pair]].box; }
   int pair_frame(int pair) const { return pair_frame_[pair]; }
-  /// The frame of the pair's last distance and witness points: pair_frame(pair), or the
-  /// common frame where PairResult::in_common_frame.
-  int distance_frame(int pair) const { return pairs_[pair].in_common_frame ? pair_common_frame_[pair] : pair_frame_[pair]; }
+  /// The pair's common frame (BodyPair::frame): pair_frame(pair) unless the pair is lifted.
+  int pair_common_frame(int pair) const { return pair_common_frame_[pair]; }
   /// The body lifted into pair_frame(pair) (fixed in the common frame), or -1 when
   /// the pair is checked in its common frame.
   int pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
@@ -139,8 +119,6 @@ class Workspace {
 
   std::span<JointMotion> motions() { return motions_; }
   std::span<const JointMotion> motions() const { return motions_; }
-  std::span<PairResult> pairs() { return pairs_; }
-  std::span<const PairResult> pairs() const { return pairs_; }
   /// Level of the pair's common frame (BodyPair::frame) in the path of body a / b.
   int pair_level_a(int pair) const { return pair_level_a_[pair]; }
   int pair_level_b(int pair) const { return pair_level_b_[pair]; }
@@ -180,14 +158,10 @@ class Workspace {
   /// counts may allocate). Null (the default) stops counting.
   void count_flops(SweepFlops* counter) { flops_ = counter; }
 
-  /// Scratch for the distance step: pair order and lower bounds (size = pairs).
-  std::span<int> pair_order() { return pair_order_; }
-  std::span<double> pair_lower_bounds() { return pair_lower_; }
-
  private:
-  friend void sweep(const Model&, Workspace&);
-  friend std::pair<SschView, SschView> common_frame_volumes(const Model&, Workspace&, int);
-  friend std::span<const LiftedPiece> lifted_pieces(const Model&, Workspace&, int);
+  friend void sweep(const Model&, SweptVolumes&);
+  friend std::pair<SschView, SschView> common_frame_volumes(const Model&, SweptVolumes&, int);
+  friend std::span<const LiftedPiece> lifted_pieces(const Model&, SweptVolumes&, int);
   struct Slot {
     std::size_t offset = 0;
     std::size_t capacity = 0;
@@ -237,15 +211,12 @@ class Workspace {
   std::vector<int> slot_begin_;  // body -> first slot, size bodies+1
   PointReducer reducer_{0, 0};  // cap 0: no cap
   std::vector<JointMotion> motions_;
-  std::vector<PairResult> pairs_;
   std::vector<int> pair_level_a_, pair_level_b_;
   std::vector<int> pair_slot_a_, pair_slot_b_;  // the volumes each pair is checked with
   std::vector<int> pair_frame_, pair_common_frame_, pair_lifted_body_;
   std::vector<int> pair_common_slot_a_, pair_common_slot_b_;  // lifted pairs: the common-frame volumes
   int epoch_ = 0;  // sweep() count: the on-demand volumes of this cycle carry it
   bool fill_on_demand_ = true;
-  std::vector<int> pair_order_;
-  std::vector<double> pair_lower_;
 
   // Sweep schedule: one step per (body, level >= 1), grouped by the joint it crosses,
   // deepest joints first, so every step's input is ready and each joint's motion is
@@ -292,17 +263,17 @@ double bounding_sphere_flops(std::size_t points, bool box);
 
 /// Step 2 of Sec. III-B: every body's swept volume in every frame down to the root,
 /// composing joint operations by eq. (7), from ws.motions(). Never allocates.
-void sweep(const Model& model, Workspace& ws);
+void sweep(const Model& model, SweptVolumes& ws);
 
 /// A lifted pair's two volumes in its common frame, valid after sweep(): the moving
 /// body's are swept on demand up to that frame (preallocated; at most once per cycle).
 /// Never allocates.
-std::pair<SschView, SschView> common_frame_volumes(const Model& model, Workspace& ws, int pair);
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, int pair);
 
 /// Pair `pair`'s lifted body as pieces in pair_frame(pair), lifted on demand (at most once
 /// per cycle for every pair sharing the lift), valid after sweep() until the next; empty
 /// when the body is not split. Their union contains every inverse motion of the body, as
 /// the whole lifted volume does. Never allocates.
-std::span<const Workspace::LiftedPiece> lifted_pieces(const Model& model, Workspace& ws, int pair);
+std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, int pair);
 
 }  // namespace kinsweep

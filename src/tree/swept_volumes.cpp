@@ -1,4 +1,4 @@
-#include "kinsweep/tree/workspace.hpp"
+#include "kinsweep/tree/swept_volumes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,7 +38,7 @@ int level_of(const Model& model, int body, int frame) {
 
 // Where each pair is checked. A side whose path to the common frame crosses only fixed
 // joints may be lifted through the other side's liftable joints below it.
-struct Workspace::CheckPlan {
+struct SweptVolumes::CheckPlan {
   struct Lift {
     int body = 0, frame = 0;  // the fixed body, and the frame it is lifted to
     int level_from = 0;       // level of the common frame in the fixed body's path
@@ -54,7 +54,7 @@ struct Workspace::CheckPlan {
 // The slots of every volume: each body's levels up to the last one needed, then the
 // lifted volumes and the pieces. Points multiply along a chain, so a model whose
 // volumes could need more than max_total_points is refused here, not in the cycle.
-struct Workspace::SlotPlan {
+struct SweptVolumes::SlotPlan {
   std::vector<Slot>* slots = nullptr;
   std::size_t max_total_points = 0, cap = 0;
   bool every = false;
@@ -83,7 +83,7 @@ struct Workspace::SlotPlan {
   }
 };
 
-Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
+SweptVolumes::SweptVolumes(const Model& model, const WorkspaceOptions& options) {
   const std::size_t cap = options.max_points_per_volume;
   if (cap != 0 && cap < 4) throw Error("max_points_per_volume must be 0 (no cap) or at least 4");
   if (options.lift_max_pieces < 0) throw Error("lift_max_pieces must be >= 0");
@@ -101,13 +101,10 @@ Workspace::Workspace(const Model& model, const WorkspaceOptions& options) {
   plan_schedule(model, checks);
 
   motions_.assign(model.joints().size(), JointMotion{});
-  pairs_.assign(model.pairs().size(), PairResult{});
-  pair_order_.assign(model.pairs().size(), 0);
-  pair_lower_.assign(model.pairs().size(), 0.0);
   plan_subdivision(model, options, slots.largest);
 }
 
-Workspace::CheckPlan Workspace::plan_checks(const Model& model, const WorkspaceOptions& options) {
+SweptVolumes::CheckPlan SweptVolumes::plan_checks(const Model& model, const WorkspaceOptions& options) {
   const auto bodies = model.bodies();
   const auto joints = model.joints();
   const auto pairs = model.pairs();
@@ -171,7 +168,7 @@ Workspace::CheckPlan Workspace::plan_checks(const Model& model, const WorkspaceO
   return c;
 }
 
-Workspace::SlotPlan Workspace::plan_slots(const Model& model, const WorkspaceOptions& options, const CheckPlan& checks) {
+SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const WorkspaceOptions& options, const CheckPlan& checks) {
   const auto bodies = model.bodies();
   const auto frames = model.frames();
   const auto joints = model.joints();
@@ -263,7 +260,7 @@ Workspace::SlotPlan Workspace::plan_slots(const Model& model, const WorkspaceOpt
   return plan;
 }
 
-void Workspace::plan_pairs(const Model& model, const CheckPlan& checks, const SlotPlan& slots) {
+void SweptVolumes::plan_pairs(const Model& model, const CheckPlan& checks, const SlotPlan& slots) {
   const auto pairs = model.pairs();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
@@ -290,7 +287,7 @@ void Workspace::plan_pairs(const Model& model, const CheckPlan& checks, const Sl
   }
 }
 
-void Workspace::store_constant_volumes(const Model& model, const SlotPlan& slots) {
+void SweptVolumes::store_constant_volumes(const Model& model, const SlotPlan& slots) {
   const auto bodies = model.bodies();
   const auto store = [&](Slot& s, const Ssch& shape) {
     std::copy(shape.points.begin(), shape.points.end(), pool_.begin() + static_cast<std::ptrdiff_t>(s.offset));
@@ -310,7 +307,7 @@ void Workspace::store_constant_volumes(const Model& model, const SlotPlan& slots
 
 // A frame at depth k (joints between it and the root) is crossed by its parent joint
 // only after every joint below it, so groups are sorted by depth, deepest first.
-void Workspace::plan_schedule(const Model& model, const CheckPlan& checks) {
+void SweptVolumes::plan_schedule(const Model& model, const CheckPlan& checks) {
   const auto bodies = model.bodies();
   const auto joints = model.joints();
   std::vector<std::vector<Step>> by_joint(joints.size());
@@ -342,7 +339,7 @@ void Workspace::plan_schedule(const Model& model, const CheckPlan& checks) {
 
 // Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
 // its buffers would be as large as the largest uncapped volume.
-void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest) {
+void SweptVolumes::plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest) {
   const std::size_t cap = options.max_points_per_volume;
   if (options.subdivision_boxes == 0 || cap == 0) return;
   const auto bodies = model.bodies();
@@ -381,30 +378,30 @@ void Workspace::plan_subdivision(const Model& model, const WorkspaceOptions& opt
   d.entry.assign(cap, Vec3::Zero());
 }
 
-int Workspace::pair_pieces(int pair) const {
+int SweptVolumes::pair_pieces(int pair) const {
   const int set = pair_piece_set_[static_cast<std::size_t>(pair)];
   return set < 0 ? 0 : piece_sets_[static_cast<std::size_t>(set)].pieces;
 }
 
-SschView Workspace::shape_volume(int body) const { return slot_view(slot_begin_[body]); }
+SschView SweptVolumes::shape_volume(int body) const { return slot_view(slot_begin_[body]); }
 
-SschView Workspace::slot_view(int slot) const {
+SschView SweptVolumes::slot_view(int slot) const {
   const Slot& s = slots_[static_cast<std::size_t>(slot)];
   return SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius};
 }
 
-bool Workspace::has_volume(int body, int level) const {
+bool SweptVolumes::has_volume(int body, int level) const {
   return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].swept;
 }
 
-SschView Workspace::volume(int body, int level) const {
+SschView SweptVolumes::volume(int body, int level) const {
   if (!has_volume(body, level))
     throw Error("volume of body " + std::to_string(body) + " at level " + std::to_string(level) +
                 " is not swept: the workspace computes the checked volumes only (WorkspaceOptions::volumes)");
   return slot_view(slot_begin_[body] + level);
 }
 
-const BoundingSphere& Workspace::bounds(int body, int level) const {
+const BoundingSphere& SweptVolumes::bounds(int body, int level) const {
   const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
   if (!s.swept || !s.bounded)
     throw Error("bounds of body " + std::to_string(body) + " at level " + std::to_string(level) +
@@ -436,6 +433,6 @@ double bounding_sphere_flops(std::size_t points, bool box) {
   return (box ? 9.0 : 0.0) + 6.0 + 8.0 * static_cast<double>(points) + 3.0;
 }
 
-int Workspace::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }
+int SweptVolumes::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }
 
 }  // namespace kinsweep
