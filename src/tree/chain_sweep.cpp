@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kinsweep/distance/ssch_distance.hpp"
 #include "kinsweep/joints/vehicle.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/swept_volumes.hpp"

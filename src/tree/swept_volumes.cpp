@@ -101,7 +101,7 @@ SweptVolumes::SweptVolumes(const Model& model, const WorkspaceOptions& options) 
   plan_schedule(model, checks);
 
   motions_.assign(model.joints().size(), JointMotion{});
-  plan_subdivision(model, options, slots.largest);
+  plan_chain_sweep(options, slots.largest);
 }
 
 SweptVolumes::CheckPlan SweptVolumes::plan_checks(const Model& model, const WorkspaceOptions& options) {
@@ -337,45 +337,13 @@ void SweptVolumes::plan_schedule(const Model& model, const CheckPlan& checks) {
   variant_steps_.assign(largest_group, 0);
 }
 
-// Subdivision needs the point cap: without it a sub-box's sweep has no bounded cost, and
-// its buffers would be as large as the largest uncapped volume.
-void SweptVolumes::plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest) {
+// Subdivision (monitor/subdivision_scratch.hpp) needs the point cap: without it a
+// sub-box's sweep has no bounded cost, and its buffers would be as large as the largest
+// uncapped volume.
+void SweptVolumes::plan_chain_sweep(const WorkspaceOptions& options, std::size_t largest) {
   const std::size_t cap = options.max_points_per_volume;
   if (options.subdivision_boxes == 0 || cap == 0) return;
-  const auto bodies = model.bodies();
-  const auto pairs = model.pairs();
   chain_ = ChainSweep(largest, cap, options.reduction_hull_queries, options.fill_on_demand);
-  SubdivisionScratch& d = subdivision_;
-  std::size_t longest = 1;
-  for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());
-  for (std::size_t p = 0; p < pairs.size(); ++p) d.max_joints = std::max(d.max_joints, pair_level_a_[p] + pair_level_b_[p]);
-  d.max_boxes = options.subdivision_boxes;
-  const auto boxes = static_cast<std::size_t>(d.max_boxes);
-  d.q.assign(boxes * static_cast<std::size_t>(std::max(d.max_joints, 1)), Interval{});
-  d.bound.assign(boxes, 0.0);
-  d.depth.assign(boxes, 0);
-  d.split.assign(boxes, -1);
-  d.heap.assign(boxes, 0);
-  d.result.assign(boxes, DistanceResult{});
-  d.in_pair_frame.assign(boxes, 0);
-  d.motions.assign(model.joints().size(), JointMotion{});
-  d.joints.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), -1);
-  d.fields.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), &JointMotion::q);
-  d.joint_slot.assign(model.joints().size(), -1);
-  d.spread_a.assign(longest, 0.0);
-  d.spread_b.assign(longest, 0.0);
-  d.side.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), 0);
-  d.level.assign(static_cast<std::size_t>(std::max(d.max_joints, 1)), 0);
-  // Two volumes per box: enough when every box sweeps both sides (SubdivisionOptions::
-  // reuse_chains false); reusing, a box adds one.
-  d.cap = cap;
-  d.levels = longest;
-  d.volume_points.assign(2 * boxes * cap, Vec3::Zero());
-  d.volume_count.assign(2 * boxes, 0);
-  d.volume_radius.assign(2 * boxes, 0.0);
-  d.volume_spread.assign(2 * boxes * longest, 0.0);
-  d.box_volume.assign(2 * boxes, 0);
-  d.entry.assign(cap, Vec3::Zero());
 }
 
 int SweptVolumes::pair_pieces(int pair) const {

@@ -1,5 +1,6 @@
-// The preallocated, mutable workspace of one monitor: the swept volumes (tree layer) and
-// the pair table's per-cycle results, their warm starts and the distance step's order.
+// The preallocated, mutable workspace of one monitor: the swept volumes (tree layer), and
+// the monitor's per-cycle data: the pair results, their warm starts, the distance step's
+// order and the subdivision's boxes.
 // Created once per model (set-up); the cycle never allocates.
 #pragma once
 
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/monitor/subdivision_scratch.hpp"
 #include "kinsweep/tree/model.hpp"
 #include "kinsweep/tree/swept_volumes.hpp"
 
@@ -41,7 +43,8 @@ class Workspace : public SweptVolumes {
       : SweptVolumes(model, options),
         pairs_(model.pairs().size()),
         pair_order_(model.pairs().size(), 0),
-        pair_lower_(model.pairs().size(), 0.0) {}
+        pair_lower_(model.pairs().size(), 0.0),
+        subdivision_(model, *this, options) {}
 
   std::span<PairResult> pairs() { return pairs_; }
   std::span<const PairResult> pairs() const { return pairs_; }
@@ -54,11 +57,14 @@ class Workspace : public SweptVolumes {
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
   std::span<int> pair_order() { return pair_order_; }
   std::span<double> pair_lower_bounds() { return pair_lower_; }
+  /// The boxes of the subdivision of a pair (CycleOptions::subdivision).
+  SubdivisionScratch& subdivision() { return subdivision_; }
 
  private:
   std::vector<PairResult> pairs_;
   std::vector<int> pair_order_;
   std::vector<double> pair_lower_;
+  SubdivisionScratch subdivision_;
 };
 
 }  // namespace kinsweep

@@ -129,9 +129,8 @@ class SweptVolumes {
 
   /// Level 0 of a body: its shape, reduced to the cap once at set-up.
   SschView shape_volume(int body) const;
-  /// Single-body sweeps under other motions, and the boxes of the subdivision of a pair.
+  /// Single-body sweeps under other motions (a subdivided pair's boxes, monitor/subdivision.hpp).
   ChainSweep& chain_sweep() { return chain_; }
-  SubdivisionScratch& subdivision() { return subdivision_; }
 
   /// Lifted volumes: a fixed body's volume carried from a pair's common frame up
   /// through joints (parent to child), step by step, after the downward sweep.
@@ -176,9 +175,9 @@ class SweptVolumes {
   };
   SschView slot_view(int slot) const;
 
-  // Set-up, in named passes (workspace.cpp): where each pair is checked and which fixed
+  // Set-up, in named passes (swept_volumes.cpp): where each pair is checked and which fixed
   // bodies are lifted to meet it; the slots every volume needs; each pair's slots; the
-  // constant volumes; the sweep's schedule; the subdivision's scratch.
+  // constant volumes; the sweep's schedule; the chain sweep of on-demand volumes.
   struct CheckPlan;
   struct SlotPlan;
   CheckPlan plan_checks(const Model& model, const WorkspaceOptions& options);
@@ -186,7 +185,7 @@ class SweptVolumes {
   void plan_pairs(const Model& model, const CheckPlan& checks, const SlotPlan& slots);
   void store_constant_volumes(const Model& model, const SlotPlan& slots);
   void plan_schedule(const Model& model, const CheckPlan& checks);
-  void plan_subdivision(const Model& model, const WorkspaceOptions& options, std::size_t largest);
+  void plan_chain_sweep(const WorkspaceOptions& options, std::size_t largest);
 
   // The `count` points just written into `to` from `from`: reduced to the cap (`fill`:
   // PointReducer's), the radius grown by the operation's `extra` and the reduction,
@@ -251,7 +250,6 @@ class SweptVolumes {
   std::vector<LiftedPiece> piece_views_;
 
   ChainSweep chain_;
-  SubdivisionScratch subdivision_;
 };
 
 /// The sphere around an SSCH: centre of the points' bounding box, radius reaching
