@@ -52,21 +52,34 @@ SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
   };
   const double start_us = options.budget_us > 0 ? now_us() : 0.0;
+  double last_us = start_us, longest_us = 0.0;  // the clock's last read; the longest cycle so far
   const int max_cycles = std::max(1, options.max_cycles);
   const bool scalable = has_velocity(state);
+  CycleOptions cycle = options.cycle;  // a plain copy: no allocation
+  cycle.verdict_only = cycle.verdict_only || options.verdict_only;
 
   bool found = false;              // some λ certified: r.scale, r.cycle
   double smallest = 2.0;           // smallest λ evaluated, and its cycle while none is certified
   double lo = 0.0, hi = 1.0;       // largest certified λ (0: none yet) and smallest uncertified above it
   bool invalid = false;
+  // Whether another cycle fits in the budget: the time spent plus the longest cycle so far
+  // (the span between two reads, each taken just before a cycle), so that the query ends
+  // within budget_us unless a cycle takes longer than every one before it.
+  const auto fits = [&] {
+    if (options.budget_us <= 0 || r.cycles == 0) return true;
+    const double now = now_us();
+    longest_us = std::max(longest_us, now - last_us);
+    last_us = now;
+    return now - start_us + longest_us <= options.budget_us;
+  };
   // One cycle at λ; false when no budget was left for it.
   const auto evaluate = [&](double scale) {
-    if (r.cycles >= max_cycles || (r.cycles > 0 && options.budget_us > 0 && now_us() - start_us >= options.budget_us)) {
+    if (r.cycles >= max_cycles || !fits()) {
       r.out_of_budget = true;
       return false;
     }
     scale_state(state, scale, sws.scaled_);
-    const CycleResult c = run_cycle(model, sws.scaled_, ws, options.cycle);
+    const CycleResult c = run_cycle(model, sws.scaled_, ws, cycle);
     ++r.cycles;
     r.workspace_scale = scale;
     if (c.error != StateError::None) {
@@ -92,12 +105,13 @@ SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace
     // One cycle stays kept for λ = 0 while nothing is certified.
     const auto room = [&] { return found ? r.cycles < max_cycles : r.cycles < max_cycles - 1; };
     // Warm start: the last query's λ (λ = 1 was just evaluated), then its neighbour above
-    // (it held) or below.
+    // when it held. When it failed, halving from it comes next (its neighbour below only
+    // when it was 1): under a time budget a certified λ first, then the edge.
     const double warm = sws.warm_scale_, step = 2.0 * std::max(options.tolerance, 0.0);
     if (warm > 0.0 && warm <= 1.0 && room()) {
       if (warm < 1.0) evaluate(warm);
       const double next = found ? warm + step : warm - step;
-      if (!invalid && next > lo && next < hi && !bracketed() && room()) evaluate(next);
+      if (!invalid && (found || warm == 1.0) && next > lo && next < hi && !bracketed() && room()) evaluate(next);
     }
     while (!invalid && !bracketed() && room())
       if (!evaluate(lo + 0.5 * (hi - lo))) break;

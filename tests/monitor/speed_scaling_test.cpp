@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/speed_scaling.hpp"
@@ -126,6 +127,53 @@ TEST(SpeedScaling, RandomStatesReturnOnlyCertifiedScales) {
   EXPECT_GE(stops, 1);
 }
 
+// The search's cycles run verdict-only by default (SpeedScalingOptions::verdict_only): a
+// cycle that stops ends at the first pair that settles it. Here the arm's cube passes
+// three posts (three pairs), so its stopping cycles end early; every λ is the same as with
+// full cycles, and so is every cycle count.
+TEST(SpeedScaling, VerdictOnlyCyclesReturnTheSameScale) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(0.1, 0.5), q(-0.05, 0.05), v(-0.5, 2.0);
+  int partial = 0;
+  for (int k = 0; k < 30; ++k) {
+    const double first = angle(rng);
+    ModelBuilder b("world", "arm_and_posts");
+    const Interval limits{-3, 3};
+    b.add_joint({"j1", JointKind::Revolute, "world", "link1", Isometry::Identity(), Vec3::UnitZ(), limits,
+                 make_operation(OperationSpec{"circ2"}, Vec3::UnitZ(), limits)});
+    JointBraking braking;
+    braking.latency = 0.01;
+    braking.deceleration = 2.0;
+    braking.position_uncertainty = 0.001;
+    braking.velocity_uncertainty = 0.01;
+    b.add_input("j1", InputKind::OneDof, {{"j1"}}, limits, braking);
+    b.add_body("arm", "link1", cube_at(Vec3(1, 0, 0), 0.05));
+    for (int i = 0; i < 3; ++i) {
+      const std::string post = "post" + std::to_string(i);
+      const double a = first + 0.15 * i;
+      b.add_joint({"to_" + post, JointKind::Fixed, "world", post, Isometry(Eigen::Translation3d(std::cos(a), std::sin(a), 0.0))});
+      b.add_body(post, post, cube_at(Vec3::Zero(), 0.05));
+    }
+    b.set_safety_distance(0.01);
+    const Model model = b.build();
+    ASSERT_EQ(model.pairs().size(), 3u);
+    const State state = moving(model, q(rng), v(rng));
+    Workspace ws_only(model), ws_full(model);
+    SpeedScalingWorkspace only(model), full(model);
+    SpeedScalingOptions o;
+    ASSERT_TRUE(o.verdict_only);
+    const SpeedScalingResult a = speed_scale(model, state, ws_only, only, o);
+    o.verdict_only = false;
+    const SpeedScalingResult c = speed_scale(model, state, ws_full, full, o);
+    EXPECT_EQ(a.verdict, c.verdict) << "k " << k;
+    EXPECT_EQ(a.scale, c.scale) << "k " << k;
+    EXPECT_EQ(a.cycles, c.cycles) << "k " << k;
+    if (a.verdict == Verdict::Safe) EXPECT_EQ(verdict_at(model, state, a.scale), Verdict::Safe) << "k " << k;
+    partial += a.scale > 0.0 && a.scale < 1.0;  // some cycle of the search stopped
+  }
+  EXPECT_GE(partial, 8);
+}
+
 TEST(SpeedScaling, NothingSafeStopsWithScaleZero) {
   Scene scene(0.05);  // the cubes overlap at rest
   const SpeedScalingResult r = scene.scale(moving(scene.model, 0.0, 1.0));
@@ -209,8 +257,9 @@ TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
     if (r.verdict == Verdict::Safe) EXPECT_EQ(verdict_at(model, state, r.scale), Verdict::Safe);
     if (max_cycles <= 1) EXPECT_EQ(r.verdict, Verdict::Stop);  // only λ = 1 was evaluated
   }
-  // A scripted clock advancing 10 µs per read: a 35 µs budget allows the first cycle and
-  // three more (read at 10, 20, 30 µs after the start), not a fifth (40 µs).
+  // A scripted clock advancing 10 µs per read, so every cycle seems to take 10 µs: a 35 µs
+  // budget allows the first cycle and two more (read at 10 and 20 µs after the start, a
+  // cycle then ending by 30 µs), not a fourth (read at 30 µs, it would end at 40 µs).
   static double t = 0.0;
   SpeedScalingOptions o;
   o.max_cycles = 100;
@@ -219,7 +268,7 @@ TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
   o.clock_us = [] { return t += 10.0; };
   SpeedScalingWorkspace sws(model);
   const SpeedScalingResult r = speed_scale(model, state, ws, sws, o);
-  EXPECT_EQ(r.cycles, 4);
+  EXPECT_EQ(r.cycles, 3);
   EXPECT_TRUE(r.out_of_budget);
 }
 

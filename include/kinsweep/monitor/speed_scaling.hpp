@@ -19,14 +19,21 @@ struct SpeedScalingOptions {
   /// The search stops once the certified λ and the smallest uncertified λ above it are
   /// at most this far apart. NaN or <= 0: halve until max_cycles.
   double tolerance = 1.0 / 64.0;
-  /// Wall-clock budget of the whole query [µs]; 0: none. Read before each cycle after
-  /// the first, so a query overruns it by at most one cycle. Which λ is returned then
+  /// Wall-clock budget of the whole query [µs]; 0: none. The clock is read before each
+  /// cycle after the first, and a cycle starts only when the time spent plus the longest
+  /// cycle of this query so far fits: the query overruns the budget only by what one cycle
+  /// takes beyond every cycle before it (the first always runs). Which λ is returned then
   /// depends on timing (it stays certified); use max_cycles for deterministic work.
   double budget_us = 0.0;
   /// The clock the budget is read from [µs, any origin]; null: std::chrono::steady_clock.
   double (*clock_us)() = nullptr;
   /// Options of every cycle evaluated (budget, refinement, subdivision).
   CycleOptions cycle = {};
+  /// Every cycle of the search runs with CycleOptions::verdict_only: the search reads only
+  /// verdicts, and a cycle that stops ends at the first pair that settles it. The verdicts
+  /// (so every λ evaluated and returned) are the same; `ws` then holds a STOP cycle's pair
+  /// table only as far as it went. false: cycle.verdict_only as given.
+  bool verdict_only = true;
 };
 
 struct SpeedScalingResult {
@@ -71,8 +78,8 @@ void scale_state(const State& state, double scale, State& out);
 
 /// The largest λ found in [0, 1] whose scaled state (scale_state) a cycle certifies
 /// SAFE, by bisection: λ = 1 first (one cycle when the full cycle is safe); then the
-/// warm start (the last query's λ, when positive) and a neighbour 2·tolerance from it,
-/// above it when it held, else below; then halving
+/// warm start (the last query's λ, when positive) and, when it held, its neighbour
+/// 2·tolerance above (when the warm start was 1, the neighbour below); then halving
 /// of the interval between the largest certified λ and the smallest uncertified one
 /// above it; λ = 0 last when nothing else was certified. Monotonicity in λ is not
 /// assumed: a larger safe λ may be missed, but the λ returned was itself evaluated and
