@@ -74,7 +74,7 @@ constexpr double kDt = 0.001;              // simulation step = monitor cycle [s
 constexpr double kActuatorLatency = 0.002; // STOP seen at t acts from t + this [s]
 constexpr double kContactMarginM = 0.05;   // the same for the every-step contact check (cheaper)
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kScalingBudgetUs = 500.0;  // speed-scaling query per cycle (SpeedScalingOptions::budget_us)
+constexpr double kScalingBudgetUs = 700.0;  // speed-scaling query per cycle (SpeedScalingOptions::budget_us): the 1 ms period less a cycle near its worst
 
 // The robot of a run: its files, the joints the driver commands and their limits.
 struct Robot {
