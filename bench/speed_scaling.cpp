@@ -96,13 +96,13 @@ Figures measure(const Model& model, const State& state, Workspace& ws, const Spe
 
 // The query's cycles: every pair exact; the verdict cycle (exact only below the safety
 // distance); and the verdict cycle that also ends at the first pair settling a STOP
-// (CycleOptions::verdict_only).
+// (SpeedScalingOptions::verdict_only, the query's default; the other two rows turn it off).
 enum class CycleKind { Exact, Verdict, VerdictOnly };
 const char* name(CycleKind k) { return k == CycleKind::Exact ? "exact" : k == CycleKind::Verdict ? "verdict" : "v-only"; }
 SpeedScalingOptions query_options(const Model& model, CycleKind kind) {
   SpeedScalingOptions o;
   if (kind != CycleKind::Exact) o.cycle.refine_below = model.safety_distance();
-  o.cycle.verdict_only = kind == CycleKind::VerdictOnly;
+  o.verdict_only = kind == CycleKind::VerdictOnly;
   return o;
 }
 

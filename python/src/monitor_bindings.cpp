@@ -808,7 +808,8 @@ With a point cloud set, every checked body is also checked against it
             o.max_cycles = max_cycles;
             o.tolerance = tolerance;
             o.budget_us = budget_us;
-            o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle, verdict_only);
+            o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle, false);
+            o.verdict_only = verdict_only;
             return self.speed_scale(state, o);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("max_cycles") = SpeedScalingOptions{}.max_cycles,
@@ -816,7 +817,8 @@ With a point cloud set, every checked body is also checked against it
           py::arg("cycle_budget_us") = 0.0, py::arg("max_refinements") = -1,
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
           py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
-          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle, py::arg("verdict_only") = false,
+          py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle,
+          py::arg("verdict_only") = SpeedScalingOptions{}.verdict_only,
           R"doc(The largest fraction λ in [0, 1] of the state's velocities (every joint and the
 vehicle's (v, omega), scaled together) from which braking is certified safe, found by
 bisection over full cycles (docs/speed-scaling.md). First set_state(state) when a state
@@ -829,10 +831,12 @@ early; scale is still certified), min_distance (of the cycle at scale), error (N
 or the message naming the joint).
     max_cycles: most cycles evaluated (default 8: λ = 1, six halvings, λ = 0).
     tolerance: stop once the certified λ is this close to an uncertified one above it.
-    budget_us: wall-clock budget of the search [µs]; 0: none.
-    cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle,
-        verdict_only: every cycle's options, as budget_us, ... of cycle(). verdict_only
-        makes the uncertified λ cheaper and finds the same λ.
+    budget_us: wall-clock budget of the search [µs]; 0: none. A cycle starts only
+        when the longest one so far still fits in what is left.
+    cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle:
+        every cycle's options, as budget_us, ... of cycle().
+    verdict_only: every cycle ends at the first pair that settles a STOP (default
+        True): the uncertified λ cost less, and the λ found is the same.
 The monitor keeps the last λ as the next call's warm start (reset_speed_scale()
 forgets it). Afterwards call cycle() before volumes() or sweep_json(). Raises
 kinsweep.Error with a point cloud or tracked objects set (it checks the model's pairs).

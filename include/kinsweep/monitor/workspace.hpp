@@ -51,7 +51,7 @@ class Workspace : public SweptVolumes {
   /// The frame of the pair's last distance and witness points: pair_frame(pair), or the
   /// common frame where PairResult::in_common_frame.
   int distance_frame(int pair) const {
-    return pairs_[static_cast<std::size_t>(pair)].in_common_frame ? pair_common_frame(pair) : pair_frame(pair);
+    return pairs_[pair].in_common_frame ? pair_common_frame(pair) : pair_frame(pair);
   }
 
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
