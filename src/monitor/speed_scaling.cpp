@@ -66,7 +66,7 @@ SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace
   // (the span between two reads, each taken just before a cycle), so that the query ends
   // within budget_us unless a cycle takes longer than every one before it.
   const auto fits = [&] {
-    if (options.budget_us <= 0 || r.cycles == 0) return true;
+    if (!(options.budget_us > 0) || r.cycles == 0) return true;  // 0 or NaN: no budget, as start_us
     const double now = now_us();
     longest_us = std::max(longest_us, now - last_us);
     last_us = now;

@@ -270,6 +270,11 @@ TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
   const SpeedScalingResult r = speed_scale(model, state, ws, sws, o);
   EXPECT_EQ(r.cycles, 3);
   EXPECT_TRUE(r.out_of_budget);
+  // A NaN budget is no budget, as 0 is: max_cycles alone ends the search.
+  o.budget_us = std::numeric_limits<double>::quiet_NaN();
+  o.max_cycles = 6;
+  SpeedScalingWorkspace sws_nan(model);
+  EXPECT_EQ(speed_scale(model, state, ws, sws_nan, o).cycles, 6);
 }
 
 TEST(SpeedScaling, BadInputsStopNamingTheInput) {

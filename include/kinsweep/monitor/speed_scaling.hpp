@@ -19,7 +19,7 @@ struct SpeedScalingOptions {
   /// The search stops once the certified λ and the smallest uncertified λ above it are
   /// at most this far apart. NaN or <= 0: halve until max_cycles.
   double tolerance = 1.0 / 64.0;
-  /// Wall-clock budget of the whole query [µs]; 0: none. The clock is read before each
+  /// Wall-clock budget of the whole query [µs]; <= 0 or NaN: none. The clock is read before each
   /// cycle after the first, and a cycle starts only when the time spent plus the longest
   /// cycle of this query so far fits: the query overruns the budget only by what one cycle
   /// takes beyond every cycle before it (the first always runs). Which λ is returned then
