@@ -24,7 +24,7 @@ R run(const Model& m) {
   for (int i = 0; i < 100; ++i) { auto t0 = std::chrono::steady_clock::now(); r = run_cycle(m, s, ws); t.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count()); }
   std::sort(t.begin(), t.end());
   double rad = 0, pts = 0;
-  for (int b = 0; b < (int)m.bodies().size(); ++b) { auto v = ws.volume(b, 0); rad += v.radius; pts += v.points.size(); }
+  for (const BodyIndex b : indices<BodyIndex>(m.bodies().size())) { auto v = ws.volume(b, 0); rad += v.radius; pts += v.points.size(); }
   return {t[50], rad / m.bodies().size(), r.min_distance, pts / m.bodies().size()};
 }
 int main(int argc, char** argv) {

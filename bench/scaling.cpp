@@ -255,7 +255,7 @@ Figures measure(const Model& model, const std::vector<State>& states, double tim
     const Timing t = time_cycles(model, states, ws, CycleOptions{}, time_ms);
     f.sv = t.sv, f.dist_exact = t.dist, f.total_exact = t.total, f.total_exact_wall = t.total_wall;
     f.samples = t.samples, f.batch = t.batch;
-    for (int b = 0; b < f.bodies; ++b)
+    for (const BodyIndex b : indices<BodyIndex>(static_cast<std::size_t>(f.bodies)))
       for (int level = 1; level < ws.levels(b) && ws.has_volume(b, level); ++level) {  // the swept ones
         const std::size_t n = ws.volume(b, level).points.size();
         ++f.volumes;

@@ -55,14 +55,6 @@ const std::vector<std::pair<std::string, double>> kPosture = {
     {"right_arm_j2", -0.27},  {"right_arm_j3", -1.17},  {"right_arm_j4", -0.17},  {"right_arm_j5", 0.63},
     {"right_arm_j6", 0.03},   {"right_arm_j7", 0.03}};
 
-bool moves_in_root(const Model& model, int body) {
-  for (const int f : model.body_path(body)) {
-    const int j = model.frames()[f].parent_joint;
-    if (j >= 0 && model.joints()[j].op) return true;
-  }
-  return false;
-}
-
 // Every moving body's volume in the root frame under `state`.
 struct Volumes {
   std::vector<int> bodies;
@@ -75,8 +67,8 @@ Volumes root_volumes(const Model& model, const State& state, Workspace& ws) {
   require(compute_motions(model, state, ws, &error_input) == StateError::None, "separation: invalid state");
   sweep(model, ws);
   Volumes v;
-  for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
-    if (!moves_in_root(model, b)) continue;
+  for (const BodyIndex b : indices<BodyIndex>(model.bodies().size())) {
+    if (!model.moves_in_root(b)) continue;
     const SschView s = ws.volume(b, ws.levels(b) - 1);
     v.bodies.push_back(b);
     v.points.emplace_back(s.points.begin(), s.points.end());

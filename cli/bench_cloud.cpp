@@ -76,28 +76,24 @@ struct Camera {
 // The bodies checked against a world-fixed camera's cloud: every body with a moving joint
 // between its link and the root, at its root-frame volume.
 struct Bodies {
-  std::vector<int> index, level;
+  std::vector<BodyIndex> index;
+  std::vector<int> level;
   std::vector<std::string> name;
   int skipped = 0;  // moving bodies the sweep gives no root-frame volume (no environment pair)
 };
 
 Bodies moving_bodies(const Model& model, const Workspace& ws) {
   Bodies b;
-  for (int i = 0; i < static_cast<int>(model.bodies().size()); ++i) {
-    bool moving = false;
-    for (int f : model.body_path(i)) {
-      const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
-      if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].op) moving = true;
-    }
+  for (const BodyIndex i : indices<BodyIndex>(model.bodies().size())) {
     const int level = ws.levels(i) - 1;
-    if (!moving) continue;
+    if (!model.moves_in_root(i)) continue;
     if (!ws.has_volume(i, level)) {
       ++b.skipped;
       continue;
     }
     b.index.push_back(i);
     b.level.push_back(level);
-    b.name.push_back(model.bodies()[static_cast<std::size_t>(i)].name);
+    b.name.push_back(model.body(i).name);
   }
   return b;
 }

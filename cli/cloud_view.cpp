@@ -10,18 +10,6 @@
 #include "kinsweep/viz/frame_poses.hpp"
 
 namespace kinsweep::cli {
-namespace {
-
-/// True for a body some moving joint carries (the robot, not the environment).
-bool moves(const Model& model, int body) {
-  for (const int f : model.body_path(body)) {
-    const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
-    if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind != JointKind::Fixed) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 void add_cloud_view_options(CLI::App& app, CloudViewOptions& o) {
   app.add_option("--cloud", o.cloud, "Sensed cloud (.pcd, .ply, .bt, .ot) in the sensor's frame");
@@ -55,9 +43,8 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
   // The robot's own points at the capture configuration.
   std::vector<Ssch> self;
   if (o.self_filter)
-    for (std::size_t b = 0; b < model.bodies().size(); ++b)
-      if (moves(model, static_cast<int>(b)))
-        self.push_back(transformed(X_root_frame[static_cast<std::size_t>(model.bodies()[b].frame)], model.bodies()[b].shape));
+    for (const BodyIndex b : indices<BodyIndex>(model.bodies().size()))
+      if (model.moves_in_root(b)) self.push_back(transformed(X_root_frame[model.body(b).frame.index()], model.body(b).shape));
   CloudFilter filter;
   filter.self_bodies = self;
   filter.self_padding = o.self_padding;
@@ -69,9 +56,8 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
 
 std::vector<SschView> root_volumes(const Model& model, const Workspace& ws) {
   std::vector<SschView> v;
-  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
-    const int body = static_cast<int>(b);
-    if (!moves(model, body)) continue;  // the cloud sees the environment itself
+  for (const BodyIndex body : indices<BodyIndex>(model.bodies().size())) {
+    if (!model.moves_in_root(body)) continue;  // the cloud sees the environment itself
     v.push_back(ws.volume(body, ws.levels(body) - 1));
   }
   return v;
@@ -81,9 +67,8 @@ std::vector<BodyCloudDistance> body_cloud_distances(const Model& model, const Wo
   std::vector<BodyCloudDistance> out;
   if (cells.empty()) return out;
   CloudQueryScratch scratch(std::max(64, cells.depth()));
-  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
-    const int body = static_cast<int>(b);
-    if (!moves(model, body)) continue;
+  for (const BodyIndex body : indices<BodyIndex>(model.bodies().size())) {
+    if (!model.moves_in_root(body)) continue;
     out.push_back({body, cloud_distance(ws.volume(body, ws.levels(body) - 1), cells, {}, scratch)});
   }
   std::sort(out.begin(), out.end(),

@@ -79,21 +79,12 @@ const char* kind_name(const Model& model, const Input& input) {
   return kind == JointKind::Prismatic ? "prismatic" : "revolute";
 }
 
-/// True for a body no moving joint carries: the environment (table, walls).
-bool is_environment(const Model& model, int body) {
-  for (const int f : model.body_path(body)) {
-    const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
-    if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind != JointKind::Fixed) return false;
-  }
-  return true;
-}
-
 /// The environment in brown; the robot's links alternate in brightness so neighbouring links
 /// stay apart in the view.
 void paint_bodies(const Model& model, std::vector<viz::NamedMesh>& meshes) {
   for (std::size_t b = 0; b < meshes.size(); ++b) {
     const Body& body = model.bodies()[b];
-    if (is_environment(model, static_cast<int>(b))) {
+    if (!model.moves_in_root(BodyIndex(static_cast<int>(b)))) {  // the environment
       meshes[b].rgba = {0.55f, 0.42f, 0.30f, 1.0f};
     } else {
       const float k = (body.frame % 2 == 0) ? 0.78f : 0.68f;
@@ -175,7 +166,7 @@ json ServeApi::model_info() const {
     const Body& body = model_.bodies()[b];
     bodies.push_back({{"name", body.name},
                       {"link", model_.frames()[body.frame].name},
-                      {"environment", is_environment(model_, static_cast<int>(b))}});
+                      {"environment", !model_.moves_in_root(BodyIndex(static_cast<int>(b)))}});
   }
   json info = {{"name", model_.name()},
                {"root", model_.frames()[0].name},

@@ -184,7 +184,7 @@ bool model_check() {
 
   // The swept volume of the carriage in the world frame must contain the moving
   // plate: each moved vertex within r_swept - r_plate of the swept hull (convexity).
-  const int body = model.find_body("carriage");
+  const BodyIndex body = model.find_body("carriage");
   const SschView swept = ws.volume(body, ws.levels(body) - 1);
   const std::vector<Vec3> swept_points(swept.points.begin(), swept.points.end());
   const auto& op = static_cast<const ScrewJoint&>(*model.joints()[lift_joint].op);

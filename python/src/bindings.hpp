@@ -9,8 +9,22 @@
 #include <span>
 #include <string>
 
+#include "kinsweep/core/index.hpp"
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/distance/ssch_distance.hpp"
+
+// Typed indices (FrameIndex, BodyIndex, ...) are plain ints in Python.
+template <class Tag>
+struct pybind11::detail::type_caster<kinsweep::TypeSafeIndex<Tag>> {
+  PYBIND11_TYPE_CASTER(kinsweep::TypeSafeIndex<Tag>, const_name("int"));
+  bool load(handle src, bool convert) {
+    make_caster<int> inner;
+    if (!inner.load(src, convert)) return false;
+    value = kinsweep::TypeSafeIndex<Tag>(cast_op<int>(inner));
+    return true;
+  }
+  static handle cast(kinsweep::TypeSafeIndex<Tag> src, return_value_policy, handle) { return PyLong_FromLong(int(src)); }
+};
 
 namespace kinsweep::python {
 

@@ -364,13 +364,13 @@ class Monitor {
   py::list volumes(py::handle body) {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.volumes");
-    const int b = body_index(body);
+    const BodyIndex b = body_index(body);
     const auto path = model_->body_path(b);
     py::list out;
     const Workspace& all = all_volumes();
     for (int level = 0; level < all.levels(b); ++level) {
       const SschView v = all.volume(b, level);
-      out.append(py::make_tuple(model_->frames()[path[level]].name, v.radius, points_array(v.points)));
+      out.append(py::make_tuple(model_->frame(path[static_cast<std::size_t>(level)]).name, v.radius, points_array(v.points)));
     }
     return out;
   }
@@ -378,7 +378,7 @@ class Monitor {
   py::tuple volume(py::handle body, const std::optional<std::string>& frame) {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.volume");
-    const int b = body_index(body);
+    const BodyIndex b = body_index(body);
     const auto path = model_->body_path(b);
     const Workspace& all = all_volumes();
     int level = all.levels(b) - 1;  // root
@@ -554,19 +554,19 @@ class Monitor {
     require(last_error_.empty(), where + ": the last cycle had an invalid state (" + last_error_ + ")");
   }
 
-  int body_index(py::handle body) const {
+  BodyIndex body_index(py::handle body) const {
     const int count = static_cast<int>(model_->bodies().size());
     if (PyIndex_Check(body.ptr()) && !PyBool_Check(body.ptr())) {  // int, numpy integers
       const Py_ssize_t b = PyNumber_AsSsize_t(body.ptr(), PyExc_OverflowError);
       if (b == -1 && PyErr_Occurred()) throw py::error_already_set();
       require(b >= 0 && b < count, "body index " + std::to_string(b) + " out of range [0, " +
                                        std::to_string(count) + ")");
-      return static_cast<int>(b);
+      return BodyIndex(static_cast<int>(b));
     }
     require(PyUnicode_Check(body.ptr()), "body: expected a body name or index");
     const std::string name = body.cast<std::string>();
-    const int b = model_->find_body(name);
-    require(b >= 0, "model '" + model_->name() + "': unknown body '" + name + "'");
+    const BodyIndex b = model_->find_body(name);
+    require(b.is_valid(), "model '" + model_->name() + "': unknown body '" + name + "'");
     return b;
   }
 

@@ -65,7 +65,7 @@ std::vector<std::set<int>> link_graph(const Model& model, const std::vector<std:
   std::vector<std::set<int>> adjacent(frames.size());
   for (std::size_t f = 1; f < frames.size(); ++f) {
     if (!frames[f].is_link) continue;
-    const int parent = model.parent_link(static_cast<int>(f));
+    const int parent = model.parent_link(FrameIndex(static_cast<int>(f)));
     if (parent < 0) continue;
     adjacent[f].insert(parent);
     adjacent[static_cast<std::size_t>(parent)].insert(static_cast<int>(f));
@@ -81,15 +81,6 @@ std::vector<std::set<int>> link_graph(const Model& model, const std::vector<std:
     }
   }
   return adjacent;
-}
-
-// Whether `frame` reaches its ancestor `ancestor` through fixed joints only.
-bool fixed_up_to(const Model& model, int frame, int ancestor) {
-  for (int f = frame; f != ancestor; f = model.frames()[static_cast<std::size_t>(f)].parent)
-    if (model.joints()[static_cast<std::size_t>(model.frames()[static_cast<std::size_t>(f)].parent_joint)].kind !=
-        JointKind::Fixed)
-      return false;
-  return true;
 }
 
 // Body volumes in the root frame at one configuration, transformed on first use: most
@@ -214,8 +205,9 @@ CollisionMatrix compute_collision_matrix(const Model& model, const CollisionMatr
       } else if (in_contact(posed, pair)) {
         disable(pair, CollisionReason::Default);
       } else {
-        const int common = model.common_frame(pair.link_a, pair.link_b);
-        if (fixed_up_to(model, pair.link_a, common) && fixed_up_to(model, pair.link_b, common)) {
+        const FrameIndex a_link(pair.link_a), b_link(pair.link_b);
+        const FrameIndex common = model.common_frame(a_link, b_link);
+        if (model.fixed_up_to(a_link, common) && model.fixed_up_to(b_link, common)) {
           disable(pair, CollisionReason::Never);  // no joint moves them: exactly never
         } else {
           sampled.push_back(std::move(pair));

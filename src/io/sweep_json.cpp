@@ -16,15 +16,15 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const W
   using json = nlohmann::json;
   const auto frames = model.frames();
   json bodies = json::array();
-  for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
-    const Body& body = model.bodies()[static_cast<std::size_t>(b)];
+  for (const BodyIndex b : indices<BodyIndex>(model.bodies().size())) {
+    const Body& body = model.body(b);
     const auto path = model.body_path(b);
     json volumes = json::array();
     for (int level = 0; level < swept.levels(b) && swept.has_volume(b, level); ++level) {
       const SschView v = swept.volume(b, level);
       json points = json::array();
       for (const Vec3& p : v.points) points.push_back({p.x(), p.y(), p.z()});
-      volumes.push_back({{"frame", frames[path[level]].name}, {"radius", v.radius}, {"points", std::move(points)}});
+      volumes.push_back({{"frame", model.frame(path[static_cast<std::size_t>(level)]).name}, {"radius", v.radius}, {"points", std::move(points)}});
     }
     bodies.push_back({{"name", body.name}, {"link", frames[body.frame].name}, {"volumes", std::move(volumes)}});
   }

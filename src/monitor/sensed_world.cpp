@@ -134,16 +134,13 @@ SensedWorld::SensedWorld(const Model& model, std::vector<SensorSpec> specs) : mo
 
     const int check = sensor_check_frame(model, attached_.back());
     check_.push_back(check);
-    std::vector<int> bodies, levels;
-    for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
-      const auto path = model.body_path(b);
-      const auto it = std::find(path.begin(), path.end(), check);
-      if (it == path.end()) continue;
-      const int level = static_cast<int>(it - path.begin());
+    std::vector<BodyIndex> bodies;
+    std::vector<int> levels;
+    for (const BodyIndex b : indices<BodyIndex>(model.bodies().size())) {
+      const int level = model.path_level(b, FrameIndex(check));
+      if (level == static_cast<int>(model.body_path(b).size())) continue;
       bool moving = false;
-      for (int l = 0; l < level && !moving; ++l)
-        moving = model.joints()[static_cast<std::size_t>(model.frames()[static_cast<std::size_t>(path[l])].parent_joint)].kind !=
-                 JointKind::Fixed;
+      for (int l = 0; l < level && !moving; ++l) moving = model.joint(model.path_joint(b, l)).kind != JointKind::Fixed;
       if (!moving) continue;  // fixed in the check frame: it is the sensed world itself
       bodies.push_back(b);
       levels.push_back(level);
@@ -156,7 +153,7 @@ SensedWorld::SensedWorld(const Model& model, std::vector<SensorSpec> specs) : mo
 
 SensedWorld::~SensedWorld() = default;
 
-std::span<const int> SensedWorld::checked_bodies(int sensor) const { return checked_[static_cast<std::size_t>(sensor)]; }
+std::span<const BodyIndex> SensedWorld::checked_bodies(int sensor) const { return checked_[static_cast<std::size_t>(sensor)]; }
 std::span<const int> SensedWorld::check_levels(int sensor) const { return levels_[static_cast<std::size_t>(sensor)]; }
 
 SensorFeed::SensorFeed(const SensedWorld& world, int sensor) : world_(&world), sensor_(sensor) {}
@@ -188,7 +185,7 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   }
   self_bodies_.clear();
   if (spec.self_filter) {
-    for (const int b : w.checked_bodies(sensor_)) {
+    for (const BodyIndex b : w.checked_bodies(sensor_)) {
       const Body& body = model.bodies()[static_cast<std::size_t>(b)];
       const Isometry X_check_link = X_check_root * X_root_frame[static_cast<std::size_t>(body.frame)];
       Ssch placed = body.shape;

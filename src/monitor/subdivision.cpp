@@ -57,24 +57,19 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   if (box_limit < 1) return out;
   const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
   const int la = ws.pair_level_a(pair), lb = ws.pair_level_b(pair);
-  const auto joints = model.joints();
-  const auto frames = model.frames();
   const auto motions = ws.motions();
-  const auto joint_below = [&](int body, int level) {
-    return frames[static_cast<std::size_t>(model.body_path(body)[static_cast<std::size_t>(level)])].parent_joint;
-  };
 
   // The candidates: the moving 1-DOF joints and the vehicles of the two chains (disjoint
   // below the lowest common frame). Their motions are copied; a box sets one interval of each.
   int n = 0;
   for (int side = 0; side < 2; ++side) {
-    const int body = side == 0 ? bp.a : bp.b;
+    const BodyIndex body = side == 0 ? bp.a : bp.b;
     for (int l = 0; l < (side == 0 ? la : lb); ++l) {
-      const int j = joint_below(body, l);
-      d.motions[static_cast<std::size_t>(j)] = motions[static_cast<std::size_t>(j)];
-      Interval JointMotion::*field = split_field(motions[static_cast<std::size_t>(j)], joints[static_cast<std::size_t>(j)].kind);
-      if (field && joints[static_cast<std::size_t>(j)].op && d.joint_slot[static_cast<std::size_t>(j)] < 0) {
-        d.joint_slot[static_cast<std::size_t>(j)] = n;
+      const JointIndex j = model.path_joint(body, l);
+      d.motions[j.index()] = motions[j.index()];
+      Interval JointMotion::*field = split_field(motions[j.index()], model.joint(j).kind);
+      if (field && model.joint(j).op && d.joint_slot[j.index()] < 0) {
+        d.joint_slot[j.index()] = n;
         d.fields[static_cast<std::size_t>(n)] = field;
         d.side[static_cast<std::size_t>(n)] = side;
         d.level[static_cast<std::size_t>(n)] = l;
@@ -88,9 +83,8 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   SschView lifted_obstacle;
   if (options.lifted_frame && ws.pair_lifted(pair)) {
     lift_side = ws.pair_lifted_body(pair) == bp.a ? 1 : 0;
-    const auto path = model.body_path(lift_side == 0 ? bp.a : bp.b);
     const int end = lift_side == 0 ? la : lb;
-    while (lift_level < end && path[static_cast<std::size_t>(lift_level)] != ws.pair_frame(pair)) ++lift_level;
+    lift_level = std::min(model.path_level(lift_side == 0 ? bp.a : bp.b, ws.pair_frame(pair)), end);
     lifted_obstacle = lift_side == 0 ? ws.pair_volume_b(pair) : ws.pair_volume_a(pair);
     if (lift_level == end) lift_side = -1;  // the pair's frame is not below the common frame
   }
@@ -100,7 +94,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   ChainSweep& chain = ws.chain_sweep();
   const auto set_motions = [&](int box) {
     for (int k = 0; k < n; ++k)
-      d.motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)] = q(box, k);
+      d.motions[d.joints[static_cast<std::size_t>(k)].index()].*d.fields[static_cast<std::size_t>(k)] = q(box, k);
   };
   // The boxes' volumes, copied out of the chain sweep's buffers (which the next sweep of
   // the same side overwrites) with their spreads.
@@ -136,10 +130,10 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
     int best = -1;
     double best_spread = 0.0;
     for (int side = 0; side < 2; ++side) {
-      const int body = side == 0 ? bp.a : bp.b;
+      const BodyIndex body = side == 0 ? bp.a : bp.b;
       const double* spread = spreads(v[side]);
       for (int l = 0; l < (side == 0 ? la : lb); ++l) {
-        const int k = d.joint_slot[static_cast<std::size_t>(joint_below(body, l))];
+        const int k = d.joint_slot[model.path_joint(body, l).index()];
         if (k < 0) continue;
         const Interval& w = q(box, k);
         if (!(w.hi - w.lo > options.min_width) || !(spread[l] > best_spread)) continue;
@@ -170,7 +164,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   };
 
   for (int k = 0; k < n; ++k)
-    q(0, k) = motions[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])].*d.fields[static_cast<std::size_t>(k)];
+    q(0, k) = motions[d.joints[static_cast<std::size_t>(k)].index()].*d.fields[static_cast<std::size_t>(k)];
   d.depth[0] = 0;
   set_motions(0);
   d.box_volume[0] = sweep_side(0);
@@ -199,7 +193,8 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
     // The split joint's chain: the volume entering the joint is the parent's (the joints
     // below it keep their intervals), swept once for both halves.
     const int side = d.side[static_cast<std::size_t>(k)], level = d.level[static_cast<std::size_t>(k)];
-    const int body = side == 0 ? bp.a : bp.b, end = side == 0 ? la : lb;
+    const BodyIndex body = side == 0 ? bp.a : bp.b;
+    const int end = side == 0 ? la : lb;
     SschView entry;
     if (options.reuse_chains) {
       set_motions(top);
@@ -260,7 +255,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, do
   out.distance = d.result[static_cast<std::size_t>(nearest)];
   out.lower_bound = d.bound[static_cast<std::size_t>(nearest)];
   out.in_pair_frame = d.in_pair_frame[static_cast<std::size_t>(nearest)] != 0;
-  for (int k = 0; k < n; ++k) d.joint_slot[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(k)])] = -1;
+  for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
   return out;
 }
 

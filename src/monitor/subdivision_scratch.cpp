@@ -12,7 +12,7 @@ SubdivisionScratch::SubdivisionScratch(const Model& model, const SweptVolumes& v
   const auto bodies = model.bodies();
   const auto pairs = model.pairs();
   std::size_t longest = 1;
-  for (std::size_t b = 0; b < bodies.size(); ++b) longest = std::max(longest, model.body_path(static_cast<int>(b)).size());
+  for (const BodyIndex b : indices<BodyIndex>(bodies.size())) longest = std::max(longest, model.body_path(b).size());
   for (std::size_t p = 0; p < pairs.size(); ++p) max_joints = std::max(max_joints, volumes.pair_level_a(static_cast<int>(p)) + volumes.pair_level_b(static_cast<int>(p)));
   max_boxes = options.subdivision_boxes;
   const auto boxes = static_cast<std::size_t>(max_boxes);
@@ -24,7 +24,7 @@ SubdivisionScratch::SubdivisionScratch(const Model& model, const SweptVolumes& v
   result.assign(boxes, DistanceResult{});
   in_pair_frame.assign(boxes, 0);
   motions.assign(model.joints().size(), JointMotion{});
-  joints.assign(static_cast<std::size_t>(std::max(max_joints, 1)), -1);
+  joints.assign(static_cast<std::size_t>(std::max(max_joints, 1)), JointIndex());
   fields.assign(static_cast<std::size_t>(std::max(max_joints, 1)), &JointMotion::q);
   joint_slot.assign(model.joints().size(), -1);
   spread_a.assign(longest, 0.0);

@@ -6,24 +6,13 @@
 #include "kinsweep/distance/ssch_distance.hpp"
 
 namespace kinsweep {
-namespace {
-
-bool moves_in_root(const Model& model, int body) {
-  for (const int f : model.body_path(body)) {
-    const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
-    if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind != JointKind::Fixed) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 TrackedWorld::TrackedWorld(const Model& model, TrackerSpec spec) : model_(&model), spec_(std::move(spec)) {
   const std::string where = "tracker '" + spec_.name + "'";
   require(spec_.max_objects > 0 && spec_.max_points > 0, where + ": max_objects and max_points must be > 0");
   require(spec_.max_age > 0.0, where + ": max_age must be > 0");  // NaN fails too
-  for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b)
-    if (moves_in_root(model, b)) checked_.push_back(b);
+  for (const BodyIndex b : indices<BodyIndex>(model.bodies().size()))
+    if (model.moves_in_root(b)) checked_.push_back(b);
 }
 
 void TrackedWorld::publish(std::span<const TrackedObject> objects, double capture_time) {
@@ -47,7 +36,7 @@ void TrackedWorld::publish(std::span<const TrackedObject> objects, double captur
 
 TrackedWorkspace::TrackedWorkspace(const TrackedWorld& world, const Workspace& ws) {
   std::vector<FrameVolumes::Entry> entries;
-  for (const int b : world.checked_bodies()) entries.push_back(FrameVolumes::Entry{b, ws.levels(b) - 1});
+  for (const BodyIndex b : world.checked_bodies()) entries.push_back(FrameVolumes::Entry{b, ws.levels(b) - 1});
   volumes_ = FrameVolumes(world.model(), ws, entries);
   pairs_.resize(world.spec().max_objects * world.checked_bodies().size());
   swept_.resize(2 * world.spec().max_points);

@@ -31,12 +31,12 @@ ChainSweep::ChainSweep(std::size_t capacity, std::size_t cap, int hull_queries, 
     for (auto& b : side) b.assign(capacity, Vec3::Zero());
 }
 
-SschView ChainSweep::sweep(const Model& model, const SweptVolumes& ws, int body, int level,
+SschView ChainSweep::sweep(const Model& model, const SweptVolumes& ws, BodyIndex body, int level,
                            std::span<const JointMotion> motions, int which, double* spread) {
   return sweep_from(model, body, ws.shape_volume(body), 0, level, motions, which, spread);
 }
 
-SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
+SschView ChainSweep::sweep_from(const Model& model, BodyIndex body, SschView v, int from_level, int to_level,
                                 std::span<const JointMotion> motions, int which, double* spread, bool chain_end) {
   auto& bufs = buffer_[which];
   // Without buffers (a workspace without subdivision): an unbounded volume, which stops.
@@ -45,13 +45,10 @@ SschView ChainSweep::sweep_from(const Model& model, int body, SschView v, int fr
   if (v.points.data() != bufs[cur].data()) std::copy(v.points.begin(), v.points.end(), bufs[cur].begin());
   std::size_t count = v.points.size();
   double radius = v.radius;
-  const auto path = model.body_path(body);
-  const auto frames = model.frames();
-  const auto joints = model.joints();
   for (int l = from_level; l < to_level; ++l) {
-    const int j = frames[static_cast<std::size_t>(path[static_cast<std::size_t>(l)])].parent_joint;
-    const Joint& joint = joints[static_cast<std::size_t>(j)];
-    const JointMotion& m = motions[static_cast<std::size_t>(j)];
+    const JointIndex j = model.path_joint(body, l);
+    const Joint& joint = model.joint(j);
+    const JointMotion& m = motions[j.index()];
     const Vec3* in = bufs[cur].data();
     Vec3* out = bufs[1 - cur].data();
     double s = 0.0, rho = 0.0;

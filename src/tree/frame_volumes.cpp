@@ -14,16 +14,14 @@ FrameVolumes::FrameVolumes(const Model& model, const SweptVolumes& ws, std::span
     : entries_(entries.begin(), entries.end()) {
   const std::size_t cap = ws.point_cap();
   const auto kept = [&](std::size_t n) { return cap == 0 ? n : std::min(n, cap); };
-  const auto joints = model.joints();
-  const auto frames = model.frames();
   std::size_t buffer = 1;
   std::vector<std::size_t> ball_points;
   for (const Entry& e : entries_) {
-    require(e.body >= 0 && e.body < static_cast<int>(model.bodies().size()), "FrameVolumes: body index out of range");
+    require(e.body.is_valid() && e.body < static_cast<int>(model.bodies().size()), "FrameVolumes: body index out of range");
     const auto path = model.body_path(e.body);
     require(e.level >= 0 && e.level < static_cast<int>(path.size()),
             "FrameVolumes: level " + std::to_string(e.level) + " is outside the path of body '" +
-                model.bodies()[static_cast<std::size_t>(e.body)].name + "'");
+                model.body(e.body).name + "'");
     int from = e.level;
     while (!ws.has_volume(e.body, from)) --from;  // level 0 always is
     from_.push_back(from);
@@ -31,7 +29,7 @@ FrameVolumes::FrameVolumes(const Model& model, const SweptVolumes& ws, std::span
     std::size_t full = kept(ws.volume_capacity(e.body, from)), ball = 1;
     buffer = std::max(buffer, full);
     for (int l = from; l < e.level; ++l) {
-      const Joint& j = joints[static_cast<std::size_t>(frames[static_cast<std::size_t>(path[static_cast<std::size_t>(l)])].parent_joint)];
+      const Joint& j = model.joint(model.path_joint(e.body, l));
       const auto factor = static_cast<std::size_t>(j.op ? j.op->max_points() : 1);
       buffer = std::max(buffer, full * factor);
       full = kept(full * factor);

@@ -50,13 +50,13 @@ void sweep(const Model& model, SweptVolumes& ws) {
   SweptVolumes::Slot* slots = ws.slots_.data();
   Vec3* pool = ws.pool_.data();
   const auto from_slot = [&](const SweptVolumes::Step& s) -> SweptVolumes::Slot& {
-    return slots[static_cast<std::size_t>(ws.slot_begin_[static_cast<std::size_t>(s.body)] + s.level - 1)];
+    return slots[static_cast<std::size_t>(ws.slot_begin_[s.body.index()] + s.level - 1)];
   };
   ++ws.epoch_;  // on-demand volumes of the last cycle are stale now
   // Level 0 (the static shape) was stored by the SweptVolumes constructor; groups run
   // deepest joint first (see SweptVolumes), so each step's input level is ready.
   for (const SweptVolumes::JointGroup& g : ws.groups_) {
-    const Joint& joint = joints[static_cast<std::size_t>(g.joint)];
+    const Joint& joint = model.joint(g.joint);
     const Isometry& X = joint.X_parent_joint;
     const auto finish = [&](const SweptVolumes::Step& s, std::size_t count, double extra) {
       SweptVolumes::Slot& from = from_slot(s);
@@ -89,7 +89,7 @@ void sweep(const Model& model, SweptVolumes& ws) {
         ws.task_steps_[n_op++] = i;
       }
     }
-    const JointMotion& motion = ws.motions_[static_cast<std::size_t>(g.joint)];
+    const JointMotion& motion = ws.motions_[g.joint.index()];
     const auto run = [&](const JointOperation& o, std::vector<SweepTask>& tasks, const std::vector<int>& steps, std::size_t n) {
       if (n == 0) return;
       o.sweep_batch(motion, &X, std::span<SweepTask>(tasks.data(), n));
@@ -112,7 +112,7 @@ void sweep(const Model& model, SweptVolumes& ws) {
 // for a joint X(q) = X_parent_joint·M(q), so a point of the parent frame is taken into
 // the joint frame and swept by the operation under the inverse motion set.
 void SweptVolumes::lift(const Model& model, const LiftStep& s) {
-  const Joint& joint = model.joints()[static_cast<std::size_t>(s.joint)];
+  const Joint& joint = model.joint(s.joint);
   const Slot& from = slots_[static_cast<std::size_t>(s.from)];
   Slot& to = slots_[static_cast<std::size_t>(s.to)];
   const Vec3* src = pool_.data() + from.offset;
@@ -121,7 +121,7 @@ void SweptVolumes::lift(const Model& model, const LiftStep& s) {
   if (joint.op) {
     Vec3* in = lift_input_.data();
     for (std::size_t k = 0; k < from.count; ++k) in[k] = s.X_joint_parent * src[k];
-    JointMotion inverse = motions_[static_cast<std::size_t>(s.joint)];
+    JointMotion inverse = motions_[s.joint.index()];
     joint.op->invert(inverse);  // true: checked when the lift was planned
     r = joint.op->apply_all(inverse, std::span<const Vec3>(in, from.count), dst);
     if (flops_) [[unlikely]] count_operation(*joint.op, inverse, nullptr, std::span<const Vec3>(in, from.count));
@@ -153,10 +153,10 @@ std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, Swe
 
 std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, int pair) {
   const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
-  const int moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;
+  const BodyIndex moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;
   const int target = moving == bp.a ? ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]
                                     : ws.pair_common_slot_b_[static_cast<std::size_t>(pair)];
-  const int first = ws.slot_begin_[static_cast<std::size_t>(moving)];
+  const int first = ws.slot_begin_[moving.index()];
   const auto ready = [&](int slot) {
     const SweptVolumes::Slot& s = ws.slots_[static_cast<std::size_t>(slot)];
     return s.swept || s.epoch == ws.epoch_;
@@ -164,20 +164,18 @@ std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolu
   // From the last volume this cycle has, up to the common frame, as sweep() would.
   int slot = target;
   while (!ready(slot)) --slot;
-  const auto path = model.body_path(moving);
-  const auto joints = model.joints();
   for (; slot < target; ++slot) {
     SweptVolumes::Slot& from = ws.slots_[static_cast<std::size_t>(slot)];
     SweptVolumes::Slot& to = ws.slots_[static_cast<std::size_t>(slot + 1)];
-    const int j = model.frames()[static_cast<std::size_t>(path[static_cast<std::size_t>(slot - first)])].parent_joint;
-    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    const JointIndex j = model.path_joint(moving, slot - first);
+    const Joint& joint = model.joint(j);
     const Vec3* in = ws.pool_.data() + from.offset;
     Vec3* dst = ws.pool_.data() + to.offset;
     PointSweep r{static_cast<int>(from.count), 0.0};
     if (joint.op) {
       SweepTask task{std::span<const Vec3>(in, from.count), dst, {}};
       const JointOperation& op = ws.swept_operation(*joint.op, from.count);
-      const JointMotion& motion = ws.motions_[static_cast<std::size_t>(j)];
+      const JointMotion& motion = ws.motions_[j.index()];
       op.sweep_batch(motion, &joint.X_parent_joint, std::span<SweepTask>(&task, 1));
       if (ws.flops_) [[unlikely]] ws.count_operation(op, motion, &joint.X_parent_joint, task.in);
       r = task.result;

@@ -23,26 +23,16 @@ bool liftable_kind(JointKind kind) {
   return kind == JointKind::Location || kind == JointKind::Orientation || kind == JointKind::Vehicle;
 }
 
-// The joint between levels `level` and `level + 1` of a body's path.
-int joint_below(const Model& model, int body, std::size_t level) {
-  return model.frames()[static_cast<std::size_t>(model.body_path(body)[level])].parent_joint;
-}
-
-// The level of `frame` in a body's path (the path's size if it is not on it).
-int level_of(const Model& model, int body, int frame) {
-  const auto path = model.body_path(body);
-  return static_cast<int>(std::find(path.begin(), path.end(), frame) - path.begin());
-}
-
 }  // namespace
 
 // Where each pair is checked. A side whose path to the common frame crosses only fixed
 // joints may be lifted through the other side's liftable joints below it.
 struct SweptVolumes::CheckPlan {
   struct Lift {
-    int body = 0, frame = 0;  // the fixed body, and the frame it is lifted to
-    int level_from = 0;       // level of the common frame in the fixed body's path
-    std::vector<int> joints;  // crossed parent to child
+    BodyIndex body;    // the fixed body
+    FrameIndex frame;  // the frame it is lifted to
+    int level_from = 0;              // level of the common frame in the fixed body's path
+    std::vector<JointIndex> joints;  // crossed parent to child
   };
   std::vector<Lift> lifts;
   std::vector<int> pair_lift;                     // per pair: its lift, or -1
@@ -115,16 +105,16 @@ SweptVolumes::CheckPlan SweptVolumes::plan_checks(const Model& model, const Work
   c.check_level_b.assign(pairs.size(), 0);
   c.needed.assign(bodies.size(), every ? -1 : 0);
   c.on_demand.assign(bodies.size(), -1);
-  for (std::size_t b = 0; b < bodies.size(); ++b)
-    if (every) c.needed[b] = static_cast<int>(model.body_path(static_cast<int>(b)).size()) - 1;
-  const auto fixed_below = [&](int body, int level) {
+  for (const BodyIndex b : indices<BodyIndex>(bodies.size()))
+    if (every) c.needed[b.index()] = static_cast<int>(model.body_path(b).size()) - 1;
+  const auto fixed_below = [&](BodyIndex body, int level) {
     for (int l = 0; l < level; ++l)
-      if (joints[static_cast<std::size_t>(joint_below(model, body, static_cast<std::size_t>(l)))].op) return false;
+      if (model.joint(model.path_joint(body, l)).op) return false;
     return true;
   };
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
-    const int la = level_of(model, bp.a, bp.frame), lb = level_of(model, bp.b, bp.frame);
+    const int la = model.path_level(bp.a, bp.frame), lb = model.path_level(bp.b, bp.frame);
     pair_level_a_.push_back(la);
     pair_level_b_.push_back(lb);
     c.check_level_a[p] = la;
@@ -132,37 +122,38 @@ SweptVolumes::CheckPlan SweptVolumes::plan_checks(const Model& model, const Work
     if (options.lift_fixed_bodies) {
       const bool fa = fixed_below(bp.a, la), fb = fixed_below(bp.b, lb);
       if (fa != fb) {
-        const int fixed = fa ? bp.a : bp.b, moving = fa ? bp.b : bp.a, lm = fa ? lb : la;
+        const BodyIndex fixed = fa ? bp.a : bp.b, moving = fa ? bp.b : bp.a;
+        const int lm = fa ? lb : la;
         // Deepest level of the moving side reached through liftable joints only (fixed
         // joints may sit between them).
         int deepest = -1;
         for (int k = lm - 1; k >= 0; --k) {
-          const Joint& j = joints[static_cast<std::size_t>(joint_below(model, moving, static_cast<std::size_t>(k)))];
+          const Joint& j = model.joint(model.path_joint(moving, k));
           if (!j.op) continue;
           JointMotion probe;
           if (!liftable_kind(j.kind) || !j.op->invert(probe)) break;
           deepest = k;
         }
         if (deepest >= 0) {
-          const int frame = model.body_path(moving)[static_cast<std::size_t>(deepest)];
+          const FrameIndex frame = model.body_path(moving)[static_cast<std::size_t>(deepest)];
           auto it = std::find_if(c.lifts.begin(), c.lifts.end(),
                                  [&](const CheckPlan::Lift& l) { return l.body == fixed && l.frame == frame; });
           if (it == c.lifts.end()) {
             CheckPlan::Lift l{fixed, frame, fa ? la : lb, {}};
-            for (int k = lm - 1; k >= deepest; --k) l.joints.push_back(joint_below(model, moving, static_cast<std::size_t>(k)));
+            for (int k = lm - 1; k >= deepest; --k) l.joints.push_back(model.path_joint(moving, k));
             c.lifts.push_back(std::move(l));
             it = c.lifts.end() - 1;
           }
           c.pair_lift[p] = static_cast<int>(it - c.lifts.begin());
           (fa ? c.check_level_b : c.check_level_a)[p] = deepest;
-          c.on_demand[static_cast<std::size_t>(moving)] = std::max(c.on_demand[static_cast<std::size_t>(moving)], lm);
+          c.on_demand[moving.index()] = std::max(c.on_demand[moving.index()], lm);
         }
       }
     }
     for (const int side : {0, 1}) {
-      const int body = side == 0 ? bp.a : bp.b;
+      const BodyIndex body = side == 0 ? bp.a : bp.b;
       const int level = side == 0 ? c.check_level_a[p] : c.check_level_b[p];
-      c.needed[static_cast<std::size_t>(body)] = std::max(c.needed[static_cast<std::size_t>(body)], level);
+      c.needed[body.index()] = std::max(c.needed[body.index()], level);
     }
   }
   return c;
@@ -180,16 +171,16 @@ SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const Worksp
   plan.model = model.name();
 
   slot_begin_.assign(1, 0);
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const auto path = model.body_path(static_cast<int>(b));
-    std::size_t capacity = bodies[b].shape.points.size();  // level 0 may exceed the cap before reduction
-    for (std::size_t level = 0; level < path.size(); ++level) {
-      const bool swept = static_cast<int>(level) <= checks.needed[b];
-      const bool allocated = swept || static_cast<int>(level) <= checks.on_demand[b];
-      if (level > 0 && allocated)
-        capacity = plan.grown(capacity, joints[static_cast<std::size_t>(joint_below(model, static_cast<int>(b), level - 1))],
-                              bodies[b].name, frames[path[level]].name);
-      plan.add(allocated ? capacity : 0, swept, bodies[b].name, frames[path[level]].name);
+  for (const BodyIndex b : indices<BodyIndex>(bodies.size())) {
+    const auto path = model.body_path(b);
+    const Body& body = model.body(b);
+    std::size_t capacity = body.shape.points.size();  // level 0 may exceed the cap before reduction
+    for (int level = 0; level < static_cast<int>(path.size()); ++level) {
+      const bool swept = level <= checks.needed[b.index()];
+      const bool allocated = swept || level <= checks.on_demand[b.index()];
+      const std::string& frame = model.frame(path[static_cast<std::size_t>(level)]).name;
+      if (level > 0 && allocated) capacity = plan.grown(capacity, model.joint(model.path_joint(b, level - 1)), body.name, frame);
+      plan.add(allocated ? capacity : 0, swept, body.name, frame);
     }
     slot_begin_.push_back(static_cast<int>(slots_.size()));
   }
@@ -198,11 +189,11 @@ SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const Worksp
   // `from` up lift l's joints; returns the last slot. `swept`: by sweep(), else on demand.
   const auto lift_chain = [&](const CheckPlan::Lift& l, int from, std::size_t capacity, bool swept,
                               std::vector<LiftStep>& steps) {
-    const std::string& body = bodies[static_cast<std::size_t>(l.body)].name;
-    for (const int j : l.joints) {
-      const Joint& joint = joints[static_cast<std::size_t>(j)];
+    const std::string& body = model.body(l.body).name;
+    for (const JointIndex j : l.joints) {
+      const Joint& joint = model.joint(j);
       plan.largest_lift_input = std::max(plan.largest_lift_input, capacity);
-      const std::string& frame = frames[static_cast<std::size_t>(joint.child_frame)].name;
+      const std::string& frame = model.frame(joint.child_frame).name;
       capacity = plan.grown(capacity, joint, body, frame);
       plan.add(capacity, swept, body, frame);
       const int to = static_cast<int>(slots_.size()) - 1;
@@ -214,7 +205,7 @@ SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const Worksp
   const auto& lifts = checks.lifts;
   plan.lift_slot.assign(lifts.size(), -1);
   for (std::size_t i = 0; i < lifts.size(); ++i) {
-    const int from = slot_begin_[static_cast<std::size_t>(lifts[i].body)] + lifts[i].level_from;
+    const int from = slot_begin_[lifts[i].body.index()] + lifts[i].level_from;
     plan.lift_slot[i] = lift_chain(lifts[i], from, slots_[static_cast<std::size_t>(from)].capacity, true, lift_steps_);
   }
 
@@ -223,12 +214,12 @@ SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const Worksp
   plan.lift_piece_set.assign(lifts.size(), -1);
   for (std::size_t i = 0; i < lifts.size(); ++i) {
     const CheckPlan::Lift& l = lifts[i];
-    const std::string& name = bodies[static_cast<std::size_t>(l.body)].name;
+    const std::string& name = model.body(l.body).name;
     // The body's own shape in the common frame (its fixed joints' transforms in sweep()'s
     // order): the pieces cover the body itself, not its reduced volume.
-    Ssch shape = bodies[static_cast<std::size_t>(l.body)].shape;
+    Ssch shape = model.body(l.body).shape;
     for (int level = 0; level < l.level_from; ++level) {
-      const Isometry& X = joints[static_cast<std::size_t>(joint_below(model, l.body, static_cast<std::size_t>(level)))].X_parent_joint;
+      const Isometry& X = model.joint(model.path_joint(l.body, level)).X_parent_joint;
       for (Vec3& p : shape.points) p = X * p;
     }
     std::vector<Ssch> pieces = split_into_pieces(shape.view(), options.lift_piece_extent, options.lift_max_pieces);
@@ -237,7 +228,7 @@ SweptVolumes::SlotPlan SweptVolumes::plan_slots(const Model& model, const Worksp
     set.first_piece = static_cast<int>(piece_slot_.size());
     set.pieces = static_cast<int>(pieces.size());
     set.first_step = static_cast<int>(piece_steps_.size());
-    const std::string& frame = frames[static_cast<std::size_t>(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)])].name;
+    const std::string& frame = model.frame(model.body_path(l.body)[static_cast<std::size_t>(l.level_from)]).name;
     for (Ssch& piece : pieces) {
       const std::size_t capacity = piece.points.size();
       plan.add(capacity, true, name, frame);
@@ -264,9 +255,10 @@ void SweptVolumes::plan_pairs(const Model& model, const CheckPlan& checks, const
   const auto pairs = model.pairs();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const BodyPair& bp = pairs[p];
-    int sa = slot_begin_[static_cast<std::size_t>(bp.a)] + checks.check_level_a[p];
-    int sb = slot_begin_[static_cast<std::size_t>(bp.b)] + checks.check_level_b[p];
-    int frame = bp.frame, lifted = -1;
+    int sa = slot_begin_[bp.a.index()] + checks.check_level_a[p];
+    int sb = slot_begin_[bp.b.index()] + checks.check_level_b[p];
+    FrameIndex frame = bp.frame;
+    BodyIndex lifted;
     const int lift = checks.pair_lift[p];
     if (lift >= 0) {
       const CheckPlan::Lift& l = checks.lifts[static_cast<std::size_t>(lift)];
@@ -274,8 +266,8 @@ void SweptVolumes::plan_pairs(const Model& model, const CheckPlan& checks, const
       frame = l.frame;
       lifted = l.body;
     }
-    pair_common_slot_a_.push_back(lifted >= 0 ? slot_begin_[static_cast<std::size_t>(bp.a)] + pair_level_a_[p] : -1);
-    pair_common_slot_b_.push_back(lifted >= 0 ? slot_begin_[static_cast<std::size_t>(bp.b)] + pair_level_b_[p] : -1);
+    pair_common_slot_a_.push_back(lifted.is_valid() ? slot_begin_[bp.a.index()] + pair_level_a_[p] : -1);
+    pair_common_slot_b_.push_back(lifted.is_valid() ? slot_begin_[bp.b.index()] + pair_level_b_[p] : -1);
     pair_slot_a_.push_back(sa);
     pair_slot_b_.push_back(sb);
     // Bounding spheres cost a pass over the points: only the broadphase's are kept.
@@ -296,9 +288,9 @@ void SweptVolumes::store_constant_volumes(const Model& model, const SlotPlan& sl
     s.radius = shape.radius + growth;
   };
   // Level 0 is the static shape: constant, so stored (and reduced) once here.
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b])];
-    store(s, bodies[b].shape);
+  for (const BodyIndex b : indices<BodyIndex>(bodies.size())) {
+    Slot& s = slots_[static_cast<std::size_t>(slot_begin_[b.index()])];
+    store(s, model.body(b).shape);
     s.bounds = bounding_sphere(SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius}, &s.box);
     s.bounded = true;  // constant: computed once here anyway
   }
@@ -312,21 +304,21 @@ void SweptVolumes::plan_schedule(const Model& model, const CheckPlan& checks) {
   const auto joints = model.joints();
   std::vector<std::vector<Step>> by_joint(joints.size());
   std::vector<int> depth(joints.size(), 0);
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const auto path = model.body_path(static_cast<int>(b));
-    for (std::size_t level = 1; level < path.size() && static_cast<int>(level) <= checks.needed[b]; ++level) {
-      const int j = joint_below(model, static_cast<int>(b), level - 1);
-      by_joint[static_cast<std::size_t>(j)].push_back(Step{static_cast<int>(b), static_cast<int>(level)});
-      depth[static_cast<std::size_t>(j)] = static_cast<int>(path.size() - level);
+  for (const BodyIndex b : indices<BodyIndex>(bodies.size())) {
+    const int levels = static_cast<int>(model.body_path(b).size());
+    for (int level = 1; level < levels && level <= checks.needed[b.index()]; ++level) {
+      const JointIndex j = model.path_joint(b, level - 1);
+      by_joint[j.index()].push_back(Step{b, level});
+      depth[j.index()] = levels - level;
     }
   }
-  std::vector<int> joint_order;
-  for (std::size_t j = 0; j < joints.size(); ++j)
-    if (!by_joint[j].empty()) joint_order.push_back(static_cast<int>(j));
-  std::stable_sort(joint_order.begin(), joint_order.end(), [&](int x, int y) { return depth[x] > depth[y]; });
+  std::vector<JointIndex> joint_order;
+  for (const JointIndex j : indices<JointIndex>(joints.size()))
+    if (!by_joint[j.index()].empty()) joint_order.push_back(j);
+  std::stable_sort(joint_order.begin(), joint_order.end(), [&](JointIndex x, JointIndex y) { return depth[x.index()] > depth[y.index()]; });
   std::size_t largest_group = 0;
-  for (const int j : joint_order) {
-    const auto& steps = by_joint[static_cast<std::size_t>(j)];
+  for (const JointIndex j : joint_order) {
+    const auto& steps = by_joint[j.index()];
     groups_.push_back(JointGroup{j, static_cast<int>(steps_.size()), static_cast<int>(steps_.size() + steps.size())});
     steps_.insert(steps_.end(), steps.begin(), steps.end());
     largest_group = std::max(largest_group, steps.size());
@@ -351,26 +343,26 @@ int SweptVolumes::pair_pieces(int pair) const {
   return set < 0 ? 0 : piece_sets_[static_cast<std::size_t>(set)].pieces;
 }
 
-SschView SweptVolumes::shape_volume(int body) const { return slot_view(slot_begin_[body]); }
+SschView SweptVolumes::shape_volume(BodyIndex body) const { return slot_view(slot_begin_[body.index()]); }
 
 SschView SweptVolumes::slot_view(int slot) const {
   const Slot& s = slots_[static_cast<std::size_t>(slot)];
   return SschView{std::span<const Vec3>(pool_).subspan(s.offset, s.count), s.radius};
 }
 
-bool SweptVolumes::has_volume(int body, int level) const {
-  return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].swept;
+bool SweptVolumes::has_volume(BodyIndex body, int level) const {
+  return slots_[static_cast<std::size_t>(slot_begin_[body.index()] + level)].swept;
 }
 
-SschView SweptVolumes::volume(int body, int level) const {
+SschView SweptVolumes::volume(BodyIndex body, int level) const {
   if (!has_volume(body, level))
     throw Error("volume of body " + std::to_string(body) + " at level " + std::to_string(level) +
                 " is not swept: the workspace computes the checked volumes only (WorkspaceOptions::volumes)");
-  return slot_view(slot_begin_[body] + level);
+  return slot_view(slot_begin_[body.index()] + level);
 }
 
-const BoundingSphere& SweptVolumes::bounds(int body, int level) const {
-  const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body] + level)];
+const BoundingSphere& SweptVolumes::bounds(BodyIndex body, int level) const {
+  const Slot& s = slots_[static_cast<std::size_t>(slot_begin_[body.index()] + level)];
   if (!s.swept || !s.bounded)
     throw Error("bounds of body " + std::to_string(body) + " at level " + std::to_string(level) +
                 " are not kept: only those of the checked volumes are (WorkspaceOptions::volumes)");
@@ -401,6 +393,6 @@ double bounding_sphere_flops(std::size_t points, bool box) {
   return (box ? 9.0 : 0.0) + 6.0 + 8.0 * static_cast<double>(points) + 3.0;
 }
 
-int SweptVolumes::levels(int body) const { return slot_begin_[body + 1] - slot_begin_[body]; }
+int SweptVolumes::levels(BodyIndex body) const { return slot_begin_[body.index() + 1] - slot_begin_[body.index()]; }
 
 }  // namespace kinsweep

@@ -515,16 +515,13 @@ cv::Mat render_synthetic(const Model& model, const State& state, const Intrinsic
                          const Isometry& X_camera_root, const SyntheticOptions& options) {
   std::vector<NamedMesh> meshes = body_meshes(model, state, options.tessellation);
   for (NamedMesh& m : meshes) {
-    const int body = model.find_body(m.name);
+    const BodyIndex body = model.find_body(m.name);
     bool environment = true;
     std::string link = m.name;
-    if (body >= 0) {
-      const std::span<const int> path = model.body_path(body);
-      link = model.frames()[static_cast<std::size_t>(path[0])].name;
-      for (const int f : path) {
-        const int j = model.frames()[static_cast<std::size_t>(f)].parent_joint;
-        if (j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind != JointKind::Fixed) environment = false;
-      }
+    if (body.is_valid()) {
+      const std::span<const FrameIndex> path = model.body_path(body);
+      link = model.frame(path[0]).name;
+      environment = !model.moves_in_root(body);
     }
     const Rgba& base = environment ? options.environment_rgba : options.robot_rgba;
     const float k = environment ? 1.0f : link_brightness(link);

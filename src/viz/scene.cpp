@@ -44,12 +44,11 @@ std::vector<NamedMesh> swept_volume_meshes(const Model& model, const Workspace& 
   const std::vector<double> nearest = nearest_distances(model, ws);
   std::vector<NamedMesh> meshes;
   meshes.reserve(model.bodies().size());
-  for (std::size_t b = 0; b < model.bodies().size(); ++b) {
-    const int body = static_cast<int>(b);
+  for (const BodyIndex body : indices<BodyIndex>(model.bodies().size())) {
     NamedMesh m;
-    m.name = model.bodies()[b].name;
+    m.name = model.body(body).name;
     m.mesh = tessellate(ws.volume(body, ws.levels(body) - 1), tessellation);
-    m.rgba = distance_colour(nearest[b], model.safety_distance(), colours);
+    m.rgba = distance_colour(nearest[body.index()], model.safety_distance(), colours);
     meshes.push_back(std::move(m));
   }
   return meshes;

@@ -115,7 +115,7 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
       for (std::size_t b = 0; b < model.bodies().size(); ++b) {
         const Body& body = model.bodies()[b];
         const json& volumes = out["bodies"][b]["volumes"];
-        const auto path = model.body_path(static_cast<int>(b));
+        const auto path = model.body_path(BodyIndex(static_cast<int>(b)));
         ASSERT_EQ(volumes.size(), path.size());
         for (std::size_t level = 0; level < path.size(); ++level) {
           ASSERT_EQ(volumes[level]["frame"], model.frames()[path[level]].name);
@@ -163,7 +163,7 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
       // True distance of the two static bodies in one sampled configuration.
       std::vector<Isometry> config(joints.size());
       for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
-      const auto place = [&](int body) {
+      const auto place = [&](BodyIndex body) {
         const auto path = model.body_path(body);
         const int level = static_cast<int>(std::find(path.begin(), path.end(), bp.frame) - path.begin());
         std::vector<Vec3> pts;  // in the common frame
@@ -182,7 +182,7 @@ TEST_P(SweepCheck, ReportedVolumesAndDistancesAreConservativeAndExact) {
               100.0 * double(caught) / double(point_checks), pair_checks);
   // Not vacuous: every body in every frame was sampled, and the samples reach the boundary.
   long levels = 0;
-  for (std::size_t b = 0; b < model.bodies().size(); ++b) levels += long(model.body_path(static_cast<int>(b)).size());
+  for (std::size_t b = 0; b < model.bodies().size(); ++b) levels += long(model.body_path(BodyIndex(static_cast<int>(b))).size());
   EXPECT_EQ(point_checks, 2 * 6 * 4 * levels);
   EXPECT_EQ(pair_checks, model.pairs().empty() ? 0 : 2 * 25);
   // Measured on the ten robots: 10–63 % near the boundary, 11–56 % outside the shrunk volume.

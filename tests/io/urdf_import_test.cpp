@@ -168,7 +168,7 @@ TEST(UrdfImport, JustinPlanarJointExpandsIntoThreeAbstractJoints) {
   ASSERT_GE(in, 0);
   const Input& planar = model.inputs()[static_cast<std::size_t>(in)];
   EXPECT_EQ(planar.kind, InputKind::Planar);
-  EXPECT_EQ(planar.joints, (std::vector<int>{loc, ori, veh}));
+  EXPECT_EQ(planar.joints, (std::vector<JointIndex>{JointIndex(loc), JointIndex(ori), JointIndex(veh)}));
 
   // Bodies: the head sphere at its <origin>, the table box corners.
   const Body& head = model.bodies()[static_cast<std::size_t>(model.find_body("head"))];

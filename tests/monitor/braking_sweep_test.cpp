@@ -96,7 +96,7 @@ TEST(BrakingSweep, SimulatedBrakingStaysInsideEveryVolume) {
         if (joints[j].kind == JointKind::Prismatic) config[j].translation() = q * joints[j].axis;
       }
       ++configurations;
-      for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b) {
+      for (const BodyIndex b : indices<BodyIndex>(model.bodies().size())) {
         const auto path = model.body_path(b);
         const int level = static_cast<int>(path.size()) - 1;
         const SschView v = ws.volume(b, level);

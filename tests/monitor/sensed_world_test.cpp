@@ -77,7 +77,7 @@ SensorSpec sensor(const std::string& name, const std::string& frame, const Isome
   return s;
 }
 
-std::vector<std::string> names(const Model& m, std::span<const int> bodies) {
+std::vector<std::string> names(const Model& m, std::span<const BodyIndex> bodies) {
   std::vector<std::string> out;
   for (int b : bodies) out.push_back(m.bodies()[static_cast<std::size_t>(b)].name);
   return out;

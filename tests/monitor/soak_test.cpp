@@ -180,7 +180,7 @@ struct Figures {
 };
 
 // The joints from a body's frame up to `level` of its path, with their motions.
-std::string describe_motions(const Model& model, const Workspace& ws, int body, int level) {
+std::string describe_motions(const Model& model, const Workspace& ws, BodyIndex body, int level) {
   std::ostringstream os;
   const auto path = model.body_path(body);
   for (int l = 0; l < level; ++l) {
@@ -204,7 +204,7 @@ void check_sampled_configuration(Rng& rng, const Model& model, const Workspace& 
   for (std::size_t j = 0; j < joints.size(); ++j) config[j] = sample_joint(rng, joints[j], ws.motions()[j]);
   // Body points in each frame of their path at this configuration, computed on demand.
   std::vector<std::vector<std::vector<Vec3>>> placed(model.bodies().size());
-  const auto points = [&](int body, int level) -> const std::vector<Vec3>& {
+  const auto points = [&](BodyIndex body, int level) -> const std::vector<Vec3>& {
     auto& levels = placed[static_cast<std::size_t>(body)];
     if (levels.empty()) levels.resize(static_cast<std::size_t>(ws.levels(body)));
     auto& out = levels[static_cast<std::size_t>(level)];

@@ -51,7 +51,7 @@ TEST(ChainSweep, ReproducesTheCycleSweep) {
     // Without the on-demand fill, the chain sweep is the cycle's composition bit for bit.
     Workspace ws(t.model, WorkspaceOptions{.fill_on_demand = false, .volumes = VolumeSet::Every, .lift_fixed_bodies = false});
     ASSERT_EQ(run_cycle(t.model, t.state, ws).error, StateError::None);
-    for (int body = 0; body < static_cast<int>(t.model.bodies().size()); ++body)
+    for (const BodyIndex body : indices<BodyIndex>(t.model.bodies().size()))
       for (int level = 0; level < ws.levels(body); ++level) {
         const SschView a = ws.volume(body, level);
         const SschView b = ws.chain_sweep().sweep(t.model, ws, body, level, ws.motions(), trial % 2);
@@ -93,7 +93,7 @@ TEST(Subdivision, EverySampledConfigurationOfASubBoxLiesInsideItsVolume) {
     ASSERT_EQ(run_cycle(t.model, t.state, ws).error, StateError::None);
     const std::vector<JointMotion> sub = random_sub_box(rng, t.model, ws.motions());
     const auto joints = t.model.joints();
-    for (int body = 0; body < static_cast<int>(t.model.bodies().size()); ++body) {
+    for (const BodyIndex body : indices<BodyIndex>(t.model.bodies().size())) {
       const auto path = t.model.body_path(body);
       for (int level = 1; level < ws.levels(body); ++level) {
         const SschView v = ws.chain_sweep().sweep(t.model, ws, body, level, sub, 0);
@@ -358,7 +358,7 @@ TEST(Subdivision, IsOffWithoutThePointCap) {
     const CycleResult r = run_cycle(t.model, t.state, ws, subdivided(64));
     EXPECT_EQ(r.pairs_subdivided, 0);
     EXPECT_EQ(r.subdivision_boxes, 0);
-    const SschView v = ws.chain_sweep().sweep(t.model, ws, 0, 0, ws.motions(), 0);
+    const SschView v = ws.chain_sweep().sweep(t.model, ws, BodyIndex(0), 0, ws.motions(), 0);
     EXPECT_TRUE(v.points.empty());
     EXPECT_EQ(v.radius, std::numeric_limits<double>::infinity());
   }

@@ -81,7 +81,7 @@ Vec3 sample_body_point(Rng& rng, const Ssch& shape) {
   return p + in_ball(rng, shape.radius);
 }
 
-Vec3 forward(const Model& model, std::span<const int> path, int level, std::span<const Isometry> joint_samples,
+Vec3 forward(const Model& model, std::span<const FrameIndex> path, int level, std::span<const Isometry> joint_samples,
              const Vec3& p) {
   Vec3 x = p;
   for (int l = 0; l < level; ++l) {

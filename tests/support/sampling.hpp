@@ -35,7 +35,7 @@ Vec3 sample_body_point(Rng& rng, const Ssch& shape);
 /// Maps p from frames[path[0]] to frames[path[level]] through one sampled
 /// configuration of every joint on the way (joint samples in `joint_samples`, indexed
 /// by joint, must be drawn by the caller so several points share one configuration).
-Vec3 forward(const Model& model, std::span<const int> path, int level, std::span<const Isometry> joint_samples,
+Vec3 forward(const Model& model, std::span<const FrameIndex> path, int level, std::span<const Isometry> joint_samples,
              const Vec3& p);
 
 }  // namespace kinsweep::testing

@@ -26,7 +26,7 @@ using namespace kinsweep::testing;
 // Every (body, level) of the model beyond level 0.
 std::vector<FrameVolumes::Entry> every_level(const Model& m) {
   std::vector<FrameVolumes::Entry> out;
-  for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b)
+  for (const BodyIndex b : indices<BodyIndex>(m.bodies().size()))
     for (int l = 1; l < static_cast<int>(m.body_path(b).size()); ++l) out.push_back({b, l});
   return out;
 }
@@ -125,7 +125,7 @@ TEST(FrameVolumes, ClusterCoarseContainsEveryMembersSampledConfigurations) {
     const RandomTree t = make_tree(rng, 3 + trial % 6, trial % 2 == 1);
     Workspace ws(t.model);
     std::vector<FrameVolumes::Entry> entries;
-    for (int b = 0; b < static_cast<int>(t.model.bodies().size()); ++b) {
+    for (const BodyIndex b : indices<BodyIndex>(t.model.bodies().size())) {
       const int root = static_cast<int>(t.model.body_path(b).size()) - 1;
       entries.push_back({b, root, 0});
       entries.push_back({b, root, 1});  // another tag: never in the same cluster as the first
@@ -189,7 +189,7 @@ TEST(FrameVolumes, LevelOutsideThePathIsRefusedNamingTheBody) {
   Rng rng(7);
   const RandomTree t = make_tree(rng, 3);
   const Workspace ws(t.model);
-  const std::vector<FrameVolumes::Entry> bad{{0, 99}};
+  const std::vector<FrameVolumes::Entry> bad{{BodyIndex(0), 99}};
   try {
     FrameVolumes fv(t.model, ws, bad);
     ADD_FAILURE() << "no error";

@@ -85,7 +85,7 @@ std::size_t point_bound(const Model& model, std::size_t cap) {
   for (const Joint& j : model.joints())
     if (j.op) widest = std::max(widest, static_cast<std::size_t>(j.op->max_points()));
   std::size_t bound = 0;
-  for (int b = 0; b < static_cast<int>(model.bodies().size()); ++b)
+  for (const BodyIndex b : indices<BodyIndex>(model.bodies().size()))
     bound += model.body_path(b).size() * std::max(cap, model.bodies()[b].shape.points.size()) * widest;
   return bound;
 }

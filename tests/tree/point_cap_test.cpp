@@ -31,7 +31,7 @@ Row measure(const Model& m, const State& s, std::size_t cap) {
   }
   std::sort(t.begin(), t.end());
   double radius = 0, points = 0;
-  for (int b = 0; b < static_cast<int>(m.bodies().size()); ++b) {
+  for (const BodyIndex b : indices<BodyIndex>(m.bodies().size())) {
     const SschView v = ws.volume(b, ws.levels(b) - 1);
     radius += v.radius;
     points += static_cast<double>(v.points.size());

@@ -52,7 +52,7 @@ TEST(RandomTree, EverySampledConfigurationLiesInsideEveryVolume) {
     const CycleResult r = run_cycle(t.model, t.state, ws);
     ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
     const auto joints = t.model.joints();
-    for (int body = 0; body < static_cast<int>(t.model.bodies().size()); ++body) {
+    for (const BodyIndex body : indices<BodyIndex>(t.model.bodies().size())) {
       const auto path = t.model.body_path(body);
       for (int level = 1; level < ws.levels(body); ++level) {
         const SschView v = ws.volume(body, level);
@@ -113,7 +113,7 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
       }
       ++lifted;
       const int frame = ws.pair_frame(p);
-      const auto on_path = [&](int body) {
+      const auto on_path = [&](BodyIndex body) {
         const auto path = t.model.body_path(body);
         return std::find(path.begin(), path.end(), frame) != path.end();
       };

@@ -62,7 +62,7 @@ TEST(Scene, SweptVolumesAndBodiesOfThePanda) {
   int coloured_pairs = 0;
   long inside = 0;
   for (std::size_t b = 0; b < model_bodies.size(); ++b) {
-    const int body = static_cast<int>(b);
+    const BodyIndex body(static_cast<int>(b));
     const SschView volume = ws.volume(body, ws.levels(body) - 1);
     EXPECT_EQ(swept[b].name, model_bodies[b].name);
     EXPECT_EQ(bodies[b].name, model_bodies[b].name);

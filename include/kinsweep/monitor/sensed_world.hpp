@@ -87,10 +87,10 @@ class SensedWorld {
   int sensors() const { return static_cast<int>(specs_.size()); }
   const SensorSpec& spec(int sensor) const { return specs_[static_cast<std::size_t>(sensor)]; }
   int attached_frame(int sensor) const { return attached_[static_cast<std::size_t>(sensor)]; }
-  int check_frame(int sensor) const { return check_[static_cast<std::size_t>(sensor)]; }
+  FrameIndex check_frame(int sensor) const { return FrameIndex(check_[static_cast<std::size_t>(sensor)]); }
   /// Bodies checked against the sensor's cloud: on a path through the check frame, with at
   /// least one moving joint between their link and it.
-  std::span<const int> checked_bodies(int sensor) const;
+  std::span<const BodyIndex> checked_bodies(int sensor) const;
   /// Level of check_frame(sensor) in Model::body_path(checked_bodies(sensor)[k]).
   std::span<const int> check_levels(int sensor) const;
 
@@ -101,7 +101,8 @@ class SensedWorld {
   const Model* model_;
   std::vector<SensorSpec> specs_;
   std::vector<int> attached_, check_, region_frame_, ground_frame_;
-  std::vector<std::vector<int>> checked_, levels_;
+  std::vector<std::vector<BodyIndex>> checked_;
+  std::vector<std::vector<int>> levels_;
   std::vector<std::unique_ptr<SensorFeed>> feeds_;
   friend class SensorFeed;
 };
@@ -141,8 +142,8 @@ class SensorFeed {
 /// One (sensor, checked body) result of a cycle.
 struct SensedPair {
   int sensor = -1;
-  int body = -1;
-  int frame = -1;  ///< the check frame: distance and witnesses are in it (at the braking start)
+  BodyIndex body;
+  FrameIndex frame;  ///< the check frame: distance and witnesses are in it (at the braking start)
   int level = -1;  ///< of `frame` in the body's path
   double inflation = 0.0;  ///< obstacle growth used [m]
   CloudDistance distance;  ///< certified lower bound; `exact` says whether it is exact to the cells

@@ -28,7 +28,7 @@ struct SubdivisionScratch {
   std::vector<DistanceResult> result;  ///< per box
   std::vector<unsigned char> in_pair_frame;  ///< per box: result is in the pair's frame (a lifted check)
   std::vector<JointMotion> motions;    ///< the cycle's motions with one box's intervals
-  std::vector<int> joints;             ///< the pair's candidates (joint indices)
+  std::vector<JointIndex> joints;      ///< the pair's candidates
   std::vector<Interval JointMotion::*> fields;  ///< per candidate: the interval a box sets
   std::vector<int> side, level;        ///< per candidate: its chain (0: a, 1: b) and level there
   /// The boxes' volumes (WorkspaceOptions::max_points_per_volume points each): a box

@@ -45,7 +45,7 @@ class TrackedWorld {
 
   const Model& model() const { return *model_; }
   const TrackerSpec& spec() const { return spec_; }
-  std::span<const int> checked_bodies() const { return checked_; }
+  std::span<const BodyIndex> checked_bodies() const { return checked_; }
 
   /// Writer (the tracker's thread): validates every object (Error naming it, or naming the
   /// capacity exceeded) and publishes the list. Allocates (buffers are reused).
@@ -56,7 +56,7 @@ class TrackedWorld {
  private:
   const Model* model_;
   TrackerSpec spec_;
-  std::vector<int> checked_;
+  std::vector<BodyIndex> checked_;
   SnapshotBuffer<TrackedList> buffer_;
 };
 
@@ -64,7 +64,7 @@ class TrackedWorld {
 /// and everything the object can occupy until standstill.
 struct TrackedPair {
   int object = -1;
-  int body = -1;
+  BodyIndex body;
   DistanceResult distance;  ///< exact, or the certified lower bound (status LowerBoundOnly)
 };
 

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "kinsweep/core/index.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_motion.hpp"
@@ -46,14 +47,14 @@ class ChainSweep {
   /// buffer. Never allocates.
   /// A ChainSweep without buffers (default-constructed: SweptVolumes without subdivision)
   /// returns an empty view of infinite radius, which any distance query reads as contact.
-  SschView sweep(const Model& model, const SweptVolumes& ws, int body, int level, std::span<const JointMotion> motions,
+  SschView sweep(const Model& model, const SweptVolumes& ws, BodyIndex body, int level, std::span<const JointMotion> motions,
                  int which, double* spread = nullptr);
   /// The same from `v`, a volume of `body` at `from_level` (it must fit the buffers),
   /// down to `to_level`: the rest of a chain whose first levels are already swept.
   /// `spread` (when given) is indexed by level as in sweep(). `chain_end` false: to_level
   /// is not where the volume is used (a part of a longer sweep), so its reduction is not
   /// filled, as an intermediate level of the whole sweep is not. Never allocates.
-  SschView sweep_from(const Model& model, int body, SschView v, int from_level, int to_level,
+  SschView sweep_from(const Model& model, BodyIndex body, SschView v, int from_level, int to_level,
                       std::span<const JointMotion> motions, int which, double* spread = nullptr, bool chain_end = true);
 
  private:

@@ -23,7 +23,7 @@ class Model;
 class FrameVolumes {
  public:
   struct Entry {
-    int body = -1;
+    BodyIndex body;
     int level = -1;  ///< of the target frame in Model::body_path(body)
     int tag = 0;     ///< entries of different tags never share a cluster (the sensed world: the sensor)
   };

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "kinsweep/core/index.hpp"
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/ssch.hpp"
 #include "kinsweep/joints/joint_kind.hpp"
@@ -20,8 +21,8 @@ namespace kinsweep {
 /// A frame C_k of the tree. Frame 0 is the root.
 struct Frame {
   std::string name;
-  int parent = -1;        ///< parent frame, -1 for the root
-  int parent_joint = -1;  ///< joint whose child this frame is, -1 for the root
+  FrameIndex parent;        ///< parent frame, invalid (-1) for the root
+  JointIndex parent_joint;  ///< joint whose child this frame is, invalid for the root
   int depth = 0;          ///< 0 for the root
   /// False for the intermediate frames of an expanded planar or floating joint;
   /// link adjacency (pair filtering) looks through them.
@@ -33,15 +34,15 @@ struct Frame {
 struct Joint {
   std::string name;
   JointKind kind = JointKind::Fixed;
-  int parent_frame = -1;
-  int child_frame = -1;
+  FrameIndex parent_frame;
+  FrameIndex child_frame;
   Isometry X_parent_joint = Isometry::Identity();  ///< T_{j<-i*}
   Vec3 axis = Vec3::UnitZ();  ///< unit axis in the joint frame (revolute, prismatic)
   std::optional<Interval> limits;  ///< joint-coordinate limits (1-DOF joints)
   JointOperationPtr op;            ///< null for fixed joints
-  /// The model input that drives this joint, -1 for fixed joints. A 1-DOF joint's
+  /// The model input that drives this joint, invalid (-1) for fixed joints. A 1-DOF joint's
   /// coordinate is multiplier·x + offset of the input's coordinate x (mimic joints).
-  int input = -1;
+  InputIndex input;
   double multiplier = 1.0;
   double offset = 0.0;
 };
@@ -53,7 +54,7 @@ enum class InputKind { OneDof, Planar, Floating };
 struct Input {
   std::string name;
   InputKind kind = InputKind::OneDof;
-  std::vector<int> joints;          ///< abstract joints it drives
+  std::vector<JointIndex> joints;   ///< abstract joints it drives
   std::optional<Interval> limits;   ///< 1-DOF coordinate limits
   JointBraking braking;             ///< 1-DOF braking model
   VehicleBraking vehicle_braking;   ///< planar braking model
@@ -62,15 +63,15 @@ struct Input {
 /// A collision body: one SSCH rigidly attached to a frame.
 struct Body {
   std::string name;   ///< "<link>" or "<link>#<k>"
-  int frame = -1;     ///< the frame it is attached to (its link)
+  FrameIndex frame;   ///< the frame it is attached to (its link)
   Ssch shape;         ///< V_i^i, in that frame
 };
 
 /// A checked pair, compared in the lowest common frame of the two bodies' links.
 struct BodyPair {
-  int a = -1;
-  int b = -1;
-  int frame = -1;
+  BodyIndex a;
+  BodyIndex b;
+  FrameIndex frame;
 };
 
 class ModelBuilder;
@@ -89,20 +90,39 @@ class Model {
   std::span<const BodyPair> rigid_pairs() const { return rigid_pairs_; }
   double safety_distance() const { return safety_distance_; }
 
-  /// Frames from the body's own frame down to the root (inclusive).
-  std::span<const int> body_path(int body) const;
+  /// One element by its typed index (valid, in range).
+  const Frame& frame(FrameIndex f) const { return frames_[f.index()]; }
+  const Joint& joint(JointIndex j) const { return joints_[j.index()]; }
+  const Input& input(InputIndex i) const { return inputs_[i.index()]; }
+  const Body& body(BodyIndex b) const { return bodies_[b.index()]; }
+  const BodyPair& pair(PairIndex p) const { return pairs_[p.index()]; }
+  /// The joint whose child `f` is: invalid for the root.
+  JointIndex joint_below(FrameIndex f) const { return frames_[f.index()].parent_joint; }
 
-  /// Index by name, or -1.
-  int find_frame(const std::string& name) const;
-  int find_joint(const std::string& name) const;
-  int find_input(const std::string& name) const;
-  int find_body(const std::string& name) const;
+  /// Frames from the body's own frame down to the root (inclusive).
+  std::span<const FrameIndex> body_path(BodyIndex body) const;
+  /// The joint between levels `level` and `level + 1` of the body's path (the parent
+  /// joint of the frame at `level`).
+  JointIndex path_joint(BodyIndex body, int level) const { return joint_below(body_path(body)[static_cast<std::size_t>(level)]); }
+  /// The level of `frame` in the body's path, or the path's size if it is not on it.
+  int path_level(BodyIndex body, FrameIndex frame) const;
+  /// Whether a moving joint lies on the body's path to the root: false for the
+  /// environment (tables, walls), true for the robot's bodies.
+  bool moves_in_root(BodyIndex body) const;
+  /// Whether `frame` reaches its ancestor `ancestor` through fixed joints only.
+  bool fixed_up_to(FrameIndex frame, FrameIndex ancestor) const;
+
+  /// Index by name, or invalid (-1).
+  FrameIndex find_frame(const std::string& name) const;
+  JointIndex find_joint(const std::string& name) const;
+  InputIndex find_input(const std::string& name) const;
+  BodyIndex find_body(const std::string& name) const;
 
   /// Lowest common ancestor of two frames.
-  int common_frame(int frame_a, int frame_b) const;
+  FrameIndex common_frame(FrameIndex frame_a, FrameIndex frame_b) const;
 
-  /// Nearest proper ancestor of `frame` that is a link (skips intermediate frames), -1 at the root.
-  int parent_link(int frame) const;
+  /// Nearest proper ancestor of `frame` that is a link (skips intermediate frames), invalid at the root.
+  FrameIndex parent_link(FrameIndex frame) const;
 
  private:
   friend class ModelBuilder;
@@ -113,10 +133,13 @@ class Model {
   std::vector<Body> bodies_;
   std::vector<BodyPair> pairs_;
   std::vector<BodyPair> rigid_pairs_;
-  std::vector<int> path_frames_;    // concatenated body paths
+  std::vector<FrameIndex> path_frames_;  // concatenated body paths
   std::vector<int> path_offset_;    // body -> first index in path_frames_, size bodies+1
   double safety_distance_ = 0.0;
-  std::unordered_map<std::string, int> frame_index_, joint_index_, input_index_, body_index_;
+  std::unordered_map<std::string, FrameIndex> frame_index_;
+  std::unordered_map<std::string, JointIndex> joint_index_;
+  std::unordered_map<std::string, InputIndex> input_index_;
+  std::unordered_map<std::string, BodyIndex> body_index_;
 };
 
 /// Which body pairs are checked. Names may be body names or link (frame) names.
@@ -156,7 +179,7 @@ class ModelBuilder {
     bool child_is_link = true;  ///< false for intermediate frames (Frame::is_link)
   };
   /// Returns the joint index.
-  int add_joint(const JointSpec& spec);
+  JointIndex add_joint(const JointSpec& spec);
 
   /// Adds an input driving the given joints (by name). For 1-DOF inputs the first
   /// joint is the master; further joints are mimics with their multiplier/offset.
@@ -165,11 +188,11 @@ class ModelBuilder {
     double multiplier = 1.0;
     double offset = 0.0;
   };
-  int add_input(const std::string& name, InputKind kind, const std::vector<Drive>& drives,
+  InputIndex add_input(const std::string& name, InputKind kind, const std::vector<Drive>& drives,
                 std::optional<Interval> limits = std::nullopt, JointBraking braking = {},
                 VehicleBraking vehicle_braking = {});
 
-  int add_body(const std::string& name, const std::string& frame, Ssch shape);
+  BodyIndex add_body(const std::string& name, const std::string& frame, Ssch shape);
 
   /// Moves a body's SSCH (e.g. after fitting); points in the body's frame.
   void set_body_shape(const std::string& name, Ssch shape);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kinsweep/core/flop_count.hpp"
+#include "kinsweep/core/index.hpp"
 #include "kinsweep/core/types.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
 #include "kinsweep/geometry/ssch.hpp"
@@ -90,15 +91,15 @@ class SweptVolumes {
 
   /// Volume V^k of body `body` at `level` of its path (0: own frame, last: root),
   /// valid after sweep(). Throws Error unless has_volume(body, level).
-  SschView volume(int body, int level) const;
+  SschView volume(BodyIndex body, int level) const;
   /// A sphere containing volume(body, level), valid after sweep(). Throws as volume(),
   /// and under VolumeSet::Checked for volumes no pair is checked with.
-  const BoundingSphere& bounds(int body, int level) const;
-  int levels(int body) const;
+  const BoundingSphere& bounds(BodyIndex body, int level) const;
+  int levels(BodyIndex body) const;
   /// Most points volume(body, level) can hold: scratch for copies of it is sized by this.
-  std::size_t volume_capacity(int body, int level) const { return slots_[static_cast<std::size_t>(slot_begin_[body] + level)].capacity; }
+  std::size_t volume_capacity(BodyIndex body, int level) const { return slots_[static_cast<std::size_t>(slot_begin_[body.index()] + level)].capacity; }
   /// Whether sweep() computes volume(body, level): always under VolumeSet::Every.
-  bool has_volume(int body, int level) const;
+  bool has_volume(BodyIndex body, int level) const;
 
   /// The volumes pair `pair` is checked with, both in frame pair_frame(pair): the pair's
   /// common frame, or for a lifted pair (WorkspaceOptions::lift_fixed_bodies) the frame
@@ -109,13 +110,13 @@ class SweptVolumes {
   const BoundingSphere& pair_bounds_b(int pair) const { return slots_[pair_slot_b_[pair]].bounds; }
   const BoundingBox& pair_box_a(int pair) const { return slots_[pair_slot_a_[pair]].box; }
   const BoundingBox& pair_box_b(int pair) const { return slots_[pair_slot_b_[pair]].box; }
-  int pair_frame(int pair) const { return pair_frame_[pair]; }
+  FrameIndex pair_frame(int pair) const { return pair_frame_[pair]; }
   /// The pair's common frame (BodyPair::frame): pair_frame(pair) unless the pair is lifted.
-  int pair_common_frame(int pair) const { return pair_common_frame_[pair]; }
-  /// The body lifted into pair_frame(pair) (fixed in the common frame), or -1 when
-  /// the pair is checked in its common frame.
-  int pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
-  bool pair_lifted(int pair) const { return pair_lifted_body_[pair] >= 0; }
+  FrameIndex pair_common_frame(int pair) const { return pair_common_frame_[pair]; }
+  /// The body lifted into pair_frame(pair) (fixed in the common frame), or invalid (-1)
+  /// when the pair is checked in its common frame.
+  BodyIndex pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
+  bool pair_lifted(int pair) const { return pair_lifted_body_[pair].is_valid(); }
 
   std::span<JointMotion> motions() { return motions_; }
   std::span<const JointMotion> motions() const { return motions_; }
@@ -128,14 +129,14 @@ class SweptVolumes {
   std::size_t point_cap() const { return reducer_.cap(); }
 
   /// Level 0 of a body: its shape, reduced to the cap once at set-up.
-  SschView shape_volume(int body) const;
+  SschView shape_volume(BodyIndex body) const;
   /// Single-body sweeps under other motions (a subdivided pair's boxes, monitor/subdivision.hpp).
   ChainSweep& chain_sweep() { return chain_; }
 
   /// Lifted volumes: a fixed body's volume carried from a pair's common frame up
   /// through joints (parent to child), step by step, after the downward sweep.
   struct LiftStep {
-    int joint = 0;
+    JointIndex joint;
     int from = 0, to = 0;     ///< volume slots (lifted_volume())
     Isometry X_joint_parent;  ///< inverse of the joint's fixed transform
   };
@@ -212,7 +213,8 @@ class SweptVolumes {
   std::vector<JointMotion> motions_;
   std::vector<int> pair_level_a_, pair_level_b_;
   std::vector<int> pair_slot_a_, pair_slot_b_;  // the volumes each pair is checked with
-  std::vector<int> pair_frame_, pair_common_frame_, pair_lifted_body_;
+  std::vector<FrameIndex> pair_frame_, pair_common_frame_;
+  std::vector<BodyIndex> pair_lifted_body_;
   std::vector<int> pair_common_slot_a_, pair_common_slot_b_;  // lifted pairs: the common-frame volumes
   int epoch_ = 0;  // sweep() count: the on-demand volumes of this cycle carry it
   bool fill_on_demand_ = true;
@@ -221,11 +223,11 @@ class SweptVolumes {
   // deepest joints first, so every step's input is ready and each joint's motion is
   // planned once per cycle (JointOperation::apply_batch) rather than once per body.
   struct Step {
-    int body = 0;
+    BodyIndex body;
     int level = 0;  // destination level
   };
   struct JointGroup {
-    int joint = 0;
+    JointIndex joint;
     int begin = 0, end = 0;  // into steps_
   };
   std::vector<Step> steps_;
