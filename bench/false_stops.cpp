@@ -382,10 +382,10 @@ std::vector<std::pair<std::string, std::string>> touching_pairs(const Robot& rob
     fill_box(robot, model, kin, s);
     const CycleResult r = run_cycle(model, monitor_state(model, kin, s, true), ws, cycle_options(false));
     if (r.error != StateError::None) throw Error("false_stops: " + describe_error(model, r));
-    for (std::size_t p = 0; p < count.size(); ++p) count[p] += ws.pairs()[p].distance.distance <= model.safety_distance();
+    for (const PairIndex p : indices<PairIndex>(count.size())) count[p] += ws.pairs()[p].distance.distance <= model.safety_distance();
   }
   std::vector<std::pair<std::string, std::string>> out;
-  for (std::size_t p = 0; p < count.size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(count.size())) {
     if (count[p] < kTouchingShare * kPilotPostures) continue;
     const BodyPair& pair = model.pairs()[p];
     const auto link = [&](int body) {
@@ -439,8 +439,8 @@ Sample draw_state(const Robot& robot, const Model& model, const Kinematics& kin,
     // The own kinematics against the monitor at zero motion: the same static SSCHs.
     const std::vector<double> x = rest_config(model, kin, s);
     double closest = std::numeric_limits<double>::infinity();
-    for (std::size_t p = 0; p < model.pairs().size(); ++p) {
-      const double d = dist(static_cast<int>(p), s, x);
+    for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
+      const double d = dist(p, s, x);
       closest = std::min(closest, d);
       const DistanceResult& m = ws.pairs()[p].distance;
       if (is_exact(m.status) && !ws.pairs()[p].in_common_frame) {
@@ -602,13 +602,13 @@ StateTruth find_truth(const Model& model, const Kinematics& kin, const Sample& s
       const Interval b = s.box[v];
       if (b.width() > 0) x[v] = k < kScreen / 4 ? (unit(rng) < 0.5 ? b.lo : b.hi) : b.lo + b.width() * unit(rng);
     }
-    for (std::size_t p = 0; p < pairs; ++p) screen[p] = std::min(screen[p], dist(static_cast<int>(p), s, x));
+    for (std::size_t p = 0; p < pairs; ++p) screen[p] = std::min(screen[p], dist(p, s, x));
     t.evaluations += static_cast<int>(pairs);
   }
   const std::vector<double>* const rankings[] = {&screen, &least_monitor};
   for (const std::vector<double>* by : rankings) {
     std::vector<int> idx(pairs);
-    for (std::size_t p = 0; p < pairs; ++p) idx[p] = static_cast<int>(p);
+    for (std::size_t p = 0; p < pairs; ++p) idx[p] = p;
     const std::size_t m = std::min<std::size_t>(kExtra, pairs);
     std::partial_sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(m), idx.end(),
                       [&](int a, int b) { return (*by)[static_cast<std::size_t>(a)] < (*by)[static_cast<std::size_t>(b)]; });
@@ -727,13 +727,13 @@ RobotResult run_robot(const Robot& robot, int states, unsigned seed, bool with_r
       const CycleResult r = run_cycle(m, state, run.ws, options);
       if (r.error != StateError::None) throw Error("false_stops: " + robot.name + ": " + describe_error(m, r));
       verdicts[k].stop = r.verdict == Verdict::Stop;
-      for (std::size_t p = 0; p < m.pairs().size(); ++p) {
+      for (const PairIndex p : indices<PairIndex>(m.pairs().size())) {
         const double d = run.ws.pairs()[p].distance.distance;
         least_monitor[p] = std::min(least_monitor[p], d);
         if (d <= m.safety_distance()) {
-          verdicts[k].stop_pairs.push_back(static_cast<int>(p));
+          verdicts[k].stop_pairs.push_back(p);
           verdicts[k].stop_distances.push_back(d);
-          verdicts[k].stop_lifted.push_back(run.ws.pair_lifted(static_cast<int>(p)));
+          verdicts[k].stop_lifted.push_back(run.ws.pair_lifted(p));
         }
       }
       constexpr int kRepeat = 5;

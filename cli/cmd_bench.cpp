@@ -200,7 +200,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     Workspace lifted_ws(model, wo), forward_ws(model, fo);
     run_cycle(model, state, lifted_ws);
     run_cycle(model, state, forward_ws);
-    for (int p = 0; p < static_cast<int>(r.pairs); ++p) {
+    for (const PairIndex p : indices<PairIndex>(static_cast<std::size_t>(r.pairs))) {
       if (!lifted_ws.pair_lifted(p)) continue;
       const double dl = lifted_ws.pairs()[p].distance.lower_bound, df = forward_ws.pairs()[p].distance.lower_bound;
       ++r.lifted;
@@ -283,12 +283,12 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
   if (keep_pairs) {
     keep_pairs->clear();
     const auto pairs = model.pairs();
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const SschView a = ws.pair_volume_a(static_cast<int>(p));
-      const SschView b = ws.pair_volume_b(static_cast<int>(p));
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
+      const SschView a = ws.pair_volume_a(p);
+      const SschView b = ws.pair_volume_b(p);
       keep_pairs->push_back({model.bodies()[static_cast<std::size_t>(pairs[p].a)].name,
                              model.bodies()[static_cast<std::size_t>(pairs[p].b)].name,
-                             model.frames()[static_cast<std::size_t>(ws.pair_frame(static_cast<int>(p)))].name,
+                             model.frames()[static_cast<std::size_t>(ws.pair_frame(p))].name,
                              Ssch{{a.points.begin(), a.points.end()}, a.radius},
                              Ssch{{b.points.begin(), b.points.end()}, b.radius}});
     }

@@ -81,7 +81,7 @@ void print_pair_table(const Model& model, const Workspace& ws, int limit) {
                                                                  " boxes, depth " + std::to_string(pr.subdivision_depth) + ")"
                                                            : "";
     std::printf("%4zu  %-22s %-22s %-16s %12.6f  %s%s\n", r + 1, model.bodies()[pairs[p].a].name.c_str(),
-                model.bodies()[pairs[p].b].name.c_str(), model.frames()[ws.distance_frame(static_cast<int>(p))].name.c_str(), dist,
+                model.bodies()[pairs[p].b].name.c_str(), model.frame(ws.distance_frame(PairIndex(static_cast<int>(p)))).name.c_str(), dist,
                 !is_exact(d.status) ? "(lower bound)"
                 : dist <= model.safety_distance()      ? "<= safety distance"
                                                        : "",

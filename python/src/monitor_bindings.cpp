@@ -182,9 +182,9 @@ class Monitor {
       has_cycle_ = true;
       all_swept_ = false;
       if (out.error.empty()) {
-        for (std::size_t p = 0; p < out.distances.size(); ++p) {
+        for (const PairIndex p : indices<PairIndex>(out.distances.size())) {
           out.distances[p] = ws_.pairs()[p].distance;
-          out.frames[p] = ws_.distance_frame(static_cast<int>(p));
+          out.frames[p] = ws_.distance_frame(p);
           out.subdivision[p] = {ws_.pairs()[p].subdivision_boxes, ws_.pairs()[p].subdivision_depth};
         }
         if (world_) {
@@ -652,7 +652,7 @@ holds the message naming the joint, and `pairs` is empty.
           "pairs",
           [](const CycleOutcome& c) {
             py::list out;
-            for (std::size_t p = 0; p < c.distances.size(); ++p) out.append(c.pair(p));
+            for (const PairIndex p : indices<PairIndex>(c.distances.size())) out.append(c.pair(p));
             return out;
           },
           R"doc(Every checked pair, in Model.pairs order, as a dict:
@@ -671,7 +671,7 @@ Built on each access.)doc")
           [](const CycleOutcome& c) {
             py::array_t<double> out(static_cast<py::ssize_t>(c.distances.size()));
             auto d = out.mutable_unchecked<1>();
-            for (std::size_t p = 0; p < c.distances.size(); ++p) d(static_cast<py::ssize_t>(p)) = reported(c.distances[p]);
+            for (const PairIndex p : indices<PairIndex>(c.distances.size())) d(static_cast<py::ssize_t>(p)) = reported(c.distances[p]);
             return out;
           },
           "Pair distances [m] as a numpy array, in Model.pairs order (empty when the state was invalid).")

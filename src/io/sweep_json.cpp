@@ -30,19 +30,19 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const W
   }
   json pairs = json::array();
   const auto model_pairs = model.pairs();
-  for (std::size_t p = 0; p < model_pairs.size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(model_pairs.size())) {
     const DistanceResult& d = ws.pairs()[p].distance;
     json entry = {{"a", model.bodies()[model_pairs[p].a].name},
                   {"b", model.bodies()[model_pairs[p].b].name},
-                  {"frame", frames[ws.distance_frame(static_cast<int>(p))].name},
+                  {"frame", frames[ws.distance_frame(p)].name},
                   {"distance", d.distance}};
     if (!is_exact(d.status)) entry["lower_bound_only"] = true;
     if (const PairResult& pr = ws.pairs()[p]; pr.subdivision_boxes > 0)
       entry["subdivision"] = {{"boxes", pr.subdivision_boxes}, {"depth", pr.subdivision_depth}};
-    if (const int lifted = ws.pair_lifted_body(static_cast<int>(p)); lifted >= 0 && !ws.pairs()[p].in_common_frame) {
+    if (const int lifted = ws.pair_lifted_body(p); lifted >= 0 && !ws.pairs()[p].in_common_frame) {
       // The fixed body swept up into `frame` (docs/realtime.md#lifted-pairs): the volume
       // this pair was checked with in place of that body's own.
-      const SschView v = lifted == model_pairs[p].a ? ws.pair_volume_a(static_cast<int>(p)) : ws.pair_volume_b(static_cast<int>(p));
+      const SschView v = lifted == model_pairs[p].a ? ws.pair_volume_a(p) : ws.pair_volume_b(p);
       json points = json::array();
       for (const Vec3& x : v.points) points.push_back({x.x(), x.y(), x.z()});
       entry["lifted"] = {{"body", model.bodies()[static_cast<std::size_t>(lifted)].name},
@@ -66,7 +66,7 @@ void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const Jacobi
   using json = nlohmann::json;
   const std::vector<std::string> names = configuration_names(model);
   json& pairs = doc.at("pairs");
-  for (std::size_t p = 0; p < model.pairs().size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
     const PairJacobian& r = jws.pairs()[p];
     json& entry = pairs.at(p);
     entry["static_distance"] = std::isfinite(r.distance) ? json(r.distance) : json(nullptr);
@@ -76,9 +76,9 @@ void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const Jacobi
       continue;
     }
     json gradient = json::object();
-    const auto g = jws.gradient(static_cast<int>(p));
+    const auto g = jws.gradient(p);
     for (std::size_t k = 0; k < names.size(); ++k)
-      if (jws.moves(static_cast<int>(p), k)) gradient[names[k]] = g[k];
+      if (jws.moves(p, k)) gradient[names[k]] = g[k];
     entry["jacobian"] = std::move(gradient);
   }
 }

@@ -191,13 +191,13 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   auto order = ws.pair_order();
   auto lower = ws.pair_lower_bounds();
   const double safety = model.safety_distance();
-  const auto volume = [&](int p, bool a) { return a ? ws.pair_volume_a(p) : ws.pair_volume_b(p); };
+  const auto volume = [&](PairIndex p, bool a) { return a ? ws.pair_volume_a(p) : ws.pair_volume_b(p); };
 
   // Broadphase: every pair gets the O(1) sphere bound; only pairs it cannot clear of
   // refine_below are candidates for refinement.
   int candidates = 0;
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const int pi = static_cast<int>(p);
+  for (const PairIndex pi : indices<PairIndex>(pairs.size())) {
+    const std::size_t p = pi.index();
     results[p].lifted_pieces = 0;
     lower[p] = std::max(sphere_lower_bound(ws.pair_bounds_a(pi), ws.pair_bounds_b(pi)),
                         box_lower_bound(ws.pair_box_a(pi), ws.pair_box_b(pi)));
@@ -220,7 +220,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     // Refinement may stop early: refine the smallest bound first. Ties go by index, so
     // the order is deterministic.
     std::sort(order.begin(), order.begin() + candidates,
-              [&](int x, int y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
+              [&](PairIndex x, PairIndex y) { return lower[x] < lower[y] || (lower[x] == lower[y] && x < y); });
   }
 
   int refined = 0;
@@ -237,8 +237,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   const bool may_settle = options.verdict_only && !subdividing;
   bool settled = false;
   for (int c = 0; c < candidates; ++c) {
-    const int p = order[static_cast<std::size_t>(c)];
-    PairResult& pr = results[static_cast<std::size_t>(p)];
+    const PairIndex p = order[static_cast<std::size_t>(c)];
+    PairResult& pr = results[p.index()];
     // The budget is read before each refinement: a cycle overruns it by at most one GJK run.
     const bool budget_left = !settled && !budget_spent();
     pr.in_common_frame = false;
@@ -266,11 +266,10 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   // one, on request). Each check reads the budget first, as a refinement does.
   bool other_stop = false;
   const bool every = options.recheck_every_lifted_pair;
-  for (std::size_t p = 0; p < pairs.size() && !other_stop && !every; ++p)
-    other_stop = !ws.pair_lifted(static_cast<int>(p)) && !(results[p].distance.lower_bound > safety);
-  for (std::size_t p = 0; p < pairs.size() && (every || !other_stop); ++p) {
-    PairResult& pr = results[p];
-    const int pi = static_cast<int>(p);
+  for (PairIndex p(0); p < static_cast<int>(pairs.size()) && !other_stop && !every; ++p)
+    other_stop = !ws.pair_lifted(p) && !(results[p.index()].distance.lower_bound > safety);
+  for (PairIndex pi(0); pi < static_cast<int>(pairs.size()) && (every || !other_stop); ++pi) {
+    PairResult& pr = results[pi.index()];
     if (!ws.pair_lifted(pi) || pr.distance.lower_bound > safety) continue;
     if (budget_spent()) break;
     const auto [a, b] = common_frame_volumes(model, ws, pi);
@@ -282,7 +281,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     }
     // Still stopping: the lifted body as pieces, each lifted with its own radius.
     DistanceResult by_pieces;
-    const bool lifted_a = ws.pair_lifted_body(pi) == pairs[p].a;
+    const bool lifted_a = ws.pair_lifted_body(pi) == pairs[pi.index()].a;
     if (!(pr.distance.lower_bound > safety) && ws.pair_pieces(pi) > 0 && !budget_spent() &&
         piece_distance(lifted_pieces(model, ws, pi), lifted_a ? ws.pair_volume_b(pi) : ws.pair_volume_a(pi),
                        lifted_a ? ws.pair_bounds_b(pi) : ws.pair_bounds_a(pi),
@@ -301,19 +300,19 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
   for (PairResult& pr : results) pr.subdivision_boxes = pr.subdivision_depth = 0;
   if (subdividing) {
     int stopping = 0;
-    for (std::size_t p = 0; p < pairs.size(); ++p)
-      if (!(results[p].distance.lower_bound > safety)) order[static_cast<std::size_t>(stopping++)] = static_cast<int>(p);
-    std::sort(order.begin(), order.begin() + stopping, [&](int x, int y) {
-      const double bx = results[static_cast<std::size_t>(x)].distance.lower_bound;
-      const double by = results[static_cast<std::size_t>(y)].distance.lower_bound;
+    for (const PairIndex p : indices<PairIndex>(pairs.size()))
+      if (!(results[p].distance.lower_bound > safety)) order[static_cast<std::size_t>(stopping++)] = p;
+    std::sort(order.begin(), order.begin() + stopping, [&](PairIndex x, PairIndex y) {
+      const double bx = results[x.index()].distance.lower_bound;
+      const double by = results[y.index()].distance.lower_bound;
       return bx > by || (bx == by && x < y);
     });
     int boxes_left = options.subdivision.max_boxes_per_cycle < 0 ? std::numeric_limits<int>::max()
                                                                  : options.subdivision.max_boxes_per_cycle;
     const double deadline = options.budget_us > 0 ? start_us + options.budget_us : std::numeric_limits<double>::infinity();
     for (int i = 0; i < stopping && boxes_left > 0; ++i) {
-      const int p = order[static_cast<std::size_t>(i)];
-      PairResult& pr = results[static_cast<std::size_t>(p)];
+      const PairIndex p = order[static_cast<std::size_t>(i)];
+      PairResult& pr = results[p.index()];
       const SubdivisionResult sub =
           subdivide_pair(model, ws, p, safety, options.subdivision, boxes_left, deadline, options.clock_us);
       if (sub.boxes == 0) break;
@@ -337,7 +336,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
 
   bool stop = false;
   double min_d = std::numeric_limits<double>::infinity();
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(pairs.size())) {
     const DistanceResult& d = results[p].distance;
     if (is_exact(d.status))
       ++r.pairs_converged;
@@ -348,7 +347,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
     if (!(d.lower_bound > safety)) stop = true;
     if (d.distance < min_d || r.closest_pair < 0) {
       min_d = d.distance;
-      r.closest_pair = static_cast<int>(p);
+      r.closest_pair = p;
     }
   }
   r.min_distance = min_d;

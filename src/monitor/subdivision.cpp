@@ -48,7 +48,7 @@ Interval JointMotion::*split_field(const JointMotion& m, JointKind kind) {
 
 }  // namespace
 
-SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
+SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)()) {
   SubdivisionResult out;

@@ -13,7 +13,7 @@ SubdivisionScratch::SubdivisionScratch(const Model& model, const SweptVolumes& v
   const auto pairs = model.pairs();
   std::size_t longest = 1;
   for (const BodyIndex b : indices<BodyIndex>(bodies.size())) longest = std::max(longest, model.body_path(b).size());
-  for (std::size_t p = 0; p < pairs.size(); ++p) max_joints = std::max(max_joints, volumes.pair_level_a(static_cast<int>(p)) + volumes.pair_level_b(static_cast<int>(p)));
+  for (const PairIndex p : indices<PairIndex>(pairs.size())) max_joints = std::max(max_joints, volumes.pair_level_a(p) + volumes.pair_level_b(p));
   max_boxes = options.subdivision_boxes;
   const auto boxes = static_cast<std::size_t>(max_boxes);
   q.assign(boxes * static_cast<std::size_t>(std::max(max_joints, 1)), Interval{});

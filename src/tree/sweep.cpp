@@ -134,7 +134,7 @@ void SweptVolumes::lift(const Model& model, const LiftStep& s) {
   finish_slot(from, to, static_cast<std::size_t>(r.count), r.radius, true);
 }
 
-std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, int pair) {
+std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, PairIndex pair) {
   const int index = ws.pair_piece_set_[static_cast<std::size_t>(pair)];
   if (index < 0) return {};
   SweptVolumes::PieceSet& set = ws.piece_sets_[static_cast<std::size_t>(index)];
@@ -151,7 +151,7 @@ std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, Swe
       .subspan(static_cast<std::size_t>(set.first_piece), static_cast<std::size_t>(set.pieces));
 }
 
-std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, int pair) {
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, PairIndex pair) {
   const BodyPair& bp = model.pairs()[static_cast<std::size_t>(pair)];
   const BodyIndex moving = ws.pair_lifted_body_[static_cast<std::size_t>(pair)] == bp.a ? bp.b : bp.a;
   const int target = moving == bp.a ? ws.pair_common_slot_a_[static_cast<std::size_t>(pair)]

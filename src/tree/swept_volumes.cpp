@@ -338,7 +338,7 @@ void SweptVolumes::plan_chain_sweep(const WorkspaceOptions& options, std::size_t
   chain_ = ChainSweep(largest, cap, options.reduction_hull_queries, options.fill_on_demand);
 }
 
-int SweptVolumes::pair_pieces(int pair) const {
+int SweptVolumes::pair_pieces(PairIndex pair) const {
   const int set = pair_piece_set_[static_cast<std::size_t>(pair)];
   return set < 0 ? 0 : piece_sets_[static_cast<std::size_t>(set)].pieces;
 }

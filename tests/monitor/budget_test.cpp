@@ -45,7 +45,7 @@ TEST(Budget, LowerBoundsNeverExceedExactDistances) {
       const CycleResult r = run_cycle(m, s, bounded, o);
       EXPECT_EQ(r.pairs_converged + r.pairs_bounded, static_cast<int>(m.pairs().size()));
       EXPECT_LE(r.pairs_converged, refinements);
-      for (std::size_t p = 0; p < m.pairs().size(); ++p) {
+      for (const PairIndex p : indices<PairIndex>(m.pairs().size())) {
         const DistanceResult& d = bounded.pairs()[p].distance;
         const double truth = exact.pairs()[p].distance.distance;
         if (is_exact(d.status)) {
@@ -83,7 +83,7 @@ TEST(Budget, BoxBoundsAreCertifiedAndClearThinVolumes) {
     CycleOptions o;
     o.max_refinements = 0;
     run_cycle(m, s, bounded, o);
-    for (int p = 0; p < static_cast<int>(m.pairs().size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(m.pairs().size())) {
       const double lower = bounded.pairs()[p].distance.lower_bound;
       EXPECT_LE(lower, exact.pairs()[p].distance.distance + 1e-12) << "trial " << trial << " pair " << p;
       const BoundingSphere &a = bounded.pair_bounds_a(p), &b = bounded.pair_bounds_b(p);
@@ -148,7 +148,7 @@ TEST(Budget, VerdictOnlyKeepsTheVerdictAndCertifiedBounds) {
     const CycleResult fast = run_cycle(t.model, t.state, b, o);
     ASSERT_EQ(testing::allocations.load() - before, 0) << "trial " << trial;
     ASSERT_EQ(full.verdict, fast.verdict) << "trial " << trial;
-    for (std::size_t p = 0; p < a.pairs().size(); ++p)
+    for (const PairIndex p : indices<PairIndex>(a.pairs().size()))
       ASSERT_LE(b.pairs()[p].distance.lower_bound, a.pairs()[p].distance.distance + 1e-12) << "trial " << trial;
     stops += full.verdict == Verdict::Stop;
     settled += fast.pairs_bounded > 0;
@@ -192,7 +192,7 @@ TEST(Budget, RefinementStopsAtTheFirstReadingPastTheBudget) {
     // The refined pairs are those with the smallest lower bounds.
     double worst_refined = 0.0, best_unrefined = std::numeric_limits<double>::infinity();
     const auto lower = ws.pair_lower_bounds();
-    for (std::size_t p = 0; p < m.pairs().size(); ++p) {
+    for (const PairIndex p : indices<PairIndex>(m.pairs().size())) {
       if (is_exact(ws.pairs()[p].distance.status)) worst_refined = std::max(worst_refined, lower[p]);
       else best_unrefined = std::min(best_unrefined, lower[p]);
     }

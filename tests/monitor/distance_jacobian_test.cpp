@@ -97,13 +97,13 @@ void check_against_differences(const Model& model, JacobianWorkspace& jws, Jacob
     }
   }
   const double floor = 1e-3;  // [m/rad, m/m]: entries below it are compared absolutely
-  for (std::size_t p = 0; p < pairs; ++p) {
+  for (const PairIndex p : indices<PairIndex>(pairs)) {
     const JacobianStatus status = jws.pairs()[p].status;
     if (status != JacobianStatus::Defined) {
       stats.penetration += status == JacobianStatus::Penetration;
       stats.not_unique += status == JacobianStatus::NotUnique;
       stats.not_converged += status == JacobianStatus::NotConverged;
-      for (double g : jws.gradient(static_cast<int>(p))) EXPECT_TRUE(std::isnan(g)) << "no value where undefined";
+      for (double g : jws.gradient(p)) EXPECT_TRUE(std::isnan(g)) << "no value where undefined";
       continue;
     }
     ++stats.candidates;
@@ -118,7 +118,7 @@ void check_against_differences(const Model& model, JacobianWorkspace& jws, Jacob
       continue;
     }
     ++stats.checked;
-    const auto g = jws.gradient(static_cast<int>(p));
+    const auto g = jws.gradient(p);
     for (std::size_t k = 0; k < n; ++k) {
       const double fdk = diff[1][p * n + k];
       const double err = std::abs(g[k] - fdk) / std::max({std::abs(g[k]), std::abs(fdk), floor});
@@ -250,8 +250,8 @@ TEST(DistanceJacobian, ClosedFormOfTwoBalls) {
     const PairJacobian& r = jws.pairs()[0];
     ASSERT_EQ(r.status, JacobianStatus::Defined);
     EXPECT_NEAR(r.distance, rho - 0.3, 1e-14);
-    EXPECT_EQ(jws.gradient(0)[0], 0.0) << "a joint above the common frame moves both bodies alike";
-    EXPECT_NEAR(jws.gradient(0)[1], -L * c * std::cos(q) / rho, 1e-14);
+    EXPECT_EQ(jws.gradient(PairIndex(0))[0], 0.0) << "a joint above the common frame moves both bodies alike";
+    EXPECT_NEAR(jws.gradient(PairIndex(0))[1], -L * c * std::cos(q) / rho, 1e-14);
     EXPECT_NEAR((r.p_root_a - r.p_root_b).norm(), r.distance, 1e-14);
     EXPECT_NEAR(r.n_root_ba.norm(), 1.0, 1e-15);
   }
@@ -326,13 +326,13 @@ TEST(DistanceJacobian, FlagsWhereTheGradientIsNotDefined) {
   };
   EXPECT_EQ(at(0.0, 0.0).status, JacobianStatus::NotUnique);
   EXPECT_NEAR(at(0.0, 0.0).distance, 0.8, 1e-12);
-  EXPECT_TRUE(std::isnan(jws.gradient(0)[0]));
+  EXPECT_TRUE(std::isnan(jws.gradient(PairIndex(0))[0]));
   const PairJacobian turned = at(0.0, 0.3);
   EXPECT_EQ(turned.status, JacobianStatus::Defined);
-  EXPECT_NEAR(jws.gradient(0)[0], -1.0, 1e-12) << "sliding towards the wall closes the gap one to one";
+  EXPECT_NEAR(jws.gradient(PairIndex(0))[0], -1.0, 1e-12) << "sliding towards the wall closes the gap one to one";
   EXPECT_EQ(at(0.85, 0.0).status, JacobianStatus::Penetration);
   EXPECT_EQ(jws.pairs()[0].distance, 0.0);
-  EXPECT_TRUE(std::isnan(jws.gradient(0)[1]));
+  EXPECT_TRUE(std::isnan(jws.gradient(PairIndex(0))[1]));
   JacobianOptions far;
   far.refine_below = 0.1;
   const std::vector<double> q = {-2.0, 0.3};
@@ -404,7 +404,7 @@ TEST(DistanceJacobian, RefinedPairsAreTheCyclesExactOnes) {
   const JacobianResult r = distance_jacobians(model, state, refined, options);
   ASSERT_EQ(distance_jacobians(model, state, every).error, StateError::None);
   int exact = 0;
-  for (std::size_t p = 0; p < model.pairs().size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
     const bool was_refined = is_exact(ws.pairs()[p].distance.status);
     exact += was_refined;
     EXPECT_EQ(refined.pairs()[p].status == JacobianStatus::NotComputed, !was_refined);
@@ -412,7 +412,7 @@ TEST(DistanceJacobian, RefinedPairsAreTheCyclesExactOnes) {
     EXPECT_EQ(refined.pairs()[p].status, every.pairs()[p].status);
     EXPECT_EQ(refined.pairs()[p].distance, every.pairs()[p].distance);
     for (std::size_t k = 0; k < refined.coordinates(); ++k) {
-      const double a = refined.gradient(static_cast<int>(p))[k], b = every.gradient(static_cast<int>(p))[k];
+      const double a = refined.gradient(p)[k], b = every.gradient(p)[k];
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b)));
     }
   }

@@ -79,13 +79,13 @@ TEST_F(Fixture, HugeIntervalsStayConservativeAndFinite) {
   std::vector<double> truth(pairs.size(), std::numeric_limits<double>::infinity());
   for (int k = 0; k < testing::scaled(300, 30); ++k) {
     for (std::size_t j = 0; j < config.size(); ++j) config[j] = testing::sample_joint(rng, model.joints()[j], ws.motions()[j]);
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       const Ssch a = testing::placed(model, pairs[p].a, config), b = testing::placed(model, pairs[p].b, config);
       truth[p] = std::min(truth[p], std::max(0.0, reference_hull_distance(a.points, b.points).distance - a.radius - b.radius));
     }
   }
   int apart = 0;  // not vacuous: some pair keeps a distance through the turns
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
+  for (const PairIndex p : indices<PairIndex>(pairs.size())) {
     EXPECT_LE(ws.pairs()[p].distance.distance, truth[p] + 1e-9) << "pair " << p;
     EXPECT_LE(ws.pairs()[p].distance.lower_bound, truth[p] + 1e-9) << "pair " << p;
     apart += ws.pairs()[p].distance.distance > 0.0;
@@ -151,12 +151,12 @@ TEST(LiftedPieces, CycleAllocatesNothingAndIsDeterministic) {
     for (int i = 0; i < 20; ++i) run_cycle(t.model, t.state, ws, options);
     EXPECT_EQ(testing::allocations.load() - before, 0) << "trial " << trial;
     for (int i = 0; i < 21; ++i) run_cycle(t.model, t.state, other, options);  // the same warm starts
-    for (std::size_t p = 0; p < ws.pairs().size(); ++p) {
+    for (const PairIndex p : indices<PairIndex>(ws.pairs().size())) {
       EXPECT_EQ(std::memcmp(&ws.pairs()[p].distance.lower_bound, &other.pairs()[p].distance.lower_bound, sizeof(double)), 0);
       EXPECT_EQ(ws.pairs()[p].lifted_pieces, other.pairs()[p].lifted_pieces);
       if (ws.pairs()[p].lifted_pieces == 0) continue;
       // The reported bound is the least piece distance, above both other bounds.
-      const int pi = static_cast<int>(p);
+      const PairIndex pi = p;
       const bool lifted_a = ws.pair_lifted_body(pi) == t.model.pairs()[p].a;
       const SschView moving = lifted_a ? ws.pair_volume_b(pi) : ws.pair_volume_a(pi);
       double least = INFINITY;

@@ -214,8 +214,8 @@ void check_sampled_configuration(Rng& rng, const Model& model, const Workspace& 
     return out;
   };
   const auto pairs = model.pairs();
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const int pi = static_cast<int>(p);
+  for (const PairIndex p : indices<PairIndex>(pairs.size())) {
+    const PairIndex pi = p;
     const auto& pa = points(pairs[p].a, ws.pair_level_a(pi));
     const auto& pb = points(pairs[p].b, ws.pair_level_b(pi));
     const double ra = model.bodies()[static_cast<std::size_t>(pairs[p].a)].shape.radius;

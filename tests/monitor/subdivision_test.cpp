@@ -137,7 +137,7 @@ TEST(Subdivision, SubdividedBoundsAreAtMostTheSampledDistance) {
       for (const PairResult& pr : ws.pairs()) ASSERT_GT(pr.distance.lower_bound, t.model.safety_distance());
     }
     const auto pairs = t.model.pairs();
-    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       const PairResult& pr = ws.pairs()[p];
       if (pr.subdivision_boxes == 0) continue;
       ++subdivided_pairs;
@@ -174,8 +174,8 @@ TEST(Subdivision, ConvergesTowardTheSampledDistanceOnThePanda) {
   }
   const CycleResult one = run_cycle(model, s, ws);
   ASSERT_EQ(one.error, StateError::None);
-  int p = -1;  // the nearest pair that subdivision can split: both bodies move
-  for (int i = 0; i < static_cast<int>(model.pairs().size()); ++i)
+  PairIndex p;  // the nearest pair that subdivision can split: both bodies move
+  for (const PairIndex i : indices<PairIndex>(model.pairs().size()))
     if (ws.pair_level_a(i) + ws.pair_level_b(i) > 0 && (p < 0 || ws.pairs()[i].distance.lower_bound < ws.pairs()[p].distance.lower_bound))
       p = i;
   ASSERT_GE(p, 0);
@@ -206,7 +206,7 @@ TEST(Subdivision, CycleAllocatesNothingAndIsDeterministic) {
     const CycleResult rb = run_cycle(t.model, t.state, b, o);
     EXPECT_EQ(ra.verdict, rb.verdict);
     EXPECT_EQ(ra.subdivision_boxes, rb.subdivision_boxes);
-    for (std::size_t p = 0; p < a.pairs().size(); ++p) EXPECT_EQ(a.pairs()[p].distance.lower_bound, b.pairs()[p].distance.lower_bound);
+    for (const PairIndex p : indices<PairIndex>(a.pairs().size())) EXPECT_EQ(a.pairs()[p].distance.lower_bound, b.pairs()[p].distance.lower_bound);
     subdivided_cycles += ra.pairs_subdivided > 0;
   }
   EXPECT_GT(subdivided_cycles, 3);
@@ -237,7 +237,7 @@ TEST(Subdivision, EveryStoppingPairIsSubdividedOnRequest) {
     EXPECT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
     EXPECT_GE(rb.pairs_subdivided, ra.pairs_subdivided);
     more_pairs += rb.pairs_subdivided > ra.pairs_subdivided;
-    for (std::size_t p = 0; p < a.pairs().size(); ++p) {
+    for (const PairIndex p : indices<PairIndex>(a.pairs().size())) {
       const double la = a.pairs()[p].distance.lower_bound, lb = b.pairs()[p].distance.lower_bound;
       EXPECT_GE(lb, la) << "trial " << trial << " pair " << p;
       raised += lb > la;
@@ -265,7 +265,7 @@ TEST(Subdivision, ReusedChainsGiveTheResultsOfWholeSweeps) {
     const CycleResult &ra = two.ra, &rb = two.rb;
     ASSERT_EQ(ra.verdict, rb.verdict) << "trial " << trial;
     ASSERT_EQ(ra.subdivision_boxes, rb.subdivision_boxes) << "trial " << trial;
-    for (std::size_t p = 0; p < a.pairs().size(); ++p) {
+    for (const PairIndex p : indices<PairIndex>(a.pairs().size())) {
       const PairResult &x = a.pairs()[p], &y = b.pairs()[p];
       ASSERT_EQ(x.distance.lower_bound, y.distance.lower_bound) << "trial " << trial << " pair " << p;
       ASSERT_EQ(x.distance.witness_a, y.distance.witness_a);
@@ -303,7 +303,7 @@ TEST(Subdivision, LiftedPairsCheckedBelowTheBaseStayConservative) {
       for (const PairResult& pr : ws.pairs()) ASSERT_GT(pr.distance.lower_bound, t.model.safety_distance());
     }
     const auto pairs = t.model.pairs();
-    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       const PairResult& pr = ws.pairs()[p];
       if (pr.subdivision_boxes == 0 || !ws.pair_lifted(p)) continue;
       ++lifted_pairs;

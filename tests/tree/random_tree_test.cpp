@@ -106,7 +106,7 @@ TEST(RandomTree, LiftedObstaclesContainEveryInverseMotion) {
     safe_trials += forward.verdict == Verdict::Safe;
     const auto joints = t.model.joints();
     const auto pairs = t.model.pairs();
-    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       if (!ws.pair_lifted(p)) {
         EXPECT_EQ(ws.pairs()[p].distance.distance, forward_ws.pairs()[p].distance.distance) << "trial " << trial;
         continue;
@@ -177,7 +177,7 @@ TEST(RandomTree, LiftedPiecesContainEveryInverseMotion) {
     ASSERT_EQ(r.error, StateError::None) << describe_error(t.model, r);
     const auto joints = t.model.joints();
     const auto pairs = t.model.pairs();
-    for (int p = 0; p < static_cast<int>(pairs.size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       if (ws.pair_pieces(p) == 0) continue;
       ++split;
       const int fixed = ws.pair_lifted_body(p), frame = ws.pair_frame(p);
@@ -240,7 +240,7 @@ TEST(RandomTree, EveryStoppingLiftedPairIsRecheckedOnRequest) {
     EXPECT_EQ(a.verdict, b.verdict) << "trial " << trial;
     run_cycle(t.model, t.state, forward_ws);
     const double safety = t.model.safety_distance();
-    for (int p = 0; p < static_cast<int>(t.model.pairs().size()); ++p) {
+    for (const PairIndex p : indices<PairIndex>(t.model.pairs().size())) {
       if (!every.pair_lifted(p)) continue;
       // The lifted bound alone: what the pair had before any recheck.
       const double lifted = ssch_distance(every.pair_volume_a(p), every.pair_volume_b(p)).lower_bound;

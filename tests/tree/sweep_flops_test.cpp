@@ -34,7 +34,7 @@ TEST(SweepFlops, CountsTheRealSweepAndLeavesItUnchanged) {
   EXPECT_EQ(f.total(), g.total());
   EXPECT_EQ(f.points_out, g.points_out);
   // The volumes are those of the workspace that never counted.
-  for (int p = 0; p < static_cast<int>(m.pairs().size()); ++p) {
+  for (const PairIndex p : indices<PairIndex>(m.pairs().size())) {
     const SschView a = plain.pair_volume_a(p), b = counted.pair_volume_a(p);
     ASSERT_EQ(a.points.size(), b.points.size());
     EXPECT_EQ(a.radius, b.radius);

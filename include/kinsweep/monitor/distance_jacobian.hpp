@@ -92,12 +92,12 @@ class JacobianWorkspace {
   /// ∂d/∂q of pair `pair` [m/rad, m/m]: coordinates() values, configuration order. 0
   /// for every joint above the pair's common frame (it moves both bodies alike); NaN
   /// unless the pair's status is Defined.
-  std::span<const double> gradient(int pair) const {
+  std::span<const double> gradient(PairIndex pair) const {
     return std::span<const double>(jacobian_).subspan(static_cast<std::size_t>(pair) * coordinates_, coordinates_);
   }
   /// Whether configuration coordinate `coordinate` drives a joint between pair `pair`'s
   /// bodies and its common frame (the entries of its gradient that can be nonzero).
-  bool moves(int pair, std::size_t coordinate) const {
+  bool moves(PairIndex pair, std::size_t coordinate) const {
     return moves_[static_cast<std::size_t>(pair) * coordinates_ + coordinate] != 0;
   }
   /// Every gradient, row-major: pairs × coordinates.

@@ -62,7 +62,7 @@ struct SubdivisionResult {
 /// heading change where it travels in a direction φ ≠ 0; location and orientation joints
 /// are swept whole. A lifted pair's boxes that split joints below its frame are checked
 /// there first (SubdivisionOptions::lifted_frame). Never allocates, never throws.
-SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, int pair, double safety,
+SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)());
 

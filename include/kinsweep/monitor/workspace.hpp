@@ -42,7 +42,7 @@ class Workspace : public SweptVolumes {
   explicit Workspace(const Model& model, const WorkspaceOptions& options = {})
       : SweptVolumes(model, options),
         pairs_(model.pairs().size()),
-        pair_order_(model.pairs().size(), 0),
+        pair_order_(model.pairs().size(), PairIndex(0)),
         pair_lower_(model.pairs().size(), 0.0),
         subdivision_(model, *this, options) {}
 
@@ -50,19 +50,19 @@ class Workspace : public SweptVolumes {
   std::span<const PairResult> pairs() const { return pairs_; }
   /// The frame of the pair's last distance and witness points: pair_frame(pair), or the
   /// common frame where PairResult::in_common_frame.
-  int distance_frame(int pair) const {
+  FrameIndex distance_frame(PairIndex pair) const {
     return pairs_[pair].in_common_frame ? pair_common_frame(pair) : pair_frame(pair);
   }
 
   /// Scratch for the distance step: pair order and lower bounds (size = pairs).
-  std::span<int> pair_order() { return pair_order_; }
+  std::span<PairIndex> pair_order() { return pair_order_; }
   std::span<double> pair_lower_bounds() { return pair_lower_; }
   /// The boxes of the subdivision of a pair (CycleOptions::subdivision).
   SubdivisionScratch& subdivision() { return subdivision_; }
 
  private:
   std::vector<PairResult> pairs_;
-  std::vector<int> pair_order_;
+  std::vector<PairIndex> pair_order_;
   std::vector<double> pair_lower_;
   SubdivisionScratch subdivision_;
 };

@@ -104,25 +104,25 @@ class SweptVolumes {
   /// The volumes pair `pair` is checked with, both in frame pair_frame(pair): the pair's
   /// common frame, or for a lifted pair (WorkspaceOptions::lift_fixed_bodies) the frame
   /// below the lifted joints.
-  SschView pair_volume_a(int pair) const { return slot_view(pair_slot_a_[pair]); }
-  SschView pair_volume_b(int pair) const { return slot_view(pair_slot_b_[pair]); }
-  const BoundingSphere& pair_bounds_a(int pair) const { return slots_[pair_slot_a_[pair]].bounds; }
-  const BoundingSphere& pair_bounds_b(int pair) const { return slots_[pair_slot_b_[pair]].bounds; }
-  const BoundingBox& pair_box_a(int pair) const { return slots_[pair_slot_a_[pair]].box; }
-  const BoundingBox& pair_box_b(int pair) const { return slots_[pair_slot_b_[pair]].box; }
-  FrameIndex pair_frame(int pair) const { return pair_frame_[pair]; }
+  SschView pair_volume_a(PairIndex pair) const { return slot_view(pair_slot_a_[pair]); }
+  SschView pair_volume_b(PairIndex pair) const { return slot_view(pair_slot_b_[pair]); }
+  const BoundingSphere& pair_bounds_a(PairIndex pair) const { return slots_[pair_slot_a_[pair]].bounds; }
+  const BoundingSphere& pair_bounds_b(PairIndex pair) const { return slots_[pair_slot_b_[pair]].bounds; }
+  const BoundingBox& pair_box_a(PairIndex pair) const { return slots_[pair_slot_a_[pair]].box; }
+  const BoundingBox& pair_box_b(PairIndex pair) const { return slots_[pair_slot_b_[pair]].box; }
+  FrameIndex pair_frame(PairIndex pair) const { return pair_frame_[pair]; }
   /// The pair's common frame (BodyPair::frame): pair_frame(pair) unless the pair is lifted.
-  FrameIndex pair_common_frame(int pair) const { return pair_common_frame_[pair]; }
+  FrameIndex pair_common_frame(PairIndex pair) const { return pair_common_frame_[pair]; }
   /// The body lifted into pair_frame(pair) (fixed in the common frame), or invalid (-1)
   /// when the pair is checked in its common frame.
-  BodyIndex pair_lifted_body(int pair) const { return pair_lifted_body_[pair]; }
-  bool pair_lifted(int pair) const { return pair_lifted_body_[pair].is_valid(); }
+  BodyIndex pair_lifted_body(PairIndex pair) const { return pair_lifted_body_[pair]; }
+  bool pair_lifted(PairIndex pair) const { return pair_lifted_body_[pair].is_valid(); }
 
   std::span<JointMotion> motions() { return motions_; }
   std::span<const JointMotion> motions() const { return motions_; }
   /// Level of the pair's common frame (BodyPair::frame) in the path of body a / b.
-  int pair_level_a(int pair) const { return pair_level_a_[pair]; }
-  int pair_level_b(int pair) const { return pair_level_b_[pair]; }
+  int pair_level_a(PairIndex pair) const { return pair_level_a_[pair]; }
+  int pair_level_b(PairIndex pair) const { return pair_level_b_[pair]; }
 
   std::size_t point_capacity() const { return pool_.size(); }
   /// WorkspaceOptions::max_points_per_volume (0: no cap).
@@ -151,7 +151,7 @@ class SweptVolumes {
     BoundingBox box;
   };
   /// How many pieces pair `pair`'s lifted body is split into (0: not split, or not lifted).
-  int pair_pieces(int pair) const;
+  int pair_pieces(PairIndex pair) const;
 
   /// While `counter` is set, sweep() and the on-demand sweeps add the flops of the calls
   /// they make to it (tree/sweep_flops.hpp; for `kinsweep bench`, not the cycle: the
@@ -160,8 +160,8 @@ class SweptVolumes {
 
  private:
   friend void sweep(const Model&, SweptVolumes&);
-  friend std::pair<SschView, SschView> common_frame_volumes(const Model&, SweptVolumes&, int);
-  friend std::span<const LiftedPiece> lifted_pieces(const Model&, SweptVolumes&, int);
+  friend std::pair<SschView, SschView> common_frame_volumes(const Model&, SweptVolumes&, PairIndex);
+  friend std::span<const LiftedPiece> lifted_pieces(const Model&, SweptVolumes&, PairIndex);
   struct Slot {
     std::size_t offset = 0;
     std::size_t capacity = 0;
@@ -268,12 +268,12 @@ void sweep(const Model& model, SweptVolumes& ws);
 /// A lifted pair's two volumes in its common frame, valid after sweep(): the moving
 /// body's are swept on demand up to that frame (preallocated; at most once per cycle).
 /// Never allocates.
-std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, int pair);
+std::pair<SschView, SschView> common_frame_volumes(const Model& model, SweptVolumes& ws, PairIndex pair);
 
 /// Pair `pair`'s lifted body as pieces in pair_frame(pair), lifted on demand (at most once
 /// per cycle for every pair sharing the lift), valid after sweep() until the next; empty
 /// when the body is not split. Their union contains every inverse motion of the body, as
 /// the whole lifted volume does. Never allocates.
-std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, int pair);
+std::span<const SweptVolumes::LiftedPiece> lifted_pieces(const Model& model, SweptVolumes& ws, PairIndex pair);
 
 }  // namespace kinsweep
