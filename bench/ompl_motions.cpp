@@ -268,7 +268,7 @@ std::vector<Query> make_queries(const PlanningSpace& space, const Robot& r, cons
                                 DenseJudge& judge) {
   const Model& model = space.model();
   BatchChecker checker(model, 1);
-  const int tool = model.find_frame(r.tool_frame);
+  const auto tool = model.find_frame(r.tool_frame);
   require(tool >= 0, "no frame '" + r.tool_frame + "'");
   std::mt19937 rng(seed);
   // Planned coordinates go into q through an OMPL state of the space.

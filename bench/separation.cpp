@@ -63,7 +63,7 @@ struct Volumes {
 };
 
 Volumes root_volumes(const Model& model, const State& state, Workspace& ws) {
-  int error_input = -1;
+  InputIndex error_input;
   require(compute_motions(model, state, ws, &error_input) == StateError::None, "separation: invalid state");
   sweep(model, ws);
   Volumes v;

@@ -42,7 +42,7 @@ double speed_for_reach(double width, const JointBraking& b) {
 State fig8_state(const Model& model, const nlohmann::json& doc, double m) {
   State s = State::null(model);
   for (const auto& [name, value] : doc["joints"].items()) {
-    const int i = model.find_input(name);
+    const auto i = model.find_input(name);
     if (i < 0) throw Error("fig8 state: unknown joint '" + name + "'");
     const Input& input = model.inputs()[static_cast<std::size_t>(i)];
     InputState& in = s.inputs[static_cast<std::size_t>(i)];

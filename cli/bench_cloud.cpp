@@ -318,7 +318,7 @@ json time_sensed_cycle(const Model& model, const State& state, const WorkspaceOp
     added[i] = with_us[i] - plain_us[i];
     added_single[i] = single_us[i] - plain_us[i];
   }
-  return {{"check_frame", model.frames()[static_cast<std::size_t>(world.check_frame(0))].name},
+  return {{"check_frame", model.frame(world.check_frame(0)).name},
           {"bodies", world.checked_bodies(0).size()},
           {"cycle_us", stats(plain_us, 2)},
           {"with_sensor_us", stats(with_us, 2)},

@@ -54,7 +54,7 @@ CloudView load_cloud_view(const Model& model, const State& state, const CloudVie
 /// Per body with a moving joint on its path: the certified distance from its root-frame swept
 /// volume (after run_cycle on `ws`, VolumeSet::Every) to the cells, and the witnesses.
 struct BodyCloudDistance {
-  int body = -1;
+  BodyIndex body;
   CloudDistance distance;
 };
 std::vector<BodyCloudDistance> body_cloud_distances(const Model& model, const Workspace& ws, const ObstacleCloud& cells);

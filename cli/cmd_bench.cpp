@@ -124,8 +124,8 @@ Loaded load_row(const fs::path& model_path, const json& bench, const json& state
     // A planar joint held fixed is no input any more: its key is dropped.
     std::vector<std::string> fixed;
     for (const auto& [name, value] : state["joints"].items()) {
-      const int j = model.find_joint(name);
-      if (model.find_input(name) < 0 && j >= 0 && model.joints()[static_cast<std::size_t>(j)].kind == JointKind::Fixed)
+      const auto j = model.find_joint(name);
+      if (model.find_input(name) < 0 && j >= 0 && model.joint(j).kind == JointKind::Fixed)
         fixed.push_back(name);
     }
     for (const std::string& name : fixed) state["joints"].erase(name);
@@ -210,7 +210,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
       if (df - dl > r.lifted_worst) {
         r.lifted_worst = df - dl;
         const BodyPair& bp = model.pairs()[static_cast<std::size_t>(p)];
-        r.lifted_worst_pair = model.bodies()[static_cast<std::size_t>(bp.a)].name + "/" + model.bodies()[static_cast<std::size_t>(bp.b)].name;
+        r.lifted_worst_pair = model.body(bp.a).name + "/" + model.body(bp.b).name;
       }
     }
     if (r.lifted) r.lifted_mean /= r.lifted, r.forward_mean /= r.lifted;
@@ -286,9 +286,9 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     for (const PairIndex p : indices<PairIndex>(pairs.size())) {
       const SschView a = ws.pair_volume_a(p);
       const SschView b = ws.pair_volume_b(p);
-      keep_pairs->push_back({model.bodies()[static_cast<std::size_t>(pairs[p].a)].name,
-                             model.bodies()[static_cast<std::size_t>(pairs[p].b)].name,
-                             model.frames()[static_cast<std::size_t>(ws.pair_frame(p))].name,
+      keep_pairs->push_back({model.body(pairs[p].a).name,
+                             model.body(pairs[p].b).name,
+                             model.frame(ws.pair_frame(p)).name,
                              Ssch{{a.points.begin(), a.points.end()}, a.radius},
                              Ssch{{b.points.begin(), b.points.end()}, b.radius}});
     }

@@ -40,8 +40,8 @@ void print_cloud_table(const Model& model, const SensedWorkspace& sws, std::size
   for (std::size_t r = 0; r < std::min(limit, order.size()); ++r) {
     const SensedPair& p = pairs[order[r]];
     const double d = p.distance.distance;
-    std::printf("%4zu  %-22s %-22s %-20s %12.6f  %s\n", r + 1, model.bodies()[static_cast<std::size_t>(p.body)].name.c_str(),
-                "(cloud)", model.frames()[static_cast<std::size_t>(p.frame)].name.c_str(), d,
+    std::printf("%4zu  %-22s %-22s %-20s %12.6f  %s\n", r + 1, model.body(p.body).name.c_str(),
+                "(cloud)", model.frame(p.frame).name.c_str(), d,
                 !(d > model.safety_distance()) ? "<= safety distance" : !p.distance.exact ? "(lower bound)" : "");
   }
 }
@@ -151,7 +151,7 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
     std::cerr << "kinsweep: error: " << cloud_options->tracked << ": "
               << (tws->result().error == SensedError::NoStopTime
                       ? "moving objects need --horizon for joints given as intervals (input '" +
-                            model.inputs()[static_cast<std::size_t>(tws->result().error_input)].name + "')"
+                            model.input(tws->result().error_input).name + "')"
                       : std::string("the tracked objects cannot be checked"))
               << "\nverdict: STOP\n";
     return kInputError;
@@ -169,7 +169,7 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       nlohmann::json pairs = nlohmann::json::array();
       for (const TrackedPair& p : tws->pairs())
         pairs.push_back({{"object", tracked_file.objects[static_cast<std::size_t>(p.object)].name},
-                         {"body", model.bodies()[static_cast<std::size_t>(p.body)].name},
+                         {"body", model.body(p.body).name},
                          {"frame", model.frames()[0].name},
                          {"distance", p.distance.distance},
                          {"lower_bound_only", !is_exact(p.distance.status)}});
@@ -209,8 +209,8 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       const CloudFilterStats& st = cloud->report.stats;
       std::printf("\ncloud %s: attached to '%s', checked in '%s': %zu points in, %zu used (%zu non-finite, %zu self-filtered), "
                   "%zu cells; inflation %.4f m, stop time %.3f s\n",
-                  cloud->file.c_str(), model.frames()[static_cast<std::size_t>(w.attached_frame(0))].name.c_str(),
-                  model.frames()[static_cast<std::size_t>(w.check_frame(0))].name.c_str(), st.points_in, st.points_used,
+                  cloud->file.c_str(), model.frame(w.attached_frame(0)).name.c_str(),
+                  model.frame(w.check_frame(0)).name.c_str(), st.points_in, st.points_used,
                   st.non_finite, st.self_filtered, cloud->report.cells,
                   sws->pairs().empty() ? 0.0 : sws->pairs()[0].inflation, sws->result().stop_time);
       print_cloud_table(model, *sws, 10);
@@ -224,7 +224,7 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       if (t.closest >= 0) {
         const TrackedPair& p = tws->pairs()[static_cast<std::size_t>(t.closest)];
         std::printf("nearest: %s to %s, %.6f m%s\n", tracked_file.objects[static_cast<std::size_t>(p.object)].name.c_str(),
-                    model.bodies()[static_cast<std::size_t>(p.body)].name.c_str(), p.distance.distance,
+                    model.body(p.body).name.c_str(), p.distance.distance,
                     p.distance.distance <= model.safety_distance() ? "  <= safety distance" : "");
       }
       std::printf("%zu tracked pairs (%d exact, %d lower bounds only)\n", tws->pairs().size(), t.exact, t.bounded);

@@ -40,7 +40,7 @@ int run_demo(const ModelOptions& options, int steps, int every) {
   const double dt = 0.02;            // 50 Hz script; the monitor itself would run at 1 kHz
   const double v_platform = -0.3;    // m/s: reversing towards the wall (-x)
   const double x0 = -0.3;            // start clear of the table
-  const int vehicle = model.find_input("vehicle");
+  const auto vehicle = model.find_input("vehicle");
 
   std::printf("kinsweep demo: model '%s', %zu bodies, %zu checked pairs, %zu joints\n", model.name().c_str(),
               model.bodies().size(), model.pairs().size(), model.joints().size());
@@ -56,7 +56,7 @@ int run_demo(const ModelOptions& options, int steps, int every) {
   for (int step = 0; step < steps; ++step) {
     const double t = step * dt;
     for (const Swing& s : kSwings) {
-      const int i = model.find_input(s.joint);
+      const auto i = model.find_input(s.joint);
       if (i < 0) continue;
       const double w = 2 * M_PI * s.frequency;
       InputState& in = state.inputs[static_cast<std::size_t>(i)];

@@ -88,7 +88,7 @@ void draw_sensed(cv::Mat& image, const Model& model, const State& state, const W
 /// The camera's root pose at the state's configuration (attached cameras move with a link).
 Isometry camera_pose(const Model& model, const viz::Camera& camera, const State& state) {
   if (camera.attached_frame.empty()) return camera.X_camera_root;
-  const int frame = model.find_frame(camera.attached_frame);
+  const auto frame = model.find_frame(camera.attached_frame);
   require(frame >= 0, "camera: frame '" + camera.attached_frame + "' is not a frame of model '" + model.name() + "'");
   const std::vector<Isometry> X_root_frame = viz::frame_poses(model, state);
   return camera.X_camera_frame * X_root_frame[static_cast<std::size_t>(frame)].inverse();
@@ -132,8 +132,8 @@ void draw_legend(cv::Mat& image, const Model& model, const CycleResult* result, 
     std::string text = stop ? "STOP" : "SAFE";
     if (result->closest_pair >= 0) {
       const BodyPair& p = model.pairs()[static_cast<std::size_t>(result->closest_pair)];
-      text += "  nearest " + model.bodies()[static_cast<std::size_t>(p.a)].name + " - " +
-              model.bodies()[static_cast<std::size_t>(p.b)].name + " " + metres(result->min_distance);
+      text += "  nearest " + model.body(p.a).name + " - " +
+              model.body(p.b).name + " " + metres(result->min_distance);
     }
     label(image, text, {margin, margin}, scale, stop ? cv::Scalar(60, 60, 255) : cv::Scalar(90, 230, 90));
   }

@@ -75,7 +75,7 @@ const char* kind_name(const Model& model, const Input& input) {
     case InputKind::Floating: return "floating";
     case InputKind::OneDof: break;
   }
-  const JointKind kind = model.joints()[static_cast<std::size_t>(input.joints.front())].kind;
+  const JointKind kind = model.joint(input.joints.front()).kind;
   return kind == JointKind::Prismatic ? "prismatic" : "revolute";
 }
 
@@ -208,9 +208,9 @@ State ServeApi::state_of(const json& request) const {
   // The page's sliders, as a STATE.json document: parse_state checks names, types and values.
   json joints = json::object();
   const auto input_of = [&](const std::string& name, const std::string& where) -> const Input& {
-    const int i = model_.find_input(name);
+    const auto i = model_.find_input(name);
     require(i >= 0, where + ": '" + name + "' is not a joint of model '" + model_.name() + "'");
-    return model_.inputs()[static_cast<std::size_t>(i)];
+    return model_.input(i);
   };
   if (request.contains("positions")) {
     const json& positions = request["positions"];
@@ -303,7 +303,7 @@ json ServeApi::sweep(const json& request) {
     for (const BodyCloudDistance& b : body_cloud_distances(model_, ws_, cloud_->cells_root)) {
       min_distance = std::min(min_distance, b.distance.distance);
       if (near.size() >= kNearestCloud || b.distance.cell < 0) continue;
-      near.push_back({{"body", model_.bodies()[static_cast<std::size_t>(b.body)].name},
+      near.push_back({{"body", model_.body(b.body).name},
                       {"distance", b.distance.distance},
                       {"exact", b.distance.exact},
                       {"witness_body", vec_json(b.distance.witness_body)},

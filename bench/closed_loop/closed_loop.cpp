@@ -826,7 +826,7 @@ int main(int argc, char** argv) {
     // The vehicle model holds (v, ω) during the latency; the drive may still accelerate the
     // base at its limits (= the configured decelerations) until the brake acts, which the
     // velocity uncertainties must cover.
-    const int veh = model.find_input(robot.vehicle);
+    const auto veh = model.find_input(robot.vehicle);
     if (veh < 0) fail("no vehicle input " + robot.vehicle + " in " + model_path);
     const kinsweep::VehicleBraking& vb = model.inputs()[veh].vehicle_braking;
     safety_factor = vb.safety_factor;

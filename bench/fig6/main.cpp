@@ -128,7 +128,7 @@ std::vector<Feature> features_c() {
 }
 
 Vec3 root_point(const Model& model, const Scene& s, const Feature& f) {
-  const int frame = model.find_frame(f.link);
+  const auto frame = model.find_frame(f.link);
   require(frame >= 0, "fig6: unknown link " + f.link);
   return s.X_root_frame[static_cast<std::size_t>(frame)] * f.p_link;
 }

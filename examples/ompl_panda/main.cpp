@@ -32,7 +32,7 @@ namespace {
 std::vector<double> hand_in(const PlanningSpace& space, BatchChecker& checker, const Vec3& lo, const Vec3& hi,
                             unsigned seed) {
   const Model& model = space.model();
-  const int hand = model.find_frame("panda_hand");
+  const auto hand = model.find_frame("panda_hand");
   std::mt19937 rng(seed);
   std::vector<double> q = space.fixed_configuration();
   for (int attempt = 0; attempt < 2000000; ++attempt) {

@@ -24,7 +24,7 @@ const char* input_kind_name(InputKind kind) {
 }
 
 int body_index(const Model& model, const std::string& name) {
-  const int b = model.find_body(name);
+  const auto b = model.find_body(name);
   if (b < 0) throw Error("model '" + model.name() + "': unknown body '" + name + "'");
   return b;
 }

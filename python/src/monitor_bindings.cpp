@@ -54,7 +54,7 @@ struct CycleOutcome {
     const TrackedPair& p = tracked[k];
     py::dict out;
     out["object"] = tracked_names[static_cast<std::size_t>(p.object)];
-    out["body"] = model->bodies()[static_cast<std::size_t>(p.body)].name;
+    out["body"] = model->body(p.body).name;
     out["frame"] = model->frames()[0].name;
     out["distance"] = p.distance.distance;
     out["lower_bound_only"] = !is_exact(p.distance.status);
@@ -64,8 +64,8 @@ struct CycleOutcome {
   py::dict cloud_pair(std::size_t k) const {
     const SensedPair& p = cloud[k];
     py::dict out;
-    out["body"] = model->bodies()[static_cast<std::size_t>(p.body)].name;
-    out["frame"] = model->frames()[static_cast<std::size_t>(p.frame)].name;
+    out["body"] = model->body(p.body).name;
+    out["frame"] = model->frame(p.frame).name;
     out["distance"] = p.distance.distance;
     out["lower_bound_only"] = !p.distance.exact;
     out["witness_body"] = vec3_array(p.distance.witness_body);
@@ -353,10 +353,10 @@ class Monitor {
     std::lock_guard<std::mutex> lock(mutex_);
     require(world_ != nullptr, "point_cloud_info: no point cloud set");
     py::dict out;
-    out["frame"] = model_->frames()[static_cast<std::size_t>(world_->attached_frame(0))].name;
-    out["check_frame"] = model_->frames()[static_cast<std::size_t>(world_->check_frame(0))].name;
+    out["frame"] = model_->frame(world_->attached_frame(0)).name;
+    out["check_frame"] = model_->frame(world_->check_frame(0)).name;
     py::list bodies;
-    for (const int b : world_->checked_bodies(0)) bodies.append(model_->bodies()[static_cast<std::size_t>(b)].name);
+    for (const BodyIndex b : world_->checked_bodies(0)) bodies.append(model_->body(b).name);
     out["checked_bodies"] = bodies;
     return out;
   }
@@ -511,12 +511,12 @@ class Monitor {
     for (py::ssize_t k = 0; k < n; ++k) {
       const std::string& name = names[static_cast<std::size_t>(k)];
       const std::string joint = where + ": joint '" + name + "'";
-      const int i = model_->find_input(name);
+      const auto i = model_->find_input(name);
       if (i < 0) {
         require(model_->find_joint(name) < 0, joint + ": is a mimic or internal joint; set its master instead");
         throw Error(joint + ": unknown joint");
       }
-      const Input& input = model_->inputs()[static_cast<std::size_t>(i)];
+      const Input& input = model_->input(i);
       require(input.kind == InputKind::OneDof, joint + ": is a " +
                                                    std::string(input.kind == InputKind::Planar ? "planar" : "floating") +
                                                    " joint; set it with set_state");

@@ -47,7 +47,7 @@ std::vector<SampledInput> sampled_inputs(const Model& model) {
     const Input& in = model.inputs()[i];
     if (in.kind != InputKind::OneDof) continue;
     const std::string where = "collision matrix: input '" + in.name + "'";
-    const Joint& master = model.joints()[static_cast<std::size_t>(in.joints.front())];
+    const Joint& master = model.joint(in.joints.front());
     require(in.limits || master.kind == JointKind::Revolute, where + ": a prismatic input needs limits to be sampled");
     const Interval range = in.limits.value_or(Interval{-M_PI, M_PI});
     require(std::isfinite(range.lo) && std::isfinite(range.hi) && range.lo <= range.hi,
@@ -106,9 +106,9 @@ class PosedBodies {
   }
 
   // SSCH distance <= 0; a result that is only a lower bound counts as contact.
-  bool in_contact(int a, int b, DistanceCache* cache) {
-    const Isometry& X_a = X_root_frame_[static_cast<std::size_t>(model_.bodies()[static_cast<std::size_t>(a)].frame)];
-    const Isometry& X_b = X_root_frame_[static_cast<std::size_t>(model_.bodies()[static_cast<std::size_t>(b)].frame)];
+  bool in_contact(BodyIndex a, BodyIndex b, DistanceCache* cache) {
+    const Isometry& X_a = X_root_frame_[model_.body(a).frame.index()];
+    const Isometry& X_b = X_root_frame_[model_.body(b).frame.index()];
     const double centres = (X_a * center_body_[static_cast<std::size_t>(a)] - X_b * center_body_[static_cast<std::size_t>(b)]).norm();
     if (centres > bound_radius_[static_cast<std::size_t>(a)] + bound_radius_[static_cast<std::size_t>(b)]) return false;
     return ssch_distance(view(a), view(b), {}, cache).distance <= 0.0;
@@ -145,7 +145,7 @@ struct LinkPair {
 
 bool in_contact(PosedBodies& posed, LinkPair& pair) {
   for (std::size_t k = 0; k < pair.bodies.size(); ++k)
-    if (posed.in_contact(pair.bodies[k].first, pair.bodies[k].second, &pair.caches[k])) return true;
+    if (posed.in_contact(BodyIndex(pair.bodies[k].first), BodyIndex(pair.bodies[k].second), &pair.caches[k])) return true;
   return false;
 }
 
@@ -263,19 +263,19 @@ void write_srdf(const std::string& path, const std::string& robot_name, std::spa
 
 std::vector<OverlappingLinks> overlapping_checked_links(const Model& model, const State& state) {
   const std::vector<Isometry> X_root_frame = frame_poses(model, state);
-  const auto in_root = [&](int body) {
-    const Body& b = model.bodies()[static_cast<std::size_t>(body)];
-    return transformed(X_root_frame[static_cast<std::size_t>(b.frame)], b.shape);
+  const auto in_root = [&](BodyIndex body) {
+    const Body& b = model.body(body);
+    return transformed(X_root_frame[b.frame.index()], b.shape);
   };
   std::vector<OverlappingLinks> out;
   std::set<std::pair<int, int>> seen;  // link frames
   for (const BodyPair& p : model.pairs()) {
-    const int fa = model.bodies()[static_cast<std::size_t>(p.a)].frame, fb = model.bodies()[static_cast<std::size_t>(p.b)].frame;
+    const FrameIndex fa = model.body(p.a).frame, fb = model.body(p.b).frame;
     if (seen.count({fa, fb})) continue;
     const Ssch a = in_root(p.a), b = in_root(p.b);
     if (ssch_distance(a.view(), b.view()).distance > 0.0) continue;
     seen.insert({fa, fb});
-    out.push_back({model.frames()[static_cast<std::size_t>(fa)].name, model.frames()[static_cast<std::size_t>(fb)].name});
+    out.push_back({model.frame(fa).name, model.frame(fb).name});
   }
   return out;
 }

@@ -712,9 +712,9 @@ ModelFile read_model_file(const std::string& path, const ModelFileOverrides& ove
       for (const auto& kv : h) {
         const std::string name = r.string(kv.first, "home");
         const std::string key = "home." + name;
-        const int i = m.find_input(name);
+        const auto i = m.find_input(name);
         if (i < 0) r.fail(kv.first, key, "unknown joint '" + name + "'");
-        if (m.inputs()[static_cast<std::size_t>(i)].kind != InputKind::OneDof)
+        if (m.input(i).kind != InputKind::OneDof)
           r.fail(kv.first, key, "'" + name + "' is not a one-degree-of-freedom joint");
         home[name] = r.number(kv.second, key);
       }

@@ -48,15 +48,15 @@ State parse_state(const json& doc, const Model& model, const std::string& source
   require(joints.is_object(), source + ": 'joints' must be an object");
   for (const auto& [name, spec] : joints.items()) {
     const std::string where = source + ": joint '" + name + "'";
-    const int i = model.find_input(name);
+    const auto i = model.find_input(name);
     if (i < 0) {
-      const int j = model.find_joint(name);
+      const auto j = model.find_joint(name);
       require(j < 0, where + ": is a mimic or internal joint; set its master instead");
       throw Error(where + ": unknown joint");
     }
     require(spec.is_object(), where + ": expected an object");
     InputState& s = state.inputs[static_cast<std::size_t>(i)];
-    const Input& input = model.inputs()[static_cast<std::size_t>(i)];
+    const Input& input = model.input(i);
     if (input.kind == InputKind::OneDof) {
       only_keys(spec, {"interval", "position", "velocity"}, where);
       if (spec.contains("interval")) {

@@ -39,13 +39,13 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& swept, const W
     if (!is_exact(d.status)) entry["lower_bound_only"] = true;
     if (const PairResult& pr = ws.pairs()[p]; pr.subdivision_boxes > 0)
       entry["subdivision"] = {{"boxes", pr.subdivision_boxes}, {"depth", pr.subdivision_depth}};
-    if (const int lifted = ws.pair_lifted_body(p); lifted >= 0 && !ws.pairs()[p].in_common_frame) {
+    if (const BodyIndex lifted = ws.pair_lifted_body(p); lifted.is_valid() && !ws.pairs()[p].in_common_frame) {
       // The fixed body swept up into `frame` (docs/realtime.md#lifted-pairs): the volume
       // this pair was checked with in place of that body's own.
       const SschView v = lifted == model_pairs[p].a ? ws.pair_volume_a(p) : ws.pair_volume_b(p);
       json points = json::array();
       for (const Vec3& x : v.points) points.push_back({x.x(), x.y(), x.z()});
-      entry["lifted"] = {{"body", model.bodies()[static_cast<std::size_t>(lifted)].name},
+      entry["lifted"] = {{"body", model.body(lifted).name},
                          {"radius", v.radius},
                          {"points", std::move(points)}};
       // Checked as pieces (docs/realtime.md#lifted-pieces): the distance is their least.
@@ -97,7 +97,7 @@ nlohmann::json environment_to_json(const Model& model, const SensedWorld& world,
   for (const SensedPair& p : sws.pairs()) {
     if (p.sensor != sensor) continue;
     inflation = std::max(inflation, p.inflation);
-    json entry = {{"body", model.bodies()[static_cast<std::size_t>(p.body)].name},
+    json entry = {{"body", model.body(p.body).name},
                   {"frame", frames[static_cast<std::size_t>(p.frame)].name},
                   {"distance", number(p.distance.distance)},
                   {"lower_bound_only", !p.distance.exact}};

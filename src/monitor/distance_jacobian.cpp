@@ -208,13 +208,12 @@ JacobianWorkspace::JacobianWorkspace(const Model& model)
   const auto frames = model.frames();
   for (std::size_t p = 0; p < model.pairs().size(); ++p) {
     const BodyPair& pair = model.pairs()[p];
-    for (const int body : {pair.a, pair.b})
-      for (int f = model.bodies()[static_cast<std::size_t>(body)].frame; f != pair.frame;
-           f = frames[static_cast<std::size_t>(f)].parent) {
-        const Joint& joint = model.joints()[static_cast<std::size_t>(frames[static_cast<std::size_t>(f)].parent_joint)];
+    for (const BodyIndex body : {pair.a, pair.b})
+      for (FrameIndex f = model.body(body).frame; f != pair.frame; f = model.frame(f).parent) {
+        const Joint& joint = model.joint(model.joint_below(f));
         if (joint.input < 0) continue;
         int coordinates[6];
-        const int n = joint_coordinates(joint, model.inputs()[static_cast<std::size_t>(joint.input)].kind,
+        const int n = joint_coordinates(joint, model.input(joint.input).kind,
                                         input_offset_[static_cast<std::size_t>(joint.input)], coordinates);
         for (int k = 0; k < n; ++k) moves_[p * coordinates_ + static_cast<std::size_t>(coordinates[k])] = 1;
       }
@@ -245,7 +244,7 @@ JacobianResult distance_jacobians(const Model& model, std::span<const double> q,
     const auto c = q.subspan(static_cast<std::size_t>(jws.input_offset_[i]), static_cast<std::size_t>(input_size(inputs[i].kind)));
     if (!std::all_of(c.begin(), c.end(), [](double x) { return std::isfinite(x); })) {
       result.error = StateError::NonFinite;
-      result.error_input = static_cast<int>(i);
+      result.error_input = InputIndex(static_cast<int>(i));
       return result;
     }
   }

@@ -65,12 +65,12 @@ Interval map_interval(const Interval& x, double multiplier, double offset) {
 
 }  // namespace
 
-StateError compute_motions(const Model& model, const State& state, Workspace& ws, int* error_input) {
+StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input) {
   const auto inputs = model.inputs();
   const auto joints = model.joints();
   auto motions = ws.motions();
   if (state.inputs.size() != inputs.size()) {
-    if (error_input) *error_input = -1;
+    if (error_input) *error_input = InputIndex();
     return StateError::WrongSize;
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -78,7 +78,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
     const InputState& s = state.inputs[i];
     const StateError e = validate(input, s);
     if (e != StateError::None) {
-      if (error_input) *error_input = static_cast<int>(i);
+      if (error_input) *error_input = InputIndex(static_cast<int>(i));
       return e;
     }
     if (input.kind == InputKind::OneDof) {
@@ -88,7 +88,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       } else if (s.mode == InputState::Mode::PositionVelocity) {
         // The model's braking parameters are valid (ModelBuilder), the state finite (validate).
         if (!try_braking_interval(s.position, s.velocity, input.braking, input.limits, x)) {
-          if (error_input) *error_input = static_cast<int>(i);
+          if (error_input) *error_input = InputIndex(static_cast<int>(i));
           return StateError::InvalidParameter;  // a velocity too large for a finite braking distance
         }
       }
@@ -97,7 +97,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
         m = JointMotion{};
         m.q = map_interval(x, joints[j].multiplier, joints[j].offset);
         if (!valid(m.q)) {
-          if (error_input) *error_input = static_cast<int>(i);
+          if (error_input) *error_input = InputIndex(static_cast<int>(i));
           return StateError::NonFinite;
         }
       }
@@ -115,7 +115,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       if (s.from_velocity) {
         VehicleBrakingIntervals vb;
         if (!try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb)) {
-          if (error_input) *error_input = static_cast<int>(i);
+          if (error_input) *error_input = InputIndex(static_cast<int>(i));
           return StateError::InvalidParameter;
         }
         sv = vb.s;
@@ -147,7 +147,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       }
     }
   }
-  if (error_input) *error_input = -1;
+  if (error_input) *error_input = InputIndex();
   return StateError::None;
 }
 
@@ -357,7 +357,7 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
 
 std::string describe_error(const Model& model, const CycleResult& result) {
   const std::string name = result.error_input >= 0 && result.error_input < static_cast<int>(model.inputs().size())
-                               ? "joint '" + model.inputs()[static_cast<std::size_t>(result.error_input)].name + "'"
+                               ? "joint '" + model.input(result.error_input).name + "'"
                                : std::string("state");
   switch (result.error) {
     case StateError::None: return "";

@@ -24,7 +24,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 Isometry nominal_joint(const Model& model, const State& state, const Joint& joint) {
   Isometry X = Isometry::Identity();
   if (joint.input < 0 || static_cast<std::size_t>(joint.input) >= state.inputs.size()) return X;
-  const Input& input = model.inputs()[static_cast<std::size_t>(joint.input)];
+  const Input& input = model.input(joint.input);
   const InputState& s = state.inputs[static_cast<std::size_t>(joint.input)];
   using M = InputState::Mode;
   if (input.kind == InputKind::OneDof) {
@@ -48,7 +48,7 @@ Isometry nominal_pose(const Model& model, const State& state, int frame) {
   Isometry X = Isometry::Identity();
   const auto frames = model.frames();
   for (int f = frame; f > 0; f = frames[static_cast<std::size_t>(f)].parent) {
-    const Joint& joint = model.joints()[static_cast<std::size_t>(frames[static_cast<std::size_t>(f)].parent_joint)];
+    const Joint& joint = model.joint(frames[static_cast<std::size_t>(f)].parent_joint);
     X = joint.X_parent_joint * nominal_joint(model, state, joint) * X;
   }
   return X;
@@ -85,7 +85,7 @@ int sensor_check_frame(const Model& model, int frame) {
   const auto frames = model.frames();
   int check = 0;
   for (int f = frame; f > 0; f = frames[static_cast<std::size_t>(f)].parent) {
-    const Joint& joint = model.joints()[static_cast<std::size_t>(frames[static_cast<std::size_t>(f)].parent_joint)];
+    const Joint& joint = model.joint(frames[static_cast<std::size_t>(f)].parent_joint);
     if (joint.kind == JointKind::Vehicle) check = joint.parent_frame;  // the last one found is nearest the root
   }
   return check;
@@ -96,7 +96,7 @@ SensedWorld::SensedWorld(const Model& model, std::vector<SensorSpec> specs) : mo
     SensorSpec& spec = specs_[s];
     const std::string where = "sensor '" + spec.name + "'";
     const auto frame_of = [&](const std::string& name, const char* field) {
-      const int f = model.find_frame(name);
+      const auto f = model.find_frame(name);
       require(f >= 0, where + ": " + field + ": unknown frame '" + name + "' in model '" + model.name() + "'");
       return f;
     };
@@ -186,7 +186,7 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   self_bodies_.clear();
   if (spec.self_filter) {
     for (const BodyIndex b : w.checked_bodies(sensor_)) {
-      const Body& body = model.bodies()[static_cast<std::size_t>(b)];
+      const Body& body = model.body(b);
       const Isometry X_check_link = X_check_root * X_root_frame[static_cast<std::size_t>(body.frame)];
       Ssch placed = body.shape;
       for (Vec3& p : placed.points) p = X_check_link * p;
@@ -247,8 +247,8 @@ SensedWorkspace::SensedWorkspace(const SensedWorld& world, const Workspace& ws) 
   inflation_.assign(static_cast<std::size_t>(world.sensors()), 0.0);
 }
 
-double cycle_stop_time(const Model& model, const State& state, double horizon, int* missing_input) {
-  if (missing_input) *missing_input = -1;
+double cycle_stop_time(const Model& model, const State& state, double horizon, InputIndex* missing_input) {
+  if (missing_input) *missing_input = InputIndex();
   const auto inputs = model.inputs();
   if (state.inputs.size() != inputs.size()) return kNaN;
   const bool has_horizon = std::isfinite(horizon) && horizon >= 0.0;
@@ -271,12 +271,12 @@ double cycle_stop_time(const Model& model, const State& state, double horizon, i
       }
       // Floating inputs have no motion of their own (pose errors only): 0.
     } catch (...) {  // parameters compute_motions also refuses: never reached after it
-      if (missing_input) *missing_input = static_cast<int>(i);
+      if (missing_input) *missing_input = InputIndex(static_cast<int>(i));
       return kNaN;
     }
     if (needs_horizon) {
       if (!has_horizon) {
-        if (missing_input) *missing_input = static_cast<int>(i);
+        if (missing_input) *missing_input = InputIndex(static_cast<int>(i));
         return kNaN;
       }
       ti = horizon;
@@ -291,7 +291,7 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
   SensedResult r;
   r.verdict = Verdict::Safe;
   const double safety = model.safety_distance();
-  const auto fail = [&](SensedError e, int sensor, int input) {
+  const auto fail = [&](SensedError e, int sensor, InputIndex input = InputIndex()) {
     r.verdict = Verdict::Stop;
     if (r.error == SensedError::None) {
       r.error = e;
@@ -302,7 +302,7 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
   const double now = sensed_now(options);
   bool moving = false;
   for (int s = 0; s < world.sensors(); ++s) moving = moving || world.spec(s).obstacle_speed > 0.0;
-  int missing = -1;
+  InputIndex missing;
   const double t_stop = moving ? cycle_stop_time(model, state, options.horizon, &missing) : 0.0;
   r.stop_time = t_stop;
 
@@ -314,20 +314,20 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     sws.snapshots_[su] = &snap;
     sws.usable_[su] = 0;
     if (!snap.valid) {
-      fail(SensedError::NoSnapshot, s, -1);
+      fail(SensedError::NoSnapshot, s);
       continue;
     }
     const double age = now - snap.capture_time;
     if (!std::isfinite(age) || !state_ok) {
-      fail(SensedError::NonFinite, s, -1);
+      fail(SensedError::NonFinite, s);
       continue;
     }
     if (age < 0.0) {
-      fail(SensedError::FromFuture, s, -1);
+      fail(SensedError::FromFuture, s);
       continue;
     }
     if (age > spec.max_age) {
-      fail(SensedError::Stale, s, -1);
+      fail(SensedError::Stale, s);
       continue;
     }
     double inflation = snap.capture_inflation;
@@ -340,7 +340,7 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
       inflation += spec.obstacle_speed * (age + t_stop) * (1.0 + 1e-12);
     }
     if (!std::isfinite(inflation)) {
-      fail(SensedError::NonFinite, s, -1);
+      fail(SensedError::NonFinite, s);
       continue;
     }
     // Ego-motion between capture and now: the robot's volumes, in the check frame at the
@@ -350,7 +350,7 @@ SensedResult update_sensed(const Model& model, const State& state, const Workspa
     sws.moved_frame_[su] = same ? 0 : 1;
     sws.X_capture_now_[su] = same ? Isometry::Identity() : Isometry(snap.X_root_check.inverse() * X_root_check_now);
     if (!same && !sws.X_capture_now_[su].matrix().allFinite()) {
-      fail(SensedError::NonFinite, s, -1);
+      fail(SensedError::NonFinite, s);
       continue;
     }
     sws.inflation_[su] = inflation;
@@ -539,7 +539,7 @@ std::string describe_error(const Model& model, const SensedWorld& world, const S
     case SensedError::NonFinite: return sensor + ": the current time, cloud age or inflation is not finite";
     case SensedError::NoStopTime: {
       const std::string input = result.error_input >= 0 && result.error_input < static_cast<int>(model.inputs().size())
-                                    ? "joint '" + model.inputs()[static_cast<std::size_t>(result.error_input)].name + "'"
+                                    ? "joint '" + model.input(result.error_input).name + "'"
                                     : std::string("an input");
       return sensor + ": obstacle speed > 0 but " + input +
              " is given without a velocity, so its time to standstill is unknown: give a horizon (--horizon)";

@@ -30,9 +30,9 @@ PlanningSpace::PlanningSpace(const Model& model, std::vector<std::string> planne
     for (const Input& in : model.inputs())
       if (in.kind == InputKind::OneDof) planned.push_back(in.name);
   for (const std::string& name : planned) {
-    const int i = model.find_input(name);
+    const auto i = model.find_input(name);
     require(i >= 0, "PlanningSpace: model '" + model.name() + "' has no joint '" + name + "'");
-    const Input& in = model.inputs()[static_cast<std::size_t>(i)];
+    const Input& in = model.input(i);
     require(in.kind == InputKind::OneDof, "PlanningSpace: joint '" + name + "' is planar or floating; hold it fixed");
     require(in.limits.has_value(), "PlanningSpace: joint '" + name + "' has no limits to bound the planning space");
     require(std::find(inputs_.begin(), inputs_.end(), i) == inputs_.end(),
@@ -46,7 +46,7 @@ std::shared_ptr<ompl::base::RealVectorStateSpace> PlanningSpace::make_state_spac
   auto space = std::make_shared<ompl::base::RealVectorStateSpace>(static_cast<unsigned int>(dimension()));
   ompl::base::RealVectorBounds bounds(static_cast<unsigned int>(dimension()));
   for (std::size_t i = 0; i < dimension(); ++i) {
-    const Input& in = model_.inputs()[static_cast<std::size_t>(inputs_[i])];
+    const Input& in = model_.input(inputs_[i]);
     bounds.setLow(static_cast<unsigned int>(i), in.limits->lo);
     bounds.setHigh(static_cast<unsigned int>(i), in.limits->hi);
     space->setDimensionName(static_cast<unsigned int>(i), in.name);

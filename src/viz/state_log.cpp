@@ -51,9 +51,9 @@ void append(StateLog& log, double time, State state, const std::string& where) {
 }
 
 /// An input looked up by name, with messages for mimic and unknown joints.
-int input_of(const Model& model, const std::string& name, const std::string& where) {
-  const int i = model.find_input(name);
-  if (i >= 0) return i;
+InputIndex input_of(const Model& model, const std::string& name, const std::string& where) {
+  const auto i = model.find_input(name);
+  if (i.is_valid()) return i;
   require(model.find_joint(name) < 0, where + ": joint '" + name + "' is a mimic or internal joint; log its master");
   throw Error(where + ": unknown joint '" + name + "'");
 }
@@ -69,15 +69,15 @@ struct Column {
 Column parse_header_field(const Model& model, const std::string& name, const std::string& where) {
   if (name == "time") return {};
   // A joint name may itself contain dots: the whole name wins over a suffix.
-  if (const int i = model.find_input(name); i >= 0) return {i, "position"};
+  if (const auto i = model.find_input(name); i >= 0) return {i, "position"};
   const auto dot = name.rfind('.');
   if (dot == std::string::npos || dot == 0) {
     input_of(model, name, where);  // throws: not an input
     throw Error(where + ": unknown joint '" + name + "'");
   }
   const std::string joint = name.substr(0, dot), field = name.substr(dot + 1);
-  const int i = input_of(model, joint, where);
-  const InputKind kind = model.inputs()[static_cast<std::size_t>(i)].kind;
+  const InputIndex i = input_of(model, joint, where);
+  const InputKind kind = model.input(i).kind;
   static const std::map<InputKind, std::vector<std::string>> fields{
       {InputKind::OneDof, {"position", "velocity"}},
       {InputKind::Planar, {"x", "y", "yaw", "v", "omega"}},
@@ -108,9 +108,9 @@ json state_doc(const Model& model, const std::vector<Column>& columns, const std
   json joints = json::object();
   for (const auto& entry : by_input) {
     // Not a structured binding: clang 14 (the sanitizer and fuzz builds) cannot capture one.
-    const int i = entry.first;
+    const InputIndex i(entry.first);
     const auto& f = entry.second;
-    const Input& input = model.inputs()[static_cast<std::size_t>(i)];
+    const Input& input = model.input(i);
     const auto get = [&](const char* key) { return f.count(key) ? f.at(key) : 0.0; };
     json spec = json::object();
     if (input.kind == InputKind::OneDof) {
@@ -221,8 +221,8 @@ StateLog parse_state_log_jsonl(std::istream& in, const Model& model, const std::
       const bool velocity = std::string(part) == "velocities";
       for (const auto& [name, value] : map.items()) {
         const std::string at = where + ": " + part + "." + name;
-        const int i = input_of(model, name, where);
-        const InputKind kind = model.inputs()[static_cast<std::size_t>(i)].kind;
+        const InputIndex i = input_of(model, name, where);
+        const InputKind kind = model.input(i).kind;
         json& spec = joints[name];
         if (kind == InputKind::OneDof) {
           spec[velocity ? "velocity" : "position"] = json_number(value, at);
@@ -237,7 +237,7 @@ StateLog parse_state_log_jsonl(std::istream& in, const Model& model, const std::
       }
     }
     for (auto& [name, spec] : joints.items())
-      if (model.inputs()[static_cast<std::size_t>(model.find_input(name))].kind == InputKind::OneDof &&
+      if (model.input(model.find_input(name)).kind == InputKind::OneDof &&
           !spec.contains("position"))
         spec["position"] = 0.0;
     State state = parse_state(json{{"joints", joints}}, model, where);

@@ -207,7 +207,7 @@ TEST(StopTime, VehicleMatchesTheBrakingIntervals) {
 TEST(StopTime, IntervalsNeedAHorizon) {
   const Model& m = justin();
   const State posture = fig8_posture(m);
-  int missing = -2;
+  InputIndex missing(-2);
   EXPECT_TRUE(std::isnan(cycle_stop_time(m, posture, std::nan(""), &missing)));
   ASSERT_GE(missing, 0);
   EXPECT_EQ(m.inputs()[static_cast<std::size_t>(missing)].kind, InputKind::OneDof);

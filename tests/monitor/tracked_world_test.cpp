@@ -69,7 +69,7 @@ struct Tracker {
   explicit Tracker(const Model& m, TrackerSpec spec = {})
       : world(m, std::move(spec)), ws(m), tws(world, ws) {}
   TrackedResult cycle(const Model& m, const State& s, double now, double horizon = std::nan("")) {
-    int error_input = -1;
+    InputIndex error_input;
     EXPECT_EQ(compute_motions(m, s, ws, &error_input), StateError::None);
     sweep(m, ws);
     SensedOptions o;

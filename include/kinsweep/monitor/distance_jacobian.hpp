@@ -62,7 +62,7 @@ struct JacobianOptions {
 struct JacobianResult {
   /// NonFinite, or WrongSize (q's length, or refined_in of another model): nothing computed.
   StateError error = StateError::None;
-  int error_input = -1;                 ///< the input the error names
+  InputIndex error_input;                 ///< the input the error names
   int pairs_defined = 0;                ///< status Defined
   int pairs_undefined = 0;              ///< Penetration, NotUnique or NotConverged
   int pairs_skipped = 0;                ///< NotComputed

@@ -19,7 +19,7 @@ enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, Wro
 struct CycleResult {
   Verdict verdict = Verdict::Stop;
   StateError error = StateError::None;
-  int error_input = -1;          ///< input index the error refers to
+  InputIndex error_input;          ///< input index the error refers to
   int closest_pair = -1;         ///< pair with the smallest distance, -1 if none
   double min_distance = 0.0;     ///< smallest pair distance (infinity when no pair)
   int pairs_converged = 0;       ///< pairs with an exact distance
@@ -75,7 +75,7 @@ std::string describe_error(const Model& model, const CycleResult& result);
 
 /// Step 1: fills ws.motions() from the state. Returns the error (None on success);
 /// never throws, never allocates.
-StateError compute_motions(const Model& model, const State& state, Workspace& ws, int* error_input);
+StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input);
 
 /// Step 3 and 4 on the volumes in `ws` (after sweep()): pair distances in their common
 /// frames and the verdict. Never throws, never allocates.

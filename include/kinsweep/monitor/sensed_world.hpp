@@ -86,7 +86,7 @@ class SensedWorld {
   const Model& model() const { return *model_; }
   int sensors() const { return static_cast<int>(specs_.size()); }
   const SensorSpec& spec(int sensor) const { return specs_[static_cast<std::size_t>(sensor)]; }
-  int attached_frame(int sensor) const { return attached_[static_cast<std::size_t>(sensor)]; }
+  FrameIndex attached_frame(int sensor) const { return FrameIndex(attached_[static_cast<std::size_t>(sensor)]); }
   FrameIndex check_frame(int sensor) const { return FrameIndex(check_[static_cast<std::size_t>(sensor)]); }
   /// Bodies checked against the sensor's cloud: on a path through the check frame, with at
   /// least one moving joint between their link and it.
@@ -162,7 +162,7 @@ struct SensedResult {
   Verdict verdict = Verdict::Stop;
   SensedError error = SensedError::None;  ///< the first one found
   int error_sensor = -1;
-  int error_input = -1;                   ///< NoStopTime: the input without a stop time
+  InputIndex error_input;                   ///< NoStopTime: the input without a stop time
   int closest = -1;                       ///< index into SensedWorkspace::pairs()
   double min_distance = std::numeric_limits<double>::infinity();
   double stop_time = 0.0;                 ///< T_stop used [s]
@@ -235,7 +235,7 @@ double sensed_now(const SensedOptions& options);
 /// T_stop: the longest certified time to standstill of the state's inputs [s]; inputs given
 /// as intervals take `horizon`. NaN with *missing_input set when one has none and horizon
 /// is NaN. Never throws, never allocates.
-double cycle_stop_time(const Model& model, const State& state, double horizon, int* missing_input);
+double cycle_stop_time(const Model& model, const State& state, double horizon, InputIndex* missing_input);
 
 /// The sensed step, after sweep() (and update_distances): every checked body's volume at
 /// its check frame against its sensor's latest snapshot, grown by

@@ -43,7 +43,7 @@ struct SpeedScalingResult {
   double scale = 0.0;               ///< λ: command λ·q̇ (every joint and vehicle velocity)
   int cycles = 0;                   ///< cycles evaluated by this query
   StateError error = StateError::None;
-  int error_input = -1;             ///< input index the error refers to
+  InputIndex error_input;             ///< input index the error refers to
   bool out_of_budget = false;       ///< max_cycles or budget_us ended the search early
   /// The cycle at `scale` when Safe; when Stop, the cycle at the smallest λ evaluated
   /// (describe_error(model, cycle) names a bad input).

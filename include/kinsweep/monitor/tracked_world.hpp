@@ -71,7 +71,7 @@ struct TrackedPair {
 struct TrackedResult {
   Verdict verdict = Verdict::Stop;
   SensedError error = SensedError::None;  ///< NoSnapshot, Stale, FromFuture, NoStopTime, NonFinite
-  int error_input = -1;
+  InputIndex error_input;
   int closest = -1;  ///< index into TrackedWorkspace::pairs()
   double min_distance = std::numeric_limits<double>::infinity();
   double stop_time = 0.0;

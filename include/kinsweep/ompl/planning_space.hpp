@@ -30,7 +30,7 @@ class PlanningSpace {
   /// Number of planned coordinates (the OMPL dimension).
   std::size_t dimension() const { return coordinate_.size(); }
   /// Model input of planned coordinate i.
-  int input(std::size_t i) const { return inputs_[i]; }
+  InputIndex input(std::size_t i) const { return inputs_[i]; }
   const std::vector<double>& fixed_configuration() const { return q_fixed_; }
 
   /// A RealVectorStateSpace of dimension() with the inputs' limits as bounds and their
@@ -47,7 +47,7 @@ class PlanningSpace {
 
  private:
   const Model& model_;
-  std::vector<int> inputs_;               // per planned coordinate
+  std::vector<InputIndex> inputs_;               // per planned coordinate
   std::vector<std::size_t> coordinate_;   // per planned coordinate: index in q
   std::vector<double> q_fixed_;
 };
