@@ -138,6 +138,10 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           m.angle_error = null ? 0.0 : s.angle_error;
           break;
         case JointKind::Vehicle:
+          if ((phi.lo != 0.0 || phi.hi != 0.0) && !joints[j].op->sweeps_travel_direction()) {
+            if (error_input) *error_input = InputIndex(static_cast<int>(i));
+            return StateError::UnsupportedMotion;
+          }
           m.s = sv;
           m.alpha = av;
           m.phi = phi;
@@ -365,6 +369,15 @@ std::string describe_error(const Model& model, const CycleResult& result) {
     case StateError::InvertedInterval: return name + ": inverted interval (lo > hi)";
     case StateError::InvalidParameter: return name + ": invalid value for this joint type";
     case StateError::WrongSize: return "state: has a different number of joints than the model";
+    case StateError::UnsupportedMotion: {
+      std::string op = "its operation";
+      if (result.error_input.is_valid() && result.error_input < static_cast<int>(model.inputs().size()))
+        for (const JointIndex j : model.input(result.error_input).joints)
+          if (model.joint(j).kind == JointKind::Vehicle && model.joint(j).op) op = "its operation '" + model.joint(j).op->name() + "'";
+      return name + ": travels in direction phi != 0, which " + op +
+             " does not sweep (it moves along the heading only); give it phi = 0 or an omnidirectional operation "
+             "(vehicle_circ_omni, vehicle_x_omni)";
+    }
   }
   return name + ": invalid state";
 }

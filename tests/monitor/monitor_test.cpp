@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kinsweep/distance/reference_distance.hpp"
+#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/models.hpp"
@@ -166,6 +167,71 @@ TEST(LiftedPieces, CycleAllocatesNothingAndIsDeterministic) {
     }
   }
   EXPECT_GE(used, 2);  // not vacuous: the pieces decided some pairs
+}
+
+
+// A mobile base on a planar input: location, orientation and vehicle joints, the vehicle
+// swept by `vehicle_op`; a box on the base and a wall 1 m to its left (+y).
+Model planar_base(const std::string& vehicle_op) {
+  ModelBuilder b("world", "planar base");
+  const auto op = [](const std::string& type) { return make_operation(parse_operation_spec(type), Vec3::UnitZ()); };
+  b.add_joint({.name = "base/location", .kind = JointKind::Location, .parent = "world", .child = "base/l",
+               .op = op("trans3d1"), .child_is_link = false});
+  b.add_joint({.name = "base/orientation", .kind = JointKind::Orientation, .parent = "base/l", .child = "base/o",
+               .op = op("rot3d1"), .child_is_link = false});
+  b.add_joint({.name = "base/vehicle", .kind = JointKind::Vehicle, .parent = "base/o", .child = "base", .op = op(vehicle_op)});
+  b.add_input("base", InputKind::Planar, {{"base/location"}, {"base/orientation"}, {"base/vehicle"}});
+  b.add_body("base", "base", testing::cube(0.2));
+  Ssch wall = testing::cube(0.05);
+  for (Vec3& p : wall.points) p += Vec3(0.0, 1.0, 0.0);
+  b.add_body("wall", "world", wall);
+  PairFilter filter;
+  filter.allowed = {{"base", "wall"}};  // the base's link is the world's child
+  b.set_pair_filter(filter);
+  b.set_safety_distance(0.01);
+  return b.build();
+}
+
+// Travelling sideways towards the wall at 2 m/s: braking takes it 2 m, into the wall.
+State sideways(const Model& m, double phi) {
+  State s = State::null(m);
+  InputState& x = s.inputs[m.find_input("base")];
+  x.mode = InputState::Mode::Pose;
+  x.from_velocity = true;
+  x.linear_velocity = 2.0;
+  x.phi = {phi, phi};
+  return s;
+}
+
+// A vehicle operation that sweeps travel along the heading only would miss the sideways
+// motion the state describes (its volumes equal those of driving forward), so the cycle
+// refuses the state, naming the input and the operation.
+TEST(Monitor, SidewaysTravelIsRefusedByAVehicleOperationThatCannotSweepIt) {
+  for (const char* type : {"vehicle_circ:2", "vehicle_x"}) {
+    const Model m = planar_base(type);
+    Workspace ws(m);
+    const CycleResult r = run_cycle(m, sideways(m, M_PI / 2), ws);
+    EXPECT_EQ(r.error, StateError::UnsupportedMotion) << type;
+    EXPECT_EQ(r.verdict, Verdict::Stop) << type;
+    EXPECT_EQ(r.error_input, m.find_input("base"));
+    const std::string message = describe_error(m, r);
+    EXPECT_NE(message.find("joint 'base'"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::string("'") + type + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find("omnidirectional"), std::string::npos) << message;
+    // Along the heading (phi = 0) it is the operation's own motion: swept, and safe (the wall is to the side).
+    const CycleResult ahead = run_cycle(m, sideways(m, 0.0), ws);
+    EXPECT_EQ(ahead.error, StateError::None) << type;
+    EXPECT_EQ(ahead.verdict, Verdict::Safe) << type;
+    ASSERT_EQ(m.pairs().size(), 1u);
+  }
+  // An omnidirectional operation sweeps the sideways travel: no error, and it reaches the wall.
+  for (const char* type : {"vehicle_circ_omni:2", "vehicle_x_omni"}) {
+    const Model m = planar_base(type);
+    Workspace ws(m);
+    const CycleResult r = run_cycle(m, sideways(m, M_PI / 2), ws);
+    EXPECT_EQ(r.error, StateError::None) << type << ": " << describe_error(m, r);
+    EXPECT_EQ(r.verdict, Verdict::Stop) << type;
+  }
 }
 
 }  // namespace

@@ -64,6 +64,10 @@ State random_state(Rng& rng, const Model& model, const State* posture) {
     }
     const double phi = uniform(rng, -M_PI, M_PI);
     x.phi = {phi, phi + ((rng() % 2) ? 0.0 : uniform(rng, 0, 0.5))};
+    // Sideways travel only where the vehicle's operation sweeps it (the cycle refuses it
+    // elsewhere); drawn anyway, so the draws after it stay as they were.
+    for (const JointIndex v : input.joints)
+      if (model.joint(v).kind == JointKind::Vehicle && !model.joint(v).op->sweeps_travel_direction()) x.phi = {0.0, 0.0};
   }
   return s;
 }

@@ -107,6 +107,11 @@ RandomTree make_tree(Rng& rng, int joints, bool mobile) {
       s.alpha = {a0, a0 + uniform(rng, 0, 0.2)};
       const double phi = uniform(rng, -M_PI, M_PI);
       s.phi = (rng() % 2) ? Interval{phi, phi} : Interval{phi, phi + uniform(rng, 0, 0.3)};
+      // Sideways travel only where the vehicle's operation sweeps it (the cycle refuses it
+      // elsewhere); drawn anyway, so the draws after it stay as they were.
+      for (const JointIndex v : t.model.inputs()[i].joints)
+        if (t.model.joint(v).kind == JointKind::Vehicle && !t.model.joint(v).op->sweeps_travel_direction())
+          s.phi = Interval{0.0, 0.0};
     }
   }
   return t;

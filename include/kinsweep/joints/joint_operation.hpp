@@ -68,6 +68,12 @@ class JointOperation {
   /// joints whose kinematics the tree does not know declare JointKind::Custom.
   virtual JointKind motion_kind() const = 0;
 
+  /// Whether the operation sweeps a vehicle's travel direction JointMotion::phi (the
+  /// omnidirectional vehicles). One that does not sweeps travel along the heading only, so
+  /// the cycle refuses a state that gives its joint a phi other than [0, 0]
+  /// (StateError::UnsupportedMotion): the volumes would miss the sideways travel.
+  virtual bool sweeps_travel_direction() const { return false; }
+
   /// Upper bound on the points apply() writes for one input point.
   virtual int max_points() const = 0;
 

@@ -99,6 +99,7 @@ class VehicleXOmni final : public PointwiseOperation {
   explicit VehicleXOmni(int max_subarcs = 1);
 
   JointKind motion_kind() const override { return JointKind::Vehicle; }
+  bool sweeps_travel_direction() const override { return true; }
   std::string name() const override { return "vehicle_x_omni"; }
   int max_points() const override;
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;
@@ -166,6 +167,7 @@ class VehicleCircOmni final : public PointwiseOperation {
 
   /// "vehicle_circ_omni:<L>".
   JointKind motion_kind() const override { return JointKind::Vehicle; }
+  bool sweeps_travel_direction() const override { return true; }
   std::string name() const override;
   int max_points() const override;
   PointSweep apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const override;

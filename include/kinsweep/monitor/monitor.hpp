@@ -14,7 +14,10 @@ namespace kinsweep {
 enum class Verdict { Safe, Stop };
 
 /// Why the state could not be used; the verdict is then Stop.
-enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, WrongSize };
+/// Why a state was refused (the verdict is then STOP). UnsupportedMotion: a motion the
+/// joint's operation cannot sweep, such as sideways travel (phi) of a vehicle whose
+/// operation moves along its heading only (JointOperation::sweeps_travel_direction).
+enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, WrongSize, UnsupportedMotion };
 
 struct CycleResult {
   Verdict verdict = Verdict::Stop;
