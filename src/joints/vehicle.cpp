@@ -254,8 +254,8 @@ Isometry vehicle_transform(double s, double alpha) {
 
 bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start) {
   const double lo = std::max(m.fraction.lo, 0.0), hi = std::min(m.fraction.hi, 1.0);
-  if ((lo <= 0.0 && hi >= 1.0) || !(lo <= hi) || !splits_vehicle_arcs(m)) return false;
-  *X_start = vehicle_transform(lo * m.s.lo, lo * m.alpha.lo);
+  if ((lo <= 0.0 && hi >= 1.0) || !(lo <= hi)) return false;
+  *X_start = omni_vehicle_transform(m.phi.lo, lo * m.s.lo, lo * m.alpha.lo);
   *part = m;
   const double w = hi - lo;
   part->s = {w * m.s.lo, w * m.s.hi};
@@ -266,9 +266,10 @@ bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start
 
 double vehicle_arc_part_slack(const JointMotion& m, double reach) {
   const double lo = std::max(m.fraction.lo, 0.0);
-  const double ws = m.s.hi - m.s.lo, wa = m.alpha.hi - m.alpha.lo;
+  const double ws = m.s.hi - m.s.lo, wa = m.alpha.hi - m.alpha.lo, wp = m.phi.hi - m.phi.lo;
   const double s_max = std::max(std::abs(m.s.lo), std::abs(m.s.hi));
-  return lo * (ws + lo * s_max * wa * 0.5) + lo * wa * reach;
+  // The start's translation R_z(φ')·t turns by at most w_φ from R_z(φ.lo)·t, |t| <= λ0·max|s|.
+  return lo * (ws + lo * s_max * wa * 0.5) + lo * wa * reach + lo * s_max * wp;
 }
 
 Isometry omni_vehicle_transform(double phi, double s, double alpha) {

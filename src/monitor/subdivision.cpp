@@ -30,18 +30,16 @@ struct OpenBoxes {
   void pop() { std::pop_heap(data, data + size--, [this](int x, int y) { return after(x, y); }); }
 };
 
-// The interval a box splits of a joint of kind `kind` under motion `m` (null: none): a
-// revolute or prismatic joint's coordinate; a vehicle's part of its braking arcs where
-// vehicle_arc_part() applies, else its heading change. Q_circ (eq. (21)) over s × A is the
-// union over A = ∪ A_i and over the arcs' parts, and every vehicle operation covers Q_circ
-// of the box it is given, so the halves cover the motions as a coordinate's halves do
-// (docs/subdivision.md#vehicles).
-Interval JointMotion::*split_field(const JointMotion& m, JointKind kind) {
+// The interval a box splits of a joint of kind `kind` (null: none): a revolute or
+// prismatic joint's coordinate; a vehicle's part of its braking arcs (vehicle_arc_part()).
+// Q_circ (eq. (21)) is the union over the arcs' parts, and every vehicle operation covers
+// Q_circ of the box it is given, so the halves cover the motions as a coordinate's halves
+// do (docs/subdivision.md#vehicles).
+Interval JointMotion::*split_field(JointKind kind) {
   switch (kind) {
     case JointKind::Revolute:
     case JointKind::Prismatic: return &JointMotion::q;
-    case JointKind::Vehicle:
-      return splits_vehicle_arcs(m) ? &JointMotion::fraction : &JointMotion::alpha;
+    case JointKind::Vehicle: return &JointMotion::fraction;
     default: return nullptr;
   }
 }
@@ -67,7 +65,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
     for (int l = 0; l < (side == 0 ? la : lb); ++l) {
       const JointIndex j = model.path_joint(body, l);
       d.motions[j.index()] = motions[j.index()];
-      Interval JointMotion::*field = split_field(motions[j.index()], model.joint(j).kind);
+      Interval JointMotion::*field = split_field(model.joint(j).kind);
       if (field && model.joint(j).op && d.joint_slot[j.index()] < 0) {
         d.joint_slot[j.index()] = n;
         d.fields[static_cast<std::size_t>(n)] = field;

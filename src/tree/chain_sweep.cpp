@@ -61,14 +61,15 @@ SschView ChainSweep::sweep_from(const Model& model, BodyIndex body, SschView v, 
         s = (m.q.hi - m.q.lo) * std::sqrt(far);
       } else if (joint.kind == JointKind::Vehicle) {
         // A point at ρ from the vehicle's z axis travels at most max|s| + max|α|·ρ along an
-        // arc, times the part of the arc; a heading interval turns it by its width × ρ.
+        // arc, times the part of the arc.
         double far = 0.0;
         for (std::size_t k = 0; k < count; ++k) far = std::max(far, in[k].head<2>().squaredNorm());
         rho = std::sqrt(far);
-        s = splits_vehicle_arcs(m)
-                ? (m.fraction.hi - m.fraction.lo) * (std::max(std::abs(m.s.lo), std::abs(m.s.hi)) +
-                                                     std::max(std::abs(m.alpha.lo), std::abs(m.alpha.hi)) * rho)
-                : (m.alpha.hi - m.alpha.lo) * rho;
+        s = (m.fraction.hi - m.fraction.lo) *
+            (std::max(std::abs(m.s.lo), std::abs(m.s.hi)) + std::max(std::abs(m.alpha.lo), std::abs(m.alpha.hi)) * rho);
+        // A travel direction the operation does not sweep (the cycle refuses it): unbounded, which stops.
+        if ((m.phi.lo != 0.0 || m.phi.hi != 0.0) && !joint.op->sweeps_travel_direction())
+          return SschView{{}, std::numeric_limits<double>::infinity()};
       } else if (joint.kind == JointKind::Prismatic) {
         s = m.q.hi - m.q.lo;
       }

@@ -2,7 +2,7 @@
 // vehicle boxes): every vehicle operation's sweep of the part from X_start, grown by
 // vehicle_arc_part_slack(), contains X_veh(λs', λα')·p for every λ in the part and every
 // (s', α') of the box, by the exact point-to-hull distance; the samples reach the
-// boundary; and dropping the slack or the start is caught.
+// boundary; and dropping the slack, its travel-direction term or the start is caught.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,7 +73,20 @@ double pick(std::mt19937_64& rng, const Interval& i, int k) {
   return k == 0 ? i.lo : k == 1 ? i.hi : uniform_real(rng, i.lo, i.hi);
 }
 
-enum class Drop { Nothing, Slack, Start };
+enum class Drop { Nothing, Slack, Start, PhiSlack };
+
+// The travel direction: for the omnidirectional operations a point, an interval (up to
+// a half turn) or 0; for the others 0 (the cycle refuses anything else).
+Interval draw_phi(std::mt19937_64& rng, int c, bool omni) {
+  if (!omni) return {0, 0};
+  const double a = uniform_real(rng, -M_PI, M_PI);
+  switch (c % 4) {
+    case 0: return {a, a};
+    case 1: return {a, a + uniform_real(rng, 0, 0.5)};
+    case 2: return {a, a + uniform_real(rng, 0.5, M_PI)};
+    default: return {0, 0};
+  }
+}
 
 // The part's volume of point p as the subdivision's chain sweep forms it (chain_sweep.cpp).
 testing::SweepResult part_volume(const JointOperation& op, const JointMotion& m, const Vec3& p, Drop drop) {
@@ -87,7 +100,9 @@ testing::SweepResult part_volume(const JointOperation& op, const JointMotion& m,
   out.resize(static_cast<std::size_t>(task.result.count));
   double radius = task.result.radius;
   const double reach = p.head<2>().norm() + std::max(std::abs(part.s.lo), std::abs(part.s.hi));
-  if (drop != Drop::Slack) radius += vehicle_arc_part_slack(m, reach);
+  JointMotion slack_motion = m;
+  if (drop == Drop::PhiSlack) slack_motion.phi = {m.phi.lo, m.phi.lo};  // without the direction's term
+  if (drop != Drop::Slack) radius += vehicle_arc_part_slack(slack_motion, reach);
   return {out, radius};
 }
 
@@ -102,14 +117,16 @@ ContainmentStats arc_part_monte_carlo(const std::string& label, const JointOpera
     m.s = draw_box_side(rng, i, 2.0);
     m.alpha = draw_box_side(rng, i / 5 + (i % 7 == 0 ? 1 : 0), i % 11 == 0 ? 3.0 : 1.0);  // near ±π too
     m.fraction = draw_fraction(rng, i / 25);
+    m.phi = draw_phi(rng, i / 3, op.sweeps_travel_direction() || drop == Drop::PhiSlack);
     const Vec3 p = draw_point(rng, i / 150);
     const testing::SweepResult v = part_volume(op, m, p, drop);
     const double scale = std::max({p.norm(), std::abs(m.s.lo), std::abs(m.s.hi), 1e-3});
     for (int k = 0; k < 40; ++k) {
       const double lambda = pick(rng, m.fraction, k % 3);
       const double s = pick(rng, m.s, (k / 3) % 3), a = pick(rng, m.alpha, (k / 9) % 3);
+      const double phi = pick(rng, m.phi, (k / 27) % 3);
       ContainmentStats one;
-      one.check(v.view(), circular(0.0, lambda * s, lambda * a, p), scale);
+      one.check(v.view(), circular(phi, lambda * s, lambda * a, p), scale);
       total.merge(one);
       if (k % 3 == 2 && m.fraction.hi > m.fraction.lo) interior.merge(one);
     }
@@ -154,9 +171,12 @@ TEST(VehicleArcPart, DroppingTheSlackOrTheStartIsCaught) {
   const VehicleCirc op(2);
   EXPECT_GT(arc_part_monte_carlo("vehicle_circ:2 without the slack", op, 811, Drop::Slack).violations, 0);
   EXPECT_GT(arc_part_monte_carlo("vehicle_circ:2 from the start of the whole arc", op, 812, Drop::Start).violations, 0);
+  // The direction's term: a start that turns with φ' moves the part by up to λ0·max|s|·w_φ.
+  const VehicleCircOmni omni(2);
+  EXPECT_GT(arc_part_monte_carlo("vehicle_circ_omni:2 without the direction's slack", omni, 813, Drop::PhiSlack).violations, 0);
 }
 
-TEST(VehicleArcPart, AppliesOnlyToAPartWithoutTravelDirection) {
+TEST(VehicleArcPart, AppliesToEveryPartButTheWholeArc) {
   JointMotion m;
   m.s = {0.2, 0.3};
   m.alpha = {0.1, 0.1};
@@ -171,12 +191,15 @@ TEST(VehicleArcPart, AppliesOnlyToAPartWithoutTravelDirection) {
   EXPECT_EQ(part.fraction.lo, 0.0);
   EXPECT_EQ(part.fraction.hi, 1.0);
   EXPECT_TRUE(X.isApprox(vehicle_transform(0.05, 0.025)));
-  m.phi = {0.3, 0.3};  // an omnidirectional direction: the whole arcs are swept instead
-  EXPECT_FALSE(vehicle_arc_part(m, &part, &X));
-  // Point intervals need no slack.
-  m.phi = {0, 0};
+  m.phi = {0.3, 0.3};  // an omnidirectional direction: the start travels in it
+  ASSERT_TRUE(vehicle_arc_part(m, &part, &X));
+  EXPECT_TRUE(X.isApprox(omni_vehicle_transform(0.3, 0.05, 0.025)));
+  EXPECT_EQ(part.phi.lo, 0.3);
+  // Point intervals need no slack; a direction interval adds λ0·max|s|·w_φ.
   m.s = {0.2, 0.2};
   EXPECT_EQ(vehicle_arc_part_slack(m, 5.0), 0.0);
+  m.phi = {0.3, 0.5};
+  EXPECT_DOUBLE_EQ(vehicle_arc_part_slack(m, 5.0), 0.25 * 0.2 * 0.2);
 }
 
 }  // namespace

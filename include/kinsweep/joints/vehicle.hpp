@@ -29,25 +29,23 @@ Isometry vehicle_transform(double s, double alpha);
 Isometry omni_vehicle_transform(double phi, double s, double alpha);
 
 /// A part λ ∈ [λ0, λ1] of eq. (21)'s arcs as whole arcs from a later start. Arcs of one
-/// curvature compose (a one-parameter group):
-///   X_veh(λs', λα') = X_veh(λ0·s', λ0·α')·X_veh(μs', μα'),  μ = λ − λ0 ∈ [0, λ1 − λ0],
-/// so a point's part lies in X_veh(λ0·s', λ0·α')·Y, Y = Q_circ of `part` (the arcs
-/// (λ1 − λ0)·(s × alpha)), which every vehicle operation covers. X_start is the start of
-/// the lowest corner's part, X_veh(λ0·s.lo, λ0·alpha.lo); the other corners' starts lie
-/// within vehicle_arc_part_slack() of it, for the points of Y. Applies when phi = [0, 0]
-/// (where the plain and omnidirectional transforms agree) and m.fraction is not the
-/// whole arc; returns false otherwise: then sweep m itself (its whole arcs contain the part).
+/// curvature and one travel direction compose (a one-parameter group; X_veh+ is X_veh
+/// conjugated by R_z(φ')):
+///   X_veh+(φ', λs', λα') = X_veh+(φ', λ0·s', λ0·α')·X_veh+(φ', μs', μα'),  μ = λ − λ0 ∈ [0, λ1 − λ0],
+/// so a point's part lies in X_veh+(φ', λ0·s', λ0·α')·Y, Y = Q_circ of `part` (the arcs
+/// (λ1 − λ0)·(s × alpha), every φ' of phi), which every vehicle operation covers. X_start
+/// is the start of the lowest corner's part, X_veh+(phi.lo, λ0·s.lo, λ0·alpha.lo); the
+/// other corners' starts lie within vehicle_arc_part_slack() of it, for the points of Y.
+/// For an operation that ignores phi, phi must be [0, 0] (the cycle refuses anything
+/// else: JointOperation::sweeps_travel_direction). Returns false when m.fraction is the
+/// whole arc: then sweep m itself.
 bool vehicle_arc_part(const JointMotion& m, JointMotion* part, Isometry* X_start);
 
-/// Whether vehicle_arc_part() can split m's arcs into parts: phi = [0, 0]. Otherwise a
-/// subdivision splits the heading change instead.
-inline bool splits_vehicle_arcs(const JointMotion& m) { return m.phi.lo == 0.0 && m.phi.hi == 0.0; }
-
-/// How far the start of any corner's part, X_veh(λ0·s', λ0·α'), moves a point y of the
-/// part's motions from X_start·y, for |y_xy| <= reach (the vehicle frame's x-y distance):
-///   λ0·(w_s + λ0·max|s|·w_α/2) + λ0·w_α·reach
-/// (the translation's derivatives are at most 1 in s and |s|/2 in α; the rotation turns
-/// y by at most λ0·w_α). 0 for point intervals. docs/subdivision.md#vehicles.
+/// How far the start of any corner's part, X_veh+(φ', λ0·s', λ0·α'), moves a point y of
+/// the part's motions from X_start·y, for |y_xy| <= reach (the vehicle frame's x-y distance):
+///   λ0·(w_s + λ0·max|s|·w_α/2) + λ0·w_α·reach + λ0·max|s|·w_φ
+/// (the translation's derivatives are at most 1 in s and |s|/2 in α, and it turns with φ';
+/// the rotation turns y by at most λ0·w_α). 0 for point intervals. docs/subdivision.md#vehicles.
 double vehicle_arc_part_slack(const JointMotion& m, double reach);
 
 /// Vehicle_x, eq. (19) as corrected in docs/joints.md#vehicle-x (the printed

@@ -42,9 +42,9 @@ class ChainSweep {
   /// the joint between levels l and l+1 moves the volume: interval width × farthest
   /// point from the axis for a revolute joint, the width for a prismatic one; for a
   /// vehicle, the width of its part of the arcs × the path of its farthest point ρ from
-  /// the z axis (max|s| + max|α|·ρ) where splits_vehicle_arcs(), else the heading change's
-  /// width × ρ; 0 for the others. The view is valid until the next sweep into the same
-  /// buffer. Never allocates.
+  /// the z axis (max|s| + max|α|·ρ); 0 for the others. The view is valid until the next
+  /// sweep into the same buffer. Never allocates. A vehicle travelling in a direction
+  /// phi != 0 that its operation does not sweep gives the unbounded volume.
   /// A ChainSweep without buffers (default-constructed: SweptVolumes without subdivision)
   /// returns an empty view of infinite radius, which any distance query reads as contact.
   SschView sweep(const Model& model, const SweptVolumes& ws, BodyIndex body, int level, std::span<const JointMotion> motions,
