@@ -602,13 +602,13 @@ StateTruth find_truth(const Model& model, const Kinematics& kin, const Sample& s
       const Interval b = s.box[v];
       if (b.width() > 0) x[v] = k < kScreen / 4 ? (unit(rng) < 0.5 ? b.lo : b.hi) : b.lo + b.width() * unit(rng);
     }
-    for (std::size_t p = 0; p < pairs; ++p) screen[p] = std::min(screen[p], dist(p, s, x));
+    for (std::size_t p = 0; p < pairs; ++p) screen[p] = std::min(screen[p], dist(static_cast<int>(p), s, x));
     t.evaluations += static_cast<int>(pairs);
   }
   const std::vector<double>* const rankings[] = {&screen, &least_monitor};
   for (const std::vector<double>* by : rankings) {
     std::vector<int> idx(pairs);
-    for (std::size_t p = 0; p < pairs; ++p) idx[p] = p;
+    for (std::size_t p = 0; p < pairs; ++p) idx[p] = static_cast<int>(p);
     const std::size_t m = std::min<std::size_t>(kExtra, pairs);
     std::partial_sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(m), idx.end(),
                       [&](int a, int b) { return (*by)[static_cast<std::size_t>(a)] < (*by)[static_cast<std::size_t>(b)]; });

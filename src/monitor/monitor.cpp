@@ -69,37 +69,31 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
   const auto inputs = model.inputs();
   const auto joints = model.joints();
   auto motions = ws.motions();
-  if (state.inputs.size() != inputs.size()) {
-    if (error_input) *error_input = InputIndex();
-    return StateError::WrongSize;
-  }
+  const auto refuse = [&](StateError e, InputIndex input) {
+    if (error_input) *error_input = input;
+    return e;
+  };
+  if (state.inputs.size() != inputs.size()) return refuse(StateError::WrongSize, InputIndex());
   for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const InputIndex index(static_cast<int>(i));
     const Input& input = inputs[i];
     const InputState& s = state.inputs[i];
     const StateError e = validate(input, s);
-    if (e != StateError::None) {
-      if (error_input) *error_input = InputIndex(static_cast<int>(i));
-      return e;
-    }
+    if (e != StateError::None) return refuse(e, index);
     if (input.kind == InputKind::OneDof) {
       Interval x{0.0, 0.0};
       if (s.mode == InputState::Mode::Interval) {
         x = s.interval;
       } else if (s.mode == InputState::Mode::PositionVelocity) {
         // The model's braking parameters are valid (ModelBuilder), the state finite (validate).
-        if (!try_braking_interval(s.position, s.velocity, input.braking, input.limits, x)) {
-          if (error_input) *error_input = InputIndex(static_cast<int>(i));
-          return StateError::InvalidParameter;  // a velocity too large for a finite braking distance
-        }
+        if (!try_braking_interval(s.position, s.velocity, input.braking, input.limits, x))
+          return refuse(StateError::InvalidParameter, index);  // a velocity too large for a finite braking distance
       }
-      for (int j : input.joints) {
-        JointMotion& m = motions[static_cast<std::size_t>(j)];
+      for (const JointIndex j : input.joints) {
+        JointMotion& m = motions[j.index()];
         m = JointMotion{};
         m.q = map_interval(x, joints[j].multiplier, joints[j].offset);
-        if (!valid(m.q)) {
-          if (error_input) *error_input = InputIndex(static_cast<int>(i));
-          return StateError::NonFinite;
-        }
+        if (!valid(m.q)) return refuse(StateError::NonFinite, index);
       }
       continue;
     }
@@ -114,10 +108,8 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       phi = s.phi;
       if (s.from_velocity) {
         VehicleBrakingIntervals vb;
-        if (!try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb)) {
-          if (error_input) *error_input = InputIndex(static_cast<int>(i));
-          return StateError::InvalidParameter;
-        }
+        if (!try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb))
+          return refuse(StateError::InvalidParameter, index);
         sv = vb.s;
         av = vb.alpha;
       } else {
@@ -125,8 +117,8 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
         av = s.alpha;
       }
     }
-    for (int j : input.joints) {
-      JointMotion& m = motions[static_cast<std::size_t>(j)];
+    for (const JointIndex j : input.joints) {
+      JointMotion& m = motions[j.index()];
       m = JointMotion{};
       switch (joints[j].kind) {
         case JointKind::Location:
@@ -138,10 +130,8 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           m.angle_error = null ? 0.0 : s.angle_error;
           break;
         case JointKind::Vehicle:
-          if ((phi.lo != 0.0 || phi.hi != 0.0) && !joints[j].op->sweeps_travel_direction()) {
-            if (error_input) *error_input = InputIndex(static_cast<int>(i));
-            return StateError::UnsupportedMotion;
-          }
+          if ((phi.lo != 0.0 || phi.hi != 0.0) && !joints[j].op->sweeps_travel_direction())
+            return refuse(StateError::UnsupportedMotion, index);
           m.s = sv;
           m.alpha = av;
           m.phi = phi;
@@ -151,8 +141,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       }
     }
   }
-  if (error_input) *error_input = InputIndex();
-  return StateError::None;
+  return refuse(StateError::None, InputIndex());
 }
 
 CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, const CycleOptions& options) {
@@ -360,9 +349,8 @@ CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptio
 }
 
 std::string describe_error(const Model& model, const CycleResult& result) {
-  const std::string name = result.error_input >= 0 && result.error_input < static_cast<int>(model.inputs().size())
-                               ? "joint '" + model.input(result.error_input).name + "'"
-                               : std::string("state");
+  const bool known = result.error_input.is_valid() && result.error_input < static_cast<int>(model.inputs().size());
+  const std::string name = known ? "joint '" + model.input(result.error_input).name + "'" : std::string("state");
   switch (result.error) {
     case StateError::None: return "";
     case StateError::NonFinite: return name + ": NaN or infinite value";
@@ -371,7 +359,7 @@ std::string describe_error(const Model& model, const CycleResult& result) {
     case StateError::WrongSize: return "state: has a different number of joints than the model";
     case StateError::UnsupportedMotion: {
       std::string op = "its operation";
-      if (result.error_input.is_valid() && result.error_input < static_cast<int>(model.inputs().size()))
+      if (known)
         for (const JointIndex j : model.input(result.error_input).joints)
           if (model.joint(j).kind == JointKind::Vehicle && model.joint(j).op) op = "its operation '" + model.joint(j).op->name() + "'";
       return name + ": travels in direction phi != 0, which " + op +

@@ -44,11 +44,10 @@ Isometry nominal_joint(const Model& model, const State& state, const Joint& join
 }
 
 // X_root_frame at the state's nominal configuration, walking the frame's path only.
-Isometry nominal_pose(const Model& model, const State& state, int frame) {
+Isometry nominal_pose(const Model& model, const State& state, FrameIndex frame) {
   Isometry X = Isometry::Identity();
-  const auto frames = model.frames();
-  for (int f = frame; f > 0; f = frames[static_cast<std::size_t>(f)].parent) {
-    const Joint& joint = model.joint(frames[static_cast<std::size_t>(f)].parent_joint);
+  for (FrameIndex f = frame; f > 0; f = model.frame(f).parent) {
+    const Joint& joint = model.joint(model.joint_below(f));
     X = joint.X_parent_joint * nominal_joint(model, state, joint) * X;
   }
   return X;
@@ -81,11 +80,10 @@ double sensed_now(const SensedOptions& o) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int sensor_check_frame(const Model& model, int frame) {
-  const auto frames = model.frames();
-  int check = 0;
-  for (int f = frame; f > 0; f = frames[static_cast<std::size_t>(f)].parent) {
-    const Joint& joint = model.joint(frames[static_cast<std::size_t>(f)].parent_joint);
+FrameIndex sensor_check_frame(const Model& model, FrameIndex frame) {
+  FrameIndex check(0);
+  for (FrameIndex f = frame; f > 0; f = model.frame(f).parent) {
+    const Joint& joint = model.joint(model.joint_below(f));
     if (joint.kind == JointKind::Vehicle) check = joint.parent_frame;  // the last one found is nearest the root
   }
   return check;
@@ -113,7 +111,7 @@ SensedWorld::SensedWorld(const Model& model, std::vector<SensorSpec> specs) : mo
     nonnegative(spec.capture_position_error, "capture_position_error");
     nonnegative(spec.capture_angle_error, "capture_angle_error");
     require(spec.max_age > 0.0, where + ": max_age must be > 0 (got " + std::to_string(spec.max_age) + ")");
-    int region_frame = -1, ground_frame = -1;
+    FrameIndex region_frame, ground_frame;
     if (spec.region) {
       region_frame = spec.region->frame.empty() ? attached_.back() : frame_of(spec.region->frame, "region.frame");
       require(is_rigid(spec.region->X_frame_box), where + ": region pose is not a finite rigid transform");
@@ -132,12 +130,12 @@ SensedWorld::SensedWorld(const Model& model, std::vector<SensorSpec> specs) : mo
     region_frame_.push_back(region_frame);
     ground_frame_.push_back(ground_frame);
 
-    const int check = sensor_check_frame(model, attached_.back());
+    const FrameIndex check = sensor_check_frame(model, attached_.back());
     check_.push_back(check);
     std::vector<BodyIndex> bodies;
     std::vector<int> levels;
     for (const BodyIndex b : indices<BodyIndex>(model.bodies().size())) {
-      const int level = model.path_level(b, FrameIndex(check));
+      const int level = model.path_level(b, check);
       if (level == static_cast<int>(model.body_path(b).size())) continue;
       bool moving = false;
       for (int l = 0; l < level && !moving; ++l) moving = model.joint(model.path_joint(b, l)).kind != JointKind::Fixed;
@@ -164,19 +162,18 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   const SensorSpec& spec = w.spec(sensor_);
   require(std::isfinite(capture_time), "sensor '" + spec.name + "': capture_time must be finite");
   const std::vector<Isometry> X_root_frame = frame_poses(model, capture_state);  // throws naming the input
-  const int check = w.check_frame(sensor_);
-  const Isometry X_check_root = X_root_frame[static_cast<std::size_t>(check)].inverse();
-  const Isometry X_check_sensor =
-      X_check_root * X_root_frame[static_cast<std::size_t>(w.attached_frame(sensor_))] * spec.X_frame_sensor;
+  const FrameIndex check = w.check_frame(sensor_);
+  const Isometry X_check_root = X_root_frame[check.index()].inverse();
+  const Isometry X_check_sensor = X_check_root * X_root_frame[w.attached_frame(sensor_).index()] * spec.X_frame_sensor;
 
   CloudFilter filter;
   if (spec.region) {
-    const Isometry X_check_box = X_check_root * X_root_frame[static_cast<std::size_t>(w.region_frame_[static_cast<std::size_t>(sensor_)])] *
+    const Isometry X_check_box = X_check_root * X_root_frame[w.region_frame_[static_cast<std::size_t>(sensor_)].index()] *
                                  spec.region->X_frame_box;
     filter.region = RegionBox{X_check_box, spec.region->half_extents};
   }
   if (spec.ground) {
-    const Isometry X_check_frame = X_check_root * X_root_frame[static_cast<std::size_t>(w.ground_frame_[static_cast<std::size_t>(sensor_)])];
+    const Isometry X_check_frame = X_check_root * X_root_frame[w.ground_frame_[static_cast<std::size_t>(sensor_)].index()];
     GroundFilter g;
     g.normal = X_check_frame.linear() * spec.ground->normal;
     g.offset = g.normal.dot(X_check_frame * (spec.ground->offset * spec.ground->normal));
@@ -209,7 +206,7 @@ IngestReport SensorFeed::ingest(std::span<const Vec3> p_sensor, const State& cap
   slot.capture_inflation = (spec.capture_position_error + chord * range) * (1.0 + 1e-12) +
                            1e-12 * (range + X_check_sensor.translation().norm());
   slot.capture_time = capture_time;
-  slot.X_root_check = X_root_frame[static_cast<std::size_t>(check)];
+  slot.X_root_check = X_root_frame[check.index()];
   slot.valid = true;
   IngestReport report{slot.stats, slot.capture_inflation, slot.cloud.cells().size()};
   buffer_.publish();

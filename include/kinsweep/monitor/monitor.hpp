@@ -13,8 +13,7 @@ namespace kinsweep {
 
 enum class Verdict { Safe, Stop };
 
-/// Why the state could not be used; the verdict is then Stop.
-/// Why a state was refused (the verdict is then STOP). UnsupportedMotion: a motion the
+/// Why the state could not be used; the verdict is then Stop. UnsupportedMotion: a motion the
 /// joint's operation cannot sweep, such as sideways travel (phi) of a vehicle whose
 /// operation moves along its heading only (JointOperation::sweeps_travel_direction).
 enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, WrongSize, UnsupportedMotion };
@@ -22,7 +21,7 @@ enum class StateError { None, NonFinite, InvertedInterval, InvalidParameter, Wro
 struct CycleResult {
   Verdict verdict = Verdict::Stop;
   StateError error = StateError::None;
-  InputIndex error_input;          ///< input index the error refers to
+  InputIndex error_input;        ///< input index the error refers to
   int closest_pair = -1;         ///< pair with the smallest distance, -1 if none
   double min_distance = 0.0;     ///< smallest pair distance (infinity when no pair)
   int pairs_converged = 0;       ///< pairs with an exact distance

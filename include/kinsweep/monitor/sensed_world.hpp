@@ -68,7 +68,7 @@ struct CloudSnapshot {
 /// The check frame of a sensor attached to `frame`: the parent frame of the vehicle joint
 /// nearest the root on the path from `frame` to the root (the paper's VehiclePose frame),
 /// else the root (0).
-int sensor_check_frame(const Model& model, int frame);
+FrameIndex sensor_check_frame(const Model& model, FrameIndex frame);
 
 class SensorFeed;
 
@@ -86,8 +86,8 @@ class SensedWorld {
   const Model& model() const { return *model_; }
   int sensors() const { return static_cast<int>(specs_.size()); }
   const SensorSpec& spec(int sensor) const { return specs_[static_cast<std::size_t>(sensor)]; }
-  FrameIndex attached_frame(int sensor) const { return FrameIndex(attached_[static_cast<std::size_t>(sensor)]); }
-  FrameIndex check_frame(int sensor) const { return FrameIndex(check_[static_cast<std::size_t>(sensor)]); }
+  FrameIndex attached_frame(int sensor) const { return attached_[static_cast<std::size_t>(sensor)]; }
+  FrameIndex check_frame(int sensor) const { return check_[static_cast<std::size_t>(sensor)]; }
   /// Bodies checked against the sensor's cloud: on a path through the check frame, with at
   /// least one moving joint between their link and it.
   std::span<const BodyIndex> checked_bodies(int sensor) const;
@@ -100,7 +100,7 @@ class SensedWorld {
  private:
   const Model* model_;
   std::vector<SensorSpec> specs_;
-  std::vector<int> attached_, check_, region_frame_, ground_frame_;
+  std::vector<FrameIndex> attached_, check_, region_frame_, ground_frame_;
   std::vector<std::vector<BodyIndex>> checked_;
   std::vector<std::vector<int>> levels_;
   std::vector<std::unique_ptr<SensorFeed>> feeds_;

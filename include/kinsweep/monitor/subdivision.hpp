@@ -59,8 +59,9 @@ struct SubdivisionResult {
 /// (certified), a box cannot be split (max_depth, min_width, no moving 1-DOF joint), the
 /// limit is reached, or clock_us() passes deadline_us (read before each split; null:
 /// steady_clock). A vehicle splits the part of its braking arcs (vehicle_arc_part), an
-/// omnidirectional one too; location and orientation joints are swept whole. A lifted pair's boxes that split joints below its frame are checked
-/// there first (SubdivisionOptions::lifted_frame). Never allocates, never throws.
+/// omnidirectional one too; location and orientation joints are swept whole. A lifted
+/// pair's boxes that split joints below its frame are checked there first
+/// (SubdivisionOptions::lifted_frame). Never allocates, never throws.
 SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pair, double safety,
                                  const SubdivisionOptions& options, int box_limit, double deadline_us,
                                  double (*clock_us)());
