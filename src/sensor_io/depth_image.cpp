@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "image_header.hpp"
 #include "read_bytes.hpp"
 
 namespace kinsweep {
@@ -55,20 +56,30 @@ std::vector<cv::Point2d> normalise(const DepthIntrinsics& k, const std::vector<c
 PointCloud read_depth_image(const std::string& path, const DepthIntrinsics& k, const DepthOptions& options) {
   check_intrinsics(path, k);
   if (!std::filesystem::is_regular_file(path)) fail(path, "file", "cannot open for reading");
+  // Far above any depth camera's frame; keeps the read and the decoder's int sizes bounded.
+  if (std::filesystem::file_size(path) > (std::uintmax_t(1) << 30)) fail(path, "file", "over 1 GiB");
+  const std::string bytes = sensor_io_detail::read_bytes(path);
+  // The declared size first: decoders allocate for it before anything else is known.
+  const sensor_io_detail::ImageHeader header = sensor_io_detail::read_image_header(path, bytes);
+  auto check_size = [&](std::uint64_t w, std::uint64_t h) {
+    if (w != std::uint64_t(k.width) || h != std::uint64_t(k.height))
+      fail(path, "image size", std::to_string(w) + "x" + std::to_string(h) + ", the intrinsics say " +
+                                   std::to_string(k.width) + "x" + std::to_string(k.height));
+  };
+  check_size(header.width, header.height);
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    const cv::Mat encoded(1, int(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+    img = cv::imdecode(encoded, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
   } catch (const cv::Exception& e) {  // some malformed headers make the decoders throw
     fail(path, "image", "OpenCV cannot decode it: " + e.err);
   }
-  if (img.empty()) fail(path, "image", "not an image OpenCV can read");
+  if (img.empty()) fail(path, "image", std::string("OpenCV cannot decode this ") + header.format + " file");
   if (img.channels() != 1)
     fail(path, "image type", std::to_string(img.channels()) + " channels; a depth image has one");
   if (img.depth() != CV_16U && img.depth() != CV_32F)
     fail(path, "image type", "pixel type is neither 16-bit unsigned nor 32-bit float");
-  if (img.cols != k.width || img.rows != k.height)
-    fail(path, "image size", std::to_string(img.cols) + "x" + std::to_string(img.rows) + ", the intrinsics say " +
-                                 std::to_string(k.width) + "x" + std::to_string(k.height));
+  check_size(std::uint64_t(img.cols), std::uint64_t(img.rows));
   if (img.depth() == CV_16U && !(options.depth_scale > 0 && std::isfinite(options.depth_scale)))
     fail(path, "depth_scale", "must be positive and finite");
 

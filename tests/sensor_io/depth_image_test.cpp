@@ -146,7 +146,9 @@ TEST(DepthImage, Errors) {
     EXPECT_NE(m.find(p + ": " + needle), std::string::npos) << m;
   };
   expect((dir.path / "none.png").string(), "file: cannot open", k);
-  expect(dir.write("junk.png", "not an image"), "image: not an image", k);
+  expect(dir.write("junk.png", "not an image"), "image: not a PNG, TIFF, PGM or PFM file", k);
+  expect(dir.write("cut.png", std::string("\x89PNG\r\n\x1a\n", 8)), "image header: a PNG file without its IHDR", k);
+  expect(dir.write("cut.pgm", "P5\n16"), "image header: a PNM header without", k);
   expect(dir.write("eight.pgm", "P5\n16 12\n255\n" + std::string(16 * 12, '\x10')), "image type: pixel type", k);
   expect(dir.write("rgb.ppm", "P6\n16 12\n255\n" + std::string(3 * 16 * 12, '\x10')), "image type: 3 channels", k);
   const std::string ok = dir.write("ok.pgm", pgm16(16, 12, std::vector<std::uint16_t>(16 * 12, 1000)));
@@ -157,12 +159,49 @@ TEST(DepthImage, Errors) {
   bad = k;
   bad.distortion = {0.1, 0.2, 0.3};
   expect(ok, "distortion: 3 coefficients", bad);
-  // A TIFF header that makes OpenCV's decoder throw (found by fuzz_depth; its first byte
-  // picks the container there): an Error naming the file, not an escaping cv::Exception.
+  // A TIFF header that made OpenCV's decoder throw (found by fuzz_depth; its first byte
+  // picks the container there) declares 65287x65535 pixels: refused from the header now,
+  // before the decoder runs (the read still turns a decoder's cv::Exception into an Error).
   std::ifstream in(std::string(KINSWEEP_SOURCE_DIR) + "/fuzz/corpus/depth/regression-imread-throws", std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(bytes.size(), 1u);
-  expect(dir.write("throws.tiff", bytes.substr(1)), "image: OpenCV cannot decode it", k);
+  expect(dir.write("throws.tiff", bytes.substr(1)), "image size: 65287x65535, the intrinsics say 16x12", k);
+}
+
+// A few hundred bytes whose header declares a huge image (found by fuzz_depth: OpenCV
+// allocated 3.9 GB for one) are refused from the header, before any decoder allocates.
+TEST(DepthImage, HugeDeclaredSizesAreRefusedBeforeDecoding) {
+  const TempDir dir("depth_huge");
+  const auto k = small(16, 12);
+  auto expect = [&](const std::string& p, const std::string& needle) {
+    const std::string m = error_of([&] { (void)read_depth_image(p, k); });
+    EXPECT_NE(m.find(p + ": " + needle), std::string::npos) << m;
+  };
+  std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\0\x01\x86\xa0\0\x01\x86\xa0\x10\0\0\0\0", 13);  // 100000 x 100000, 16-bit grey
+  expect(dir.write("huge.png", png), "image size: 100000x100000, the intrinsics say 16x12");
+  expect(dir.write("huge.tiff", tiff_float(100000, 100000, std::vector<float>(4, 1.0f))),
+         "image size: 100000x100000, the intrinsics say 16x12");
+  expect(dir.write("huge.pgm", "P5\n# a comment\n100000 100000\n65535\n"),
+         "image size: 100000x100000, the intrinsics say 16x12");
+  expect(dir.write("huge.pfm", "Pf\n100000 100000\n-1\n"), "image size: 100000x100000, the intrinsics say 16x12");
+  // The right size, but strips (or tiles) that OpenCV would allocate whole.
+  std::string strips = tiff_float(16, 12, std::vector<float>(16 * 12, 1.0f));
+  const std::size_t rows_per_strip = 8 + 2 + 12 * 7 + 8;  // entry 278's value
+  strips[rows_per_strip] = '\xff', strips[rows_per_strip + 1] = '\xff', strips[rows_per_strip + 2] = '\xff';
+  expect(dir.write("strips.tiff", strips), "image header: TIFF strips of 16777215 rows in an image of 12");
+  std::string samples = tiff_float(16, 12, std::vector<float>(16 * 12, 1.0f));
+  samples[8 + 2 + 12 * 6 + 8] = 3;  // entry 277, SamplesPerPixel
+  expect(dir.write("samples.tiff", samples), "image type: 3 samples per pixel");
+  std::string cut = tiff_float(16, 12, {});
+  cut[4] = '\xff';  // the first directory's offset, past the end
+  expect(dir.write("cut.tiff", cut), "image header: the first TIFF directory lies outside the file");
+  // A PFM of the right size reads (float metres, little-endian for a negative scale).
+  const std::vector<float> metres(16 * 12, 1.5f);
+  const std::string pfm = "Pf\n16 12\n-1\n" + std::string(reinterpret_cast<const char*>(metres.data()), 4 * metres.size());
+  const PointCloud c = read_depth_image(dir.write("ok.pfm", pfm), k);
+  ASSERT_EQ(c.points.size(), metres.size());
+  for (const Vec3& p : c.points) EXPECT_EQ(p.z(), 1.5);
 }
 
 // ---- unknown space -------------------------------------------------------------------

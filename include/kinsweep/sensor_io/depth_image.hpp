@@ -36,8 +36,9 @@ struct UnknownSpace {
 };
 
 /// An organised cloud (width × height, NaN where no reading) in the camera's optical
-/// frame. Error naming the file for an unreadable image, a type other than 16-bit
-/// unsigned or 32-bit float, one channel, or a size that differs from the intrinsics.
+/// frame. Error naming the file for an unreadable image, a format other than PNG, TIFF,
+/// PGM or PFM, a type other than 16-bit unsigned or 32-bit float, one channel, or a size
+/// that differs from the intrinsics (checked from the header, before decoding).
 /// A point is z·(x', y', 1) with z the depth along the optical axis and (x', y') the
 /// pixel's undistorted normalised coordinates (cv::undistortPoints, once per pixel).
 PointCloud read_depth_image(const std::string& path, const DepthIntrinsics& intrinsics, const DepthOptions& options = {});
