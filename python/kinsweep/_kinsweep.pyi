@@ -216,7 +216,10 @@ def vehicle_braking_intervals(
     safety_factor: float = 1.0,
     linear_velocity_uncertainty: float = 0.0,
     angular_velocity_uncertainty: float = 0.0,
-) -> Tuple[Tuple[float, float], Tuple[float, float]]: ...
+    latency_linear_acceleration: float = 0.0,
+    latency_angular_acceleration: float = 0.0,
+    with_deviation: bool = False,
+) -> Tuple[Any, ...]: ...
 def fit_ssch(vertices: _ArrayLike, max_points: int = 12, method: str = "greedy") -> dict[str, Any]: ...
 def ssch_distance(
     points_a: _ArrayLike, radius_a: float, points_b: _ArrayLike, radius_b: float

@@ -69,6 +69,24 @@ def test_vehicle_braking_closed_form():
         kinsweep.vehicle_braking_intervals(1.0, math.nan)
 
 
+def test_vehicle_latency_acceleration():
+    # A drive that accelerates during the latency: the box of (v, ω) widens by A·L, and the
+    # path strays from the arcs by path_deviation + heading_deviation·ρ (docs/braking.md).
+    kw = dict(latency=0.1, linear_deceleration=1.0, angular_deceleration=2.0)
+    held = kinsweep.vehicle_braking_intervals(1.0, 0.5, **kw, with_deviation=True)
+    assert held[2:] == (0.0, 0.0)
+    s, alpha, path, heading = kinsweep.vehicle_braking_intervals(
+        1.0, 0.5, **kw, latency_linear_acceleration=2.0, latency_angular_acceleration=3.0, with_deviation=True)
+    wide = kinsweep.vehicle_braking_intervals(1.0, 0.5, **kw, linear_velocity_uncertainty=0.2,
+                                              angular_velocity_uncertainty=0.3)
+    assert s == pytest.approx(wide[0], rel=1e-15) and alpha == pytest.approx(wide[1], rel=1e-15)
+    pos = 0.5 * 2.0 * 0.01 + 1.2 * 3.0 * 0.001 / 3.0
+    assert heading == pytest.approx(0.5 * 3.0 * 0.01, rel=1e-14)
+    assert path == pytest.approx(pos + heading * (max(abs(s[0]), abs(s[1])) + pos), rel=1e-14)
+    with pytest.raises(kinsweep.Error, match="latency_angular_acceleration"):
+        kinsweep.vehicle_braking_intervals(1.0, 0.5, latency_angular_acceleration=-1.0)
+
+
 def test_ssch_distance_known_values():
     # Two capsules along x, 3 m apart between axes' ends, radii 0.5 and 0.25.
     a = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])

@@ -202,7 +202,7 @@ void apply_vehicle_braking(const Reader& r, const YAML::Node& n, const std::stri
   if (!n) return;
   r.map(n, key,
         {"latency", "linear_deceleration", "angular_deceleration", "safety_factor", "linear_velocity_uncertainty",
-         "angular_velocity_uncertainty"});
+         "angular_velocity_uncertainty", "latency_linear_acceleration", "latency_angular_acceleration"});
   if (n["latency"]) b.latency = r.non_negative(n["latency"], Reader::join(key, "latency"));
   if (n["linear_deceleration"])
     b.linear_deceleration = r.positive(n["linear_deceleration"], Reader::join(key, "linear_deceleration"));
@@ -218,6 +218,12 @@ void apply_vehicle_braking(const Reader& r, const YAML::Node& n, const std::stri
   if (n["angular_velocity_uncertainty"])
     b.angular_velocity_uncertainty =
         r.non_negative(n["angular_velocity_uncertainty"], Reader::join(key, "angular_velocity_uncertainty"));
+  if (n["latency_linear_acceleration"])
+    b.latency_linear_acceleration =
+        r.non_negative(n["latency_linear_acceleration"], Reader::join(key, "latency_linear_acceleration"));
+  if (n["latency_angular_acceleration"])
+    b.latency_angular_acceleration =
+        r.non_negative(n["latency_angular_acceleration"], Reader::join(key, "latency_angular_acceleration"));
 }
 
 /// Everything the file says about operations, braking and shapes, shared by the

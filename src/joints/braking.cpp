@@ -16,7 +16,10 @@
 // t_b = max(|v|/a_lin, |ω|/a_ang). s is nondecreasing in v, and in |ω| for v >= 0
 // (nonincreasing for v <= 0); α likewise with the roles swapped. So the extremes over
 // the uncertainty box are among the corners, with ω = 0 (v = 0) added when the
-// interval straddles 0. Proof: docs/braking.md.
+// interval straddles 0. With latency accelerations A_v, A_ω the box widens by A·L (the
+// velocities the brake starts from), and the path during L strays from the arc of
+// those velocities by at most A_v·L²/2 + V·A_ω·L³/3 in position and A_ω·L²/2 in
+// heading. Proof: docs/braking.md.
 #include "kinsweep/joints/braking.hpp"
 
 #include <algorithm>
@@ -75,6 +78,17 @@ void require_valid(const VehicleBraking& braking, const char* fn) {
   require_safety_factor(braking.safety_factor, fn);
   require_nonnegative(braking.linear_velocity_uncertainty, fn, "linear_velocity_uncertainty");
   require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
+  require_nonnegative(braking.latency_linear_acceleration, fn, "latency_linear_acceleration");
+  require_nonnegative(braking.latency_angular_acceleration, fn, "latency_angular_acceleration");
+}
+
+// The velocity uncertainties the brake starts from: the measurement's, and what the
+// drive may add by the end of the latency.
+double linear_spread(const VehicleBraking& b) {
+  return b.linear_velocity_uncertainty + b.latency_linear_acceleration * b.latency;
+}
+double angular_spread(const VehicleBraking& b) {
+  return b.angular_velocity_uncertainty + b.latency_angular_acceleration * b.latency;
 }
 
 }  // namespace
@@ -153,9 +167,11 @@ bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking&
   const double a_lin = braking.linear_deceleration / braking.safety_factor;
   const double a_ang = braking.angular_deceleration / braking.safety_factor;
 
-  // Candidate velocities: the ends of each uncertainty interval, and 0 inside it.
-  double vs[3] = {v - braking.linear_velocity_uncertainty, v + braking.linear_velocity_uncertainty, 0.0};
-  double ws[3] = {omega - braking.angular_velocity_uncertainty, omega + braking.angular_velocity_uncertainty, 0.0};
+  // Candidate velocities at the brake's start: the ends of each uncertainty interval,
+  // and 0 inside it.
+  const double dv = linear_spread(braking), dw = angular_spread(braking);
+  double vs[3] = {v - dv, v + dv, 0.0};
+  double ws[3] = {omega - dw, omega + dw, 0.0};
   const int nv = (vs[0] < 0.0 && vs[1] > 0.0) ? 3 : 2;
   const int nw = (ws[0] < 0.0 && ws[1] > 0.0) ? 3 : 2;
 
@@ -181,6 +197,24 @@ bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking&
   out.s.hi += kRoundingMargin * std::abs(out.s.hi);
   out.alpha.lo -= kRoundingMargin * std::abs(out.alpha.lo);
   out.alpha.hi += kRoundingMargin * std::abs(out.alpha.hi);
+
+  // The reference motion holds the brake's start velocities (v_L, ω_L) through the
+  // latency: an arc of the box. The true path differs only during the latency, where
+  // |v − v_L| <= A_v·(L − t) and |ω − ω_L| <= A_ω·(L − t); integrated, the heading
+  // differs by at most A_ω·L²/2 and the position by A_v·L²/2 + V·A_ω·L³/3. A point at
+  // ρ from the axis then differs by that plus the heading error times its distance from
+  // the vehicle, at most ρ + max|s| + the position error (docs/braking.md).
+  const double L = braking.latency;
+  const double a_v = braking.latency_linear_acceleration, a_w = braking.latency_angular_acceleration;
+  if (a_v > 0.0 || a_w > 0.0) {
+    const double v_max = std::abs(v) + dv;
+    const double pos = 0.5 * a_v * L * L + v_max * a_w * L * L * L / 3.0;
+    const double heading = 0.5 * a_w * L * L;
+    const double s_max = std::max(std::abs(out.s.lo), std::abs(out.s.hi));
+    out.heading_deviation = heading * (1.0 + kRoundingMargin);
+    out.path_deviation = (pos + heading * (s_max + pos)) * (1.0 + kRoundingMargin);
+    if (!std::isfinite(out.path_deviation) || !std::isfinite(out.heading_deviation)) return false;
+  }
   return true;
 }
 
@@ -208,8 +242,8 @@ double vehicle_stop_time(double v, double omega, const VehicleBraking& braking) 
   const double a_lin = braking.linear_deceleration / braking.safety_factor;
   const double a_ang = braking.angular_deceleration / braking.safety_factor;
   // t_b is increasing in |v| and |ω|: its maximum over the box is at the largest magnitudes.
-  const double t_b = std::max((std::abs(v) + braking.linear_velocity_uncertainty) / a_lin,
-                              (std::abs(omega) + braking.angular_velocity_uncertainty) / a_ang);
+  const double t_b = std::max((std::abs(v) + linear_spread(braking)) / a_lin,
+                              (std::abs(omega) + angular_spread(braking)) / a_ang);
   const double t = braking.latency + t_b;
   if (!std::isfinite(t)) fail(fn, "linear_velocity", "small enough for a finite stop time", v);
   return t + kRoundingMargin * t;

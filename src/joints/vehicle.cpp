@@ -54,6 +54,18 @@ Vec3 rotate_z(double angle, const Vec3& p) {
 
 Interval ordered(const Interval& i) { return {std::min(i.lo, i.hi), std::max(i.lo, i.hi)}; }
 
+// How far a drive that accelerates during the latency takes p from the arcs swept
+// (JointMotion::path_deviation): added to every operation's radius, and its flops.
+double latency_slack(const JointMotion& m, const Vec3& p) {
+  if (m.heading_deviation == 0.0) return m.path_deviation;
+  return m.path_deviation + m.heading_deviation * std::hypot(p.x(), p.y());
+}
+double latency_slack_flops(const JointMotion& m) { return m.heading_deviation == 0.0 ? 0.0 : 4.0; }
+PointSweep with_slack(PointSweep r, const JointMotion& m, const Vec3& p) {
+  r.radius += latency_slack(m, p);
+  return r;
+}
+
 int checked(int value, int min, const char* op, const char* what) {
   if (value < min)
     throw Error(std::string(op) + ": " + what + " must be >= " + std::to_string(min) + ", got " +
@@ -287,7 +299,7 @@ VehicleX::VehicleX(int max_subarcs)
 int VehicleX::max_points() const { return x_max_points(max_subarcs_); }
 
 PointSweep VehicleX::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return vehicle_x(arc_, motion, Interval{0.0, 0.0}, p_child, out);
+  return with_slack(vehicle_x(arc_, motion, Interval{0.0, 0.0}, p_child, out), motion, p_child);
 }
 
 VehicleXOmni::VehicleXOmni(int max_subarcs)
@@ -297,15 +309,15 @@ VehicleXOmni::VehicleXOmni(int max_subarcs)
 int VehicleXOmni::max_points() const { return x_max_points(max_subarcs_); }
 
 PointSweep VehicleXOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return vehicle_x(arc_, motion, motion.phi, p_child, out);
+  return with_slack(vehicle_x(arc_, motion, motion.phi, p_child, out), motion, p_child);
 }
 
 std::optional<double> VehicleX::point_flops(const JointMotion& motion, const Vec3& p_child) const {
-  return vehicle_x_flops(arc_, motion, Interval{0.0, 0.0}, p_child);
+  return vehicle_x_flops(arc_, motion, Interval{0.0, 0.0}, p_child) + latency_slack_flops(motion);
 }
 
 std::optional<double> VehicleXOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
-  return vehicle_x_flops(arc_, motion, motion.phi, p_child);
+  return vehicle_x_flops(arc_, motion, motion.phi, p_child) + latency_slack_flops(motion);
 }
 
 // ---- VehicleCirc / VehicleCircOmni -------------------------------------------------
@@ -323,7 +335,7 @@ void VehicleCirc::sweep_batch(const JointMotion& motion, const Isometry* X_paren
   CircPlan plan;
   plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
   for (SweepTask& t : tasks) {
-    t.result = apply_each(t.in, t.out, [&](const Vec3& p, Vec3* o) { return plan.apply(p, o); });
+    t.result = apply_each(t.in, t.out, [&](const Vec3& p, Vec3* o) { return with_slack(plan.apply(p, o), motion, p); });
     map_to_parent(X_parent_joint, t);
   }
 }
@@ -333,7 +345,8 @@ std::optional<double> VehicleCirc::flops(const JointMotion& motion, const Isomet
   CircPlan plan;
   plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
   const auto n = static_cast<double>(in.size());
-  return plan.flops + n * plan.apply_flops() + (X_parent_joint ? flop_cost::kTransform * n * plan.points() : 0.0);
+  return plan.flops + n * (plan.apply_flops() + latency_slack_flops(motion)) +
+         (X_parent_joint ? flop_cost::kTransform * n * plan.points() : 0.0);
 }
 
 VehicleCircOmni::VehicleCircOmni(int L, int max_subarcs)
@@ -409,14 +422,14 @@ PointSweep omni_sweep(int L, int max_subarcs, const JointMotion& motion, const V
 }  // namespace
 
 PointSweep VehicleCircOmni::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  return omni_sweep(L_, max_subarcs_, motion, p_child, out);
+  return with_slack(omni_sweep(L_, max_subarcs_, motion, p_child, out), motion, p_child);
 }
 
 std::optional<double> VehicleCircOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
   std::vector<Vec3> out(static_cast<std::size_t>(max_points()));
   double f = 0.0;
   omni_sweep(L_, max_subarcs_, motion, p_child, out.data(), &f);
-  return f;
+  return f + latency_slack_flops(motion);
 }
 
 }  // namespace kinsweep

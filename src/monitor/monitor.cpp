@@ -104,6 +104,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
     Vec3 rpy = null ? Vec3::Zero() : s.rpy;
     if (planar) t.z() = 0.0, rpy.x() = 0.0, rpy.y() = 0.0;
     Interval sv{0, 0}, av{0, 0}, phi{0, 0};
+    double path_deviation = 0.0, heading_deviation = 0.0;
     if (!null && planar) {
       phi = s.phi;
       if (s.from_velocity) {
@@ -112,6 +113,8 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           return refuse(StateError::InvalidParameter, index);
         sv = vb.s;
         av = vb.alpha;
+        path_deviation = vb.path_deviation;
+        heading_deviation = vb.heading_deviation;
       } else {
         sv = s.s;
         av = s.alpha;
@@ -135,6 +138,8 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           m.s = sv;
           m.alpha = av;
           m.phi = phi;
+          m.path_deviation = path_deviation;
+          m.heading_deviation = heading_deviation;
           break;
         default:
           break;

@@ -141,6 +141,8 @@ InputIndex ModelBuilder::add_input(const std::string& name, InputKind kind, cons
           where + ": vehicle braking safety_factor must be >= 1");
   nonneg(vehicle_braking.linear_velocity_uncertainty, "linear_velocity_uncertainty");
   nonneg(vehicle_braking.angular_velocity_uncertainty, "angular_velocity_uncertainty");
+  nonneg(vehicle_braking.latency_linear_acceleration, "latency_linear_acceleration");
+  nonneg(vehicle_braking.latency_angular_acceleration, "latency_angular_acceleration");
   if (limits)
     require(std::isfinite(limits->lo) && std::isfinite(limits->hi) && limits->lo <= limits->hi, where + ": invalid limits");
   Input in;

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +15,7 @@
 #include "kinsweep/joints/vehicle.hpp"
 #include "support/circular_braking.hpp"
 #include "support/containment.hpp"
+#include "support/operations.hpp"
 
 namespace kinsweep {
 namespace {
@@ -136,29 +136,11 @@ ContainmentStats arc_part_monte_carlo(const std::string& label, const JointOpera
   return total;
 }
 
-struct Case {
-  const char* label;
-  std::function<JointOperationPtr()> make;
-};
-
-const std::vector<Case>& cases() {
-  static const std::vector<Case> c = {
-      {"vehicle_circ:1", [] { return std::make_shared<VehicleCirc>(1); }},
-      {"vehicle_circ:2", [] { return std::make_shared<VehicleCirc>(2); }},
-      {"vehicle_circ:4", [] { return std::make_shared<VehicleCirc>(4, 2); }},
-      {"vehicle_x", [] { return std::make_shared<VehicleX>(); }},
-      {"vehicle_x_omni", [] { return std::make_shared<VehicleXOmni>(); }},
-      {"vehicle_circ_omni:2", [] { return std::make_shared<VehicleCircOmni>(2); }},
-  };
-  return c;
-}
-
 TEST(VehicleArcPart, EveryPartOfTheArcsLiesInsideItsVolume) {
   std::uint64_t seed = 801;
-  for (const Case& c : cases()) {
-    const JointOperationPtr op = c.make();
+  for (const testing::LabelledOperation& c : testing::vehicle_operations()) {
     ContainmentStats inside;
-    const ContainmentStats st = arc_part_monte_carlo(c.label, *op, seed++, Drop::Nothing, &inside);
+    const ContainmentStats st = arc_part_monte_carlo(c.label, *c.op, seed++, Drop::Nothing, &inside);
     EXPECT_EQ(st.violations, 0) << c.label;
     EXPECT_GE(st.samples, 3000 * 40);
     // Not vacuous: samples drawn inside the parts reach the boundary, as points of an arc

@@ -22,6 +22,18 @@ std::vector<JointOperationPtr> every_operation() {
   return ops;
 }
 
+const std::vector<LabelledOperation>& vehicle_operations() {
+  static const std::vector<LabelledOperation> ops = {
+      {"vehicle_circ:1", std::make_shared<VehicleCirc>(1)},
+      {"vehicle_circ:2", std::make_shared<VehicleCirc>(2)},
+      {"vehicle_circ:4", std::make_shared<VehicleCirc>(4, 2)},
+      {"vehicle_x", std::make_shared<VehicleX>()},
+      {"vehicle_x_omni", std::make_shared<VehicleXOmni>()},
+      {"vehicle_circ_omni:2", std::make_shared<VehicleCircOmni>(2)},
+  };
+  return ops;
+}
+
 std::vector<JointMotion> every_regime() {
   std::vector<JointMotion> motions;
   for (const double w : {0.0, 1e-9, 1.0, std::numbers::pi, 4.0, 2 * std::numbers::pi, 20.0}) {

@@ -17,6 +17,14 @@ namespace kinsweep::testing {
 /// operations with L = 3 and more capacity.
 std::vector<JointOperationPtr> every_operation();
 
+/// The six vehicle operations the vehicle tests sweep (vehicle_circ with L = 1, 2 and 4,
+/// vehicle_x, and the omnidirectional two), with their labels.
+struct LabelledOperation {
+  const char* label;
+  JointOperationPtr op;
+};
+const std::vector<LabelledOperation>& vehicle_operations();
+
 /// One motion per interval width 0, 1e-9, 1, π, 4, 2π and 20 (rad, m or both), every
 /// field set, so that each operation meets its point, arc, fallback and ball regimes.
 std::vector<JointMotion> every_regime();

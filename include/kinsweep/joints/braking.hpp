@@ -37,6 +37,13 @@ struct VehicleBraking {
   /// Measurement error bounds on v [m/s] and ω [rad/s].
   double linear_velocity_uncertainty = 0.0;
   double angular_velocity_uncertainty = 0.0;
+  /// Bounds on |dv/dt| [m/s²] and |dω/dt| [rad/s²] during the latency (>= 0). 0 is the
+  /// paper's model ((v, ω) held until the brake acts); positive values also cover a drive
+  /// that keeps accelerating the base until then. The path during the latency is then no
+  /// arc; VehicleBrakingIntervals bounds how far it strays from the arcs the operations
+  /// sweep (docs/braking.md#latency-acceleration-of-a-vehicle).
+  double latency_linear_acceleration = 0.0;
+  double latency_angular_acceleration = 0.0;
 };
 
 /// Interval of every position the joint can take from now until standstill, when
@@ -50,10 +57,15 @@ Interval braking_interval(double q, double v, const JointBraking& braking,
 
 /// Braking distance and heading-change intervals of a vehicle moving with linear
 /// velocity v [m/s] and yaw rate omega [rad/s], for eq. (21): every circular
-/// braking motion is λ·(s', α') with (s', α') in s × alpha.
+/// braking motion is λ·(s', α') with (s', α') in s × alpha. With latency accelerations,
+/// every point p of the vehicle (or, lifted, of its parent frame) stays within
+/// path_deviation + heading_deviation·ρ(p) of where such a motion takes it, ρ(p) its
+/// distance from the z axis; both are 0 without them (JointMotion has the same fields).
 struct VehicleBrakingIntervals {
   Interval s;
   Interval alpha;
+  double path_deviation = 0.0;     ///< [m]
+  double heading_deviation = 0.0;  ///< [rad]
 };
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking);
 
@@ -76,7 +88,7 @@ double stop_time(double v, const JointBraking& braking);
 
 /// The same for a vehicle braking circularly from (v, omega) (vehicle_braking_intervals):
 /// latency + max(|v|'/a_lin, |omega|'/a_ang) at the largest |v|', |omega|' of the
-/// uncertainty box. Throws Error as vehicle_braking_intervals() does.
+/// uncertainty box, widened by the latency accelerations times the latency. Throws Error as vehicle_braking_intervals() does.
 double vehicle_stop_time(double v, double omega, const VehicleBraking& braking);
 
 }  // namespace kinsweep

@@ -36,6 +36,13 @@ struct JointMotion {
   /// vehicle_arc_part() (joints/vehicle.hpp) turns a part into a motion they sweep
   /// exactly. Only the subdivision of a stopping pair sets it.
   Interval fraction{0.0, 1.0};
+  /// Vehicle joint, when (v, ω) may change during the latency
+  /// (VehicleBraking::latency_*_acceleration): the true path strays from eq. (21)'s arcs,
+  /// and every point p stays within path_deviation + heading_deviation·ρ(p) of them, ρ(p)
+  /// its distance from the z axis (VehicleBrakingIntervals). The operations add that to
+  /// their radius. Both 0 (the default) for the paper's motion.
+  double path_deviation = 0.0;
+  double heading_deviation = 0.0;
 };
 
 // The motion sets of the inverse transforms, {X(q)^-1 : q ∈ Q}, for the joint kinds
