@@ -113,6 +113,22 @@ TEST(Model, InvalidBrakingIsRefusedNamingTheInputAndParameter) {
       EXPECT_NE(std::string(e.what()).find(parameter), std::string::npos) << e.what();
     }
   }
+  // The vehicle's parameters, checked on every input as well.
+  const std::vector<std::pair<const char*, VehicleBraking>> bad_vehicle = {
+      {"latency_linear_acceleration", VehicleBraking{.latency_linear_acceleration = -1.0}},
+      {"latency_angular_acceleration", VehicleBraking{.latency_angular_acceleration = nan}},
+  };
+  for (const auto& [parameter, braking] : bad_vehicle) {
+    ModelBuilder b("world");
+    b.add_joint({"j", JointKind::Revolute, "world", "c", Isometry::Identity(), Vec3::UnitZ(), std::nullopt,
+                 make_operation(OperationSpec{"circ1"}, Vec3::UnitZ(), std::nullopt)});
+    try {
+      b.add_input("j", InputKind::OneDof, {{"j"}}, std::nullopt, JointBraking{}, braking);
+      ADD_FAILURE() << parameter << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(parameter), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Workspace, PointExplosionIsRefusedUpFront) {
