@@ -6,7 +6,7 @@
 //
 //   kinsweep_closed_loop [--robot panda|justin_like] [--small] [--episodes N] [--duration S]
 //                        [--seed S] [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
-//                        [--noise K]
+//                        [--noise K] [--noise-kind uniform|bound|quantised]
 //
 // --robot: the Panda (default, panda_scene.yaml/.xml) or the Justin-class model with its
 // planar base as a velocity-controlled, non-holonomic vehicle (justin_scene.yaml/.xml): in
@@ -18,13 +18,16 @@
 // 1,0.75,0.5,0.4,0.3,0.2,0.1 (the real deceleration as a fraction of the configured one).
 // --noise K: the monitor reads every joint's position and velocity with seeded uniform
 // noise of up to K times the braking model's declared position and velocity uncertainty
-// (default 0; the base's state stays exact, its velocity uncertainties cover the drive's
-// latency).
+// (default 0; the base's state stays exact).
+// --noise-kind: how the error lies within K times the bound: uniform (default, a fresh
+// uniform draw every cycle), bound (at ±K times it, a fresh random sign every cycle: the
+// worst the proof admits) or quantised (rounded to a grid of 2·K times it, an encoder's
+// error: deterministic and correlated from cycle to cycle).
 // --csv: one line per episode and run. Exit 1 when an episode with the monitor, a real
 // deceleration of at least the configured one over the safety factor and noise within the
 // declared uncertainty (K <= 1) touches anything,
 // when the drive accelerated beyond the braking model's latency acceleration (the base:
-// beyond what the vehicle's velocity uncertainties cover over the latency), or when the
+// beyond the vehicle's latency accelerations), or when the
 // run proves nothing (no contact without the monitor, or no stop); 2 on an input error or
 // when the judge or the two models fail their checks.
 //
@@ -323,11 +326,13 @@ class Loop {
 
   // Measurement noise: up to `k` times each joint's declared uncertainty, drawn per episode
   // from `seed` (the same draws in every row of an episode).
-  void set_noise(double k, std::uint64_t seed) {
+  enum class NoiseKind { Uniform, Bound, Quantised };
+  void set_noise(double k, NoiseKind kind, std::uint64_t seed) {
     bool declared = false;
     for (int i = 0; i < n_; ++i) declared = declared || position_sigma_[i] > 0.0 || velocity_sigma_[i] > 0.0;
     if (k > 0.0 && !declared) fail("--noise: the model declares no position or velocity uncertainty to scale");
     noise_ = k;
+    noise_kind_ = kind;
     noise_seed_ = seed;
   }
 
@@ -391,9 +396,9 @@ class Loop {
         for (int i = 0; i < n_; ++i) {
           // Drawn also without noise, so that every run of an episode takes the same draws.
           const double up = unit_noise(noise_rng), uv = unit_noise(noise_rng);
-          measured_q_[i] = d_->qpos[qadr_[i]] + noise_ * position_sigma_[i] * up;
+          measured_q_[i] = measure(d_->qpos[qadr_[i]], noise_ * position_sigma_[i], up);
           state_.inputs[input_[i]].position = measured_q_[i];
-          state_.inputs[input_[i]].velocity = d_->qvel[vadr_[i]] + noise_ * velocity_sigma_[i] * uv;
+          state_.inputs[input_[i]].velocity = measure(d_->qvel[vadr_[i]], noise_ * velocity_sigma_[i], uv);
         }
         if (nb_ > 0) set_vehicle(state_.inputs[vehicle_], base_pose(), base_v(), base_w());
         const auto t0 = std::chrono::steady_clock::now();
@@ -624,6 +629,17 @@ class Loop {
   std::array<double, 2> base_decel_{};  // the vehicle's configured [m/s^2], [rad/s^2]
   double safety_factor_ = 1.0;
   double noise_ = 0.0;  // --noise
+  NoiseKind noise_kind_ = NoiseKind::Uniform;
+  // The value read for a true `x`, at most `bound` off (`unit`: a uniform draw in [-1, 1]).
+  double measure(double x, double bound, double unit) const {
+    if (!(bound > 0.0)) return x;
+    switch (noise_kind_) {
+      case NoiseKind::Uniform: return x + bound * unit;
+      case NoiseKind::Bound: return x + (unit < 0.0 ? -bound : bound);
+      case NoiseKind::Quantised: return 2.0 * bound * std::round(x / (2.0 * bound));
+    }
+    return x;
+  }
   std::uint64_t noise_seed_ = 1;
   std::vector<double> position_sigma_, velocity_sigma_;  // the declared uncertainties
   std::vector<double> measured_q_;  // this cycle's measured positions
@@ -761,6 +777,8 @@ int main(int argc, char** argv) {
   std::vector<double> sensitivity = {1.0, 0.75, 0.5, 0.4, 0.3, 0.2, 0.1};
   bool episodes_set = false, duration_set = false, sensitivity_set = false;
   double noise = 0.0;
+  auto noise_kind = Loop::NoiseKind::Uniform;
+  std::string noise_kind_name = "uniform";
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto value = [&]() -> std::string {
@@ -784,6 +802,13 @@ int main(int argc, char** argv) {
     else if (arg == "--noise") {
       noise = std::stod(value());
       if (!(noise >= 0.0) || !std::isfinite(noise)) fail("--noise must be a finite number >= 0");
+    }
+    else if (arg == "--noise-kind") {
+      noise_kind_name = value();
+      if (noise_kind_name == "uniform") noise_kind = Loop::NoiseKind::Uniform;
+      else if (noise_kind_name == "bound") noise_kind = Loop::NoiseKind::Bound;
+      else if (noise_kind_name == "quantised") noise_kind = Loop::NoiseKind::Quantised;
+      else fail("unknown --noise-kind " + noise_kind_name + " (uniform, bound, quantised)");
     }
     else fail("unknown option " + arg);
   }
@@ -823,21 +848,25 @@ int main(int argc, char** argv) {
     if (std::abs(b.deceleration - robot.accel_limit[i]) > 1e-12) fail("the drive's acceleration limits must be the configured decelerations");
   }
   if (has_base) {
-    // The vehicle model holds (v, ω) during the latency; the drive may still accelerate the
-    // base at its limits (= the configured decelerations) until the brake acts, which the
-    // velocity uncertainties must cover.
+    // The drive may still accelerate the base at its limits (= the configured
+    // decelerations) until the brake acts: the vehicle's latency accelerations must cover
+    // that (or, as a stand-in that misses the path's change of curvature, its velocity
+    // uncertainties).
     const auto veh = model.find_input(robot.vehicle);
     if (veh < 0) fail("no vehicle input " + robot.vehicle + " in " + model_path);
     const kinsweep::VehicleBraking& vb = model.inputs()[veh].vehicle_braking;
     safety_factor = vb.safety_factor;
     if (vb.latency + 1e-12 < kDt + kActuatorLatency) fail("the vehicle's braking latency is shorter than cycle + actuator");
-    if (vb.linear_velocity_uncertainty + 1e-12 < vb.linear_deceleration * (kDt + kActuatorLatency) ||
-        vb.angular_velocity_uncertainty + 1e-12 < vb.angular_deceleration * (kDt + kActuatorLatency))
-      fail("the vehicle's velocity uncertainties do not cover the drive's acceleration during the latency");
+    const bool accelerations = vb.latency_linear_acceleration + 1e-12 >= vb.linear_deceleration &&
+                               vb.latency_angular_acceleration + 1e-12 >= vb.angular_deceleration;
+    const bool stand_in = vb.linear_velocity_uncertainty + 1e-12 >= vb.linear_deceleration * (kDt + kActuatorLatency) &&
+                          vb.angular_velocity_uncertainty + 1e-12 >= vb.angular_deceleration * (kDt + kActuatorLatency);
+    if (!accelerations && !stand_in)
+      fail("the vehicle's latency accelerations do not cover the drive's acceleration during the latency");
   }
 
   Loop loop(robot, model, sim, limits);
-  loop.set_noise(noise, seed);
+  loop.set_noise(noise, noise_kind, seed);
   {
     // The judge compares the pairs kinsweep checks, no more and no fewer (the scene's
     // frame is MuJoCo's world body).
@@ -1060,9 +1089,9 @@ int main(int argc, char** argv) {
   if (csv) std::fclose(csv);
 
   std::printf("closed loop, %s in MuJoCo %s: %d episodes of %.1f s (seed %llu), safety factor %g, latency %.0f ms "
-              "(1 ms cycle + %.0f ms actuator), safety distance %.3f m, measurement noise %g x the declared uncertainty\n",
+              "(1 ms cycle + %.0f ms actuator), safety distance %.3f m, measurement noise %g x the declared uncertainty (%s)\n",
               robot.title.c_str(), mj_versionString(), episodes, duration, static_cast<unsigned long long>(seed), safety_factor,
-              1000.0 * (kDt + kActuatorLatency), 1000.0 * kActuatorLatency, model.safety_distance(), noise);
+              1000.0 * (kDt + kActuatorLatency), 1000.0 * kActuatorLatency, model.safety_distance(), noise, noise_kind_name.c_str());
   std::printf("without the monitor: %d of %d episodes in contact (random %d/%d, toward the environment %d/%d, toward "
               "the robot %d/%d)\n",
               contacts_without, episodes, contacts_without_kind[0], episodes_kind[0], contacts_without_kind[1],
@@ -1136,9 +1165,11 @@ int main(int argc, char** argv) {
   if (has_base) {
     const auto& vb = model.inputs()[model.find_input(robot.vehicle)].vehicle_braking;
     std::printf("base: largest acceleration before the brake acts %.3f m/s^2 and %.3f rad/s^2 (configured "
-                "decelerations %g and %g, velocity uncertainties %g m/s and %g rad/s)\n",
+                "decelerations %g and %g, latency accelerations %g m/s^2 and %g rad/s^2, velocity uncertainties "
+                "%g m/s and %g rad/s)\n",
                 nominal.max_base_accel, nominal.max_base_yaw_accel, vb.linear_deceleration, vb.angular_deceleration,
-                vb.linear_velocity_uncertainty, vb.angular_velocity_uncertainty);
+                vb.latency_linear_acceleration, vb.latency_angular_acceleration, vb.linear_velocity_uncertainty,
+                vb.angular_velocity_uncertainty);
   }
   const std::vector<double>& cyc = nominal_cycles_us;
   std::printf("monitor cycle (wall clock, shared machine): median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",
@@ -1164,7 +1195,8 @@ int main(int argc, char** argv) {
       ang = std::max(ang, row.max_base_yaw_accel);
     }
     if (lin > vb.linear_deceleration * (1.0 + 1e-6) || ang > vb.angular_deceleration * (1.0 + 1e-6)) {
-      std::printf("FAIL: the base accelerated beyond what the velocity uncertainties cover\n");
+      std::printf("FAIL: the base accelerated beyond the configured decelerations, which the model's latency "
+                  "accelerations cover\n");
       return 1;
     }
   }

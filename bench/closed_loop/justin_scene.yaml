@@ -25,16 +25,15 @@ safety_distance: 0.02
 # Measured at every 1 ms cycle; the brake acts at most 1 ms (the next cycle) + 2 ms (the
 # actuator) after the measurement, within the 4 ms latency of justin_like.yaml. Meanwhile
 # the driver may still accelerate at its limits: the joints' by latency_acceleration (8 =
-# the largest joint acceleration limit, which equal the decelerations), the base's by the
-# velocity uncertainties, which the vehicle model holds constant during the latency:
-# 1.0 m/s^2 x 4 ms and 1.5 rad/s^2 x 4 ms.
+# the largest joint acceleration limit, which equal the decelerations), the base's by its
+# latency accelerations (1.0 m/s^2 and 1.5 rad/s^2). The base's (v, w) are MuJoCo's, exact.
 braking:
   latency: 0.004
   safety_factor: 2
   latency_acceleration: 8.0
   revolute: {deceleration: 8.0, position_uncertainty: 0.001, velocity_uncertainty: 0.01}
   vehicle: {linear_deceleration: 1.0, angular_deceleration: 1.5,
-            linear_velocity_uncertainty: 0.004, angular_velocity_uncertainty: 0.006}
+            latency_linear_acceleration: 1.0, latency_angular_acceleration: 1.5}
   inputs:
     torso_j1: {deceleration: 4.0}
 

@@ -10,12 +10,16 @@ srdf: ../../tests/data/panda/panda.srdf
 # Measured at every 1 ms cycle; the brake acts at most 1 ms (the next cycle) + 2 ms (the
 # actuator) after the measurement, while the driver may still accelerate at its limit.
 # Deceleration: Franka's published joint acceleration limits [rad/s^2], halved by the
-# safety factor in the intervals (docs/braking.md).
+# safety factor in the intervals (docs/braking.md). Measurement error bounds: assumed for
+# a joint-torque-controlled arm's encoders and its filtered velocity (Franka publishes
+# none), 0.5 mrad and 5 mrad/s; --noise draws within them (docs/closed-loop.md).
 safety_distance: 0.02
 braking:
   latency: 0.003
   safety_factor: 2
   latency_acceleration: 20.0
+  position_uncertainty: 0.0005
+  velocity_uncertainty: 0.005
   inputs:
     panda_joint1: {deceleration: 15.0}
     panda_joint2: {deceleration: 7.5}
