@@ -94,7 +94,7 @@ Raises kinsweep.Error naming the parameter on non-finite or invalid values
         const VehicleBrakingIntervals r = vehicle_braking_intervals(v, omega, braking);
         const py::tuple s = py::make_tuple(r.s.lo, r.s.hi), alpha = py::make_tuple(r.alpha.lo, r.alpha.hi);
         if (!with_deviation) return py::make_tuple(s, alpha);
-        return py::make_tuple(s, alpha, r.path_deviation, r.heading_deviation);
+        return py::make_tuple(s, alpha, r.deviation.path, r.deviation.heading);
       },
       py::arg("v"), py::arg("omega"), py::arg("latency") = 0.0, py::arg("linear_deceleration") = 1.0,
       py::arg("angular_deceleration") = 1.0, py::arg("safety_factor") = 1.0,

@@ -211,9 +211,9 @@ bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking&
     const double pos = 0.5 * a_v * L * L + v_max * a_w * L * L * L / 3.0;
     const double heading = 0.5 * a_w * L * L;
     const double s_max = std::max(std::abs(out.s.lo), std::abs(out.s.hi));
-    out.heading_deviation = heading * (1.0 + kRoundingMargin);
-    out.path_deviation = (pos + heading * (s_max + pos)) * (1.0 + kRoundingMargin);
-    if (!std::isfinite(out.path_deviation) || !std::isfinite(out.heading_deviation)) return false;
+    out.deviation.heading = heading * (1.0 + kRoundingMargin);
+    out.deviation.path = (pos + heading * (s_max + pos)) * (1.0 + kRoundingMargin);
+    if (!std::isfinite(out.deviation.path) || !std::isfinite(out.deviation.heading)) return false;
   }
   return true;
 }

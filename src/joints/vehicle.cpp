@@ -54,15 +54,10 @@ Vec3 rotate_z(double angle, const Vec3& p) {
 
 Interval ordered(const Interval& i) { return {std::min(i.lo, i.hi), std::max(i.lo, i.hi)}; }
 
-// How far a drive that accelerates during the latency takes p from the arcs swept
-// (JointMotion::path_deviation): added to every operation's radius, and its flops.
-double latency_slack(const JointMotion& m, const Vec3& p) {
-  if (m.heading_deviation == 0.0) return m.path_deviation;
-  return m.path_deviation + m.heading_deviation * std::hypot(p.x(), p.y());
-}
-double latency_slack_flops(const JointMotion& m) { return m.heading_deviation == 0.0 ? 0.0 : 4.0; }
+// r grown by how far a drive that accelerates during the latency takes p from the arcs
+// swept (JointMotion::deviation): every operation's result.
 PointSweep with_slack(PointSweep r, const JointMotion& m, const Vec3& p) {
-  r.radius += latency_slack(m, p);
+  r.radius += m.deviation.at(p);
   return r;
 }
 
@@ -313,11 +308,11 @@ PointSweep VehicleXOmni::apply_point(const JointMotion& motion, const Vec3& p_ch
 }
 
 std::optional<double> VehicleX::point_flops(const JointMotion& motion, const Vec3& p_child) const {
-  return vehicle_x_flops(arc_, motion, Interval{0.0, 0.0}, p_child) + latency_slack_flops(motion);
+  return vehicle_x_flops(arc_, motion, Interval{0.0, 0.0}, p_child) + motion.deviation.flops();
 }
 
 std::optional<double> VehicleXOmni::point_flops(const JointMotion& motion, const Vec3& p_child) const {
-  return vehicle_x_flops(arc_, motion, motion.phi, p_child) + latency_slack_flops(motion);
+  return vehicle_x_flops(arc_, motion, motion.phi, p_child) + motion.deviation.flops();
 }
 
 // ---- VehicleCirc / VehicleCircOmni -------------------------------------------------
@@ -345,7 +340,7 @@ std::optional<double> VehicleCirc::flops(const JointMotion& motion, const Isomet
   CircPlan plan;
   plan_vehicle_circ(L_, max_subarcs_, motion.s, motion.alpha, plan);
   const auto n = static_cast<double>(in.size());
-  return plan.flops + n * (plan.apply_flops() + latency_slack_flops(motion)) +
+  return plan.flops + n * (plan.apply_flops() + motion.deviation.flops()) +
          (X_parent_joint ? flop_cost::kTransform * n * plan.points() : 0.0);
 }
 
@@ -429,7 +424,7 @@ std::optional<double> VehicleCircOmni::point_flops(const JointMotion& motion, co
   std::vector<Vec3> out(static_cast<std::size_t>(max_points()));
   double f = 0.0;
   omni_sweep(L_, max_subarcs_, motion, p_child, out.data(), &f);
-  return f + latency_slack_flops(motion);
+  return f + motion.deviation.flops();
 }
 
 }  // namespace kinsweep

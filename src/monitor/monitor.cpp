@@ -104,7 +104,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
     Vec3 rpy = null ? Vec3::Zero() : s.rpy;
     if (planar) t.z() = 0.0, rpy.x() = 0.0, rpy.y() = 0.0;
     Interval sv{0, 0}, av{0, 0}, phi{0, 0};
-    double path_deviation = 0.0, heading_deviation = 0.0;
+    PathDeviation deviation;
     if (!null && planar) {
       phi = s.phi;
       if (s.from_velocity) {
@@ -113,8 +113,7 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           return refuse(StateError::InvalidParameter, index);
         sv = vb.s;
         av = vb.alpha;
-        path_deviation = vb.path_deviation;
-        heading_deviation = vb.heading_deviation;
+        deviation = vb.deviation;
       } else {
         sv = s.s;
         av = s.alpha;
@@ -133,13 +132,11 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
           m.angle_error = null ? 0.0 : s.angle_error;
           break;
         case JointKind::Vehicle:
-          if ((phi.lo != 0.0 || phi.hi != 0.0) && !joints[j].op->sweeps_travel_direction())
-            return refuse(StateError::UnsupportedMotion, index);
+          if (!joints[j].op->covers_travel(phi)) return refuse(StateError::UnsupportedMotion, index);
           m.s = sv;
           m.alpha = av;
           m.phi = phi;
-          m.path_deviation = path_deviation;
-          m.heading_deviation = heading_deviation;
+          m.deviation = deviation;
           break;
         default:
           break;

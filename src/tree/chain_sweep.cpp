@@ -68,8 +68,7 @@ SschView ChainSweep::sweep_from(const Model& model, BodyIndex body, SschView v, 
         s = (m.fraction.hi - m.fraction.lo) *
             (std::max(std::abs(m.s.lo), std::abs(m.s.hi)) + std::max(std::abs(m.alpha.lo), std::abs(m.alpha.hi)) * rho);
         // A travel direction the operation does not sweep (the cycle refuses it): unbounded, which stops.
-        if ((m.phi.lo != 0.0 || m.phi.hi != 0.0) && !joint.op->sweeps_travel_direction())
-          return SschView{{}, std::numeric_limits<double>::infinity()};
+        if (!joint.op->covers_travel(m.phi)) return SschView{{}, std::numeric_limits<double>::infinity()};
       } else if (joint.kind == JointKind::Prismatic) {
         s = m.q.hi - m.q.lo;
       }

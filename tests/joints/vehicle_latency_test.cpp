@@ -135,7 +135,7 @@ ContainmentStats latency_monte_carlo(const testing::LabelledOperation& oc, std::
   for (int i = 0; i < cases; ++i) {
     const Case c = draw_case(rng, i);
     VehicleBrakingIntervals vb = vehicle_braking_intervals(c.v, c.w, c.b);
-    if (drop == Drop::Deviation) vb.path_deviation = vb.heading_deviation = 0.0;
+    if (drop == Drop::Deviation) vb.deviation = {};
     if (drop == Drop::Widening) {
       VehicleBraking held = c.b;
       held.latency_linear_acceleration = held.latency_angular_acceleration = 0.0;
@@ -145,8 +145,7 @@ ContainmentStats latency_monte_carlo(const testing::LabelledOperation& oc, std::
     JointMotion m;
     m.s = vb.s;
     m.alpha = vb.alpha;
-    m.path_deviation = vb.path_deviation;
-    m.heading_deviation = vb.heading_deviation;
+    m.deviation = vb.deviation;
     const double phi = op->sweeps_travel_direction() ? uniform_real(rng, -M_PI, M_PI) : 0.0;
     m.phi = {phi, phi};
     if (lifted && !op->invert(m)) return total;  // Vehicle_x lifts nothing (vehicle.hpp)
@@ -154,7 +153,7 @@ ContainmentStats latency_monte_carlo(const testing::LabelledOperation& oc, std::
       const Vec3 p = draw_point(rng, j);
       const testing::SweepResult vol = testing::apply_checked(*op, m, p);
       const double scale = std::max({p.norm(), std::abs(m.s.lo), std::abs(m.s.hi), 1e-3});
-      const double slack = m.path_deviation + m.heading_deviation * p.head<2>().norm();
+      const double slack = m.deviation.at(p);
       for (int k = 0; k < 10; ++k)
         for (const Vec3& x : true_motion(rng, c, phi, p, k, lifted)) {
           ContainmentStats one;
@@ -210,8 +209,8 @@ TEST(VehicleLatencyAcceleration, IntervalsWidenAndDeviationsFollowTheBound) {
   b.linear_velocity_uncertainty = 0.05;
   b.angular_velocity_uncertainty = 0.02;
   const VehicleBrakingIntervals held = vehicle_braking_intervals(1.0, 0.5, b);
-  EXPECT_EQ(held.path_deviation, 0.0);
-  EXPECT_EQ(held.heading_deviation, 0.0);
+  EXPECT_EQ(held.deviation.path, 0.0);
+  EXPECT_EQ(held.deviation.heading, 0.0);
   b.latency_linear_acceleration = 2.0;
   b.latency_angular_acceleration = 3.0;
   const VehicleBrakingIntervals r = vehicle_braking_intervals(1.0, 0.5, b);
@@ -226,8 +225,8 @@ TEST(VehicleLatencyAcceleration, IntervalsWidenAndDeviationsFollowTheBound) {
   EXPECT_DOUBLE_EQ(r.alpha.lo, w.alpha.lo);
   EXPECT_DOUBLE_EQ(r.alpha.hi, w.alpha.hi);
   const double heading = 0.5 * 3.0 * 0.01, pos = 0.5 * 2.0 * 0.01 + 1.25 * 3.0 * 0.001 / 3.0;
-  EXPECT_NEAR(r.heading_deviation, heading, 1e-15);
-  EXPECT_NEAR(r.path_deviation, pos + heading * (std::max(std::abs(r.s.lo), std::abs(r.s.hi)) + pos), 1e-15);
+  EXPECT_NEAR(r.deviation.heading, heading, 1e-15);
+  EXPECT_NEAR(r.deviation.path, pos + heading * (std::max(std::abs(r.s.lo), std::abs(r.s.hi)) + pos), 1e-15);
   EXPECT_DOUBLE_EQ(vehicle_stop_time(1.0, 0.5, b), vehicle_stop_time(1.0, 0.5, wide));
   b.latency_angular_acceleration = -1.0;
   EXPECT_THROW(vehicle_braking_intervals(1.0, 0.5, b), Error);

@@ -89,8 +89,7 @@ void make_extreme(Rng& rng, const Model& model, State& s) {
     x.position_error = 1e3 * uniform(rng, 0, 1);
     x.angle_error = 1e3;
     x.phi = {-1e3, 1e3};
-    for (const JointIndex v : model.inputs()[i].joints)  // sideways only where the operation sweeps it
-      if (model.joint(v).kind == JointKind::Vehicle && !model.joint(v).op->sweeps_travel_direction()) x.phi = {0.0, 0.0};
+    x.phi = testing::swept_travel(model, model.inputs()[i], x.phi);  // sideways only where it is swept
   }
 }
 

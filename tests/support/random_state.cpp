@@ -66,10 +66,15 @@ State random_state(Rng& rng, const Model& model, const State* posture) {
     x.phi = {phi, phi + ((rng() % 2) ? 0.0 : uniform(rng, 0, 0.5))};
     // Sideways travel only where the vehicle's operation sweeps it (the cycle refuses it
     // elsewhere); drawn anyway, so the draws after it stay as they were.
-    for (const JointIndex v : input.joints)
-      if (model.joint(v).kind == JointKind::Vehicle && !model.joint(v).op->sweeps_travel_direction()) x.phi = {0.0, 0.0};
+    x.phi = swept_travel(model, input, x.phi);
   }
   return s;
+}
+
+Interval swept_travel(const Model& model, const Input& input, const Interval& phi) {
+  for (const JointIndex v : input.joints)
+    if (model.joint(v).kind == JointKind::Vehicle && !model.joint(v).op->covers_travel(phi)) return {0.0, 0.0};
+  return phi;
 }
 
 }  // namespace kinsweep::testing

@@ -16,4 +16,8 @@ namespace kinsweep::testing {
 /// with small errors and braking motions, so that safe verdicts are common too.
 State random_state(Rng& rng, const Model& model, const State* posture = nullptr);
 
+/// phi where every vehicle joint of `input` covers travel in it, else [0, 0]: the random
+/// states give sideways travel only where it is swept (the cycle refuses it elsewhere).
+Interval swept_travel(const Model& model, const Input& input, const Interval& phi);
+
 }  // namespace kinsweep::testing

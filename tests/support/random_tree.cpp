@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "kinsweep/joints/operation_registry.hpp"
+#include "support/random_state.hpp"
 
 namespace kinsweep::testing {
 
@@ -109,9 +110,7 @@ RandomTree make_tree(Rng& rng, int joints, bool mobile) {
       s.phi = (rng() % 2) ? Interval{phi, phi} : Interval{phi, phi + uniform(rng, 0, 0.3)};
       // Sideways travel only where the vehicle's operation sweeps it (the cycle refuses it
       // elsewhere); drawn anyway, so the draws after it stay as they were.
-      for (const JointIndex v : t.model.inputs()[i].joints)
-        if (t.model.joint(v).kind == JointKind::Vehicle && !t.model.joint(v).op->sweeps_travel_direction())
-          s.phi = Interval{0.0, 0.0};
+      s.phi = swept_travel(t.model, t.model.inputs()[i], s.phi);
     }
   }
   return t;

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "kinsweep/core/types.hpp"
+#include "kinsweep/joints/joint_motion.hpp"
 
 namespace kinsweep {
 
@@ -57,15 +58,12 @@ Interval braking_interval(double q, double v, const JointBraking& braking,
 
 /// Braking distance and heading-change intervals of a vehicle moving with linear
 /// velocity v [m/s] and yaw rate omega [rad/s], for eq. (21): every circular
-/// braking motion is λ·(s', α') with (s', α') in s × alpha. With latency accelerations,
-/// every point p of the vehicle (or, lifted, of its parent frame) stays within
-/// path_deviation + heading_deviation·ρ(p) of where such a motion takes it, ρ(p) its
-/// distance from the z axis; both are 0 without them (JointMotion has the same fields).
+/// braking motion is λ·(s', α') with (s', α') in s × alpha. With latency accelerations
+/// the true path strays from those arcs by at most `deviation` (0 without them).
 struct VehicleBrakingIntervals {
   Interval s;
   Interval alpha;
-  double path_deviation = 0.0;     ///< [m]
-  double heading_deviation = 0.0;  ///< [rad]
+  PathDeviation deviation;
 };
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking);
 
@@ -88,7 +86,8 @@ double stop_time(double v, const JointBraking& braking);
 
 /// The same for a vehicle braking circularly from (v, omega) (vehicle_braking_intervals):
 /// latency + max(|v|'/a_lin, |omega|'/a_ang) at the largest |v|', |omega|' of the
-/// uncertainty box, widened by the latency accelerations times the latency. Throws Error as vehicle_braking_intervals() does.
+/// uncertainty box, widened by the latency accelerations times the latency. Throws Error
+/// as vehicle_braking_intervals() does.
 double vehicle_stop_time(double v, double omega, const VehicleBraking& braking);
 
 }  // namespace kinsweep

@@ -1,9 +1,25 @@
 // The motion set Q of one abstract joint for one cycle (Sec. III-A, eq. (4)).
 #pragma once
 
+#include <cmath>
+
 #include "kinsweep/core/types.hpp"
 
 namespace kinsweep {
+
+/// How far a vehicle's true path may stray from eq. (21)'s arcs when (v, ω) may change
+/// during the latency (VehicleBraking::latency_*_acceleration): every point p of the
+/// vehicle (or, lifted, of its parent frame) stays within at(p) = path + heading·ρ(p) of
+/// where such an arc takes it, ρ(p) its distance from the z axis. Both 0 for the paper's
+/// motion. docs/braking.md#latency-acceleration-of-a-vehicle.
+struct PathDeviation {
+  double path = 0.0;     ///< [m]
+  double heading = 0.0;  ///< [rad]
+
+  double at(const Vec3& p) const { return heading == 0.0 ? path : path + heading * std::hypot(p.x(), p.y()); }
+  /// The flops of at(): none, the radius's one add, or hypot (2) and a multiply-add.
+  double flops() const { return heading != 0.0 ? 4.0 : path != 0.0 ? 1.0 : 0.0; }
+};
 
 /// What a joint may do during one cycle. Each operation reads only the fields of
 /// its kind; the others keep their defaults. All values are finite (the monitor
@@ -36,13 +52,10 @@ struct JointMotion {
   /// vehicle_arc_part() (joints/vehicle.hpp) turns a part into a motion they sweep
   /// exactly. Only the subdivision of a stopping pair sets it.
   Interval fraction{0.0, 1.0};
-  /// Vehicle joint, when (v, ω) may change during the latency
-  /// (VehicleBraking::latency_*_acceleration): the true path strays from eq. (21)'s arcs,
-  /// and every point p stays within path_deviation + heading_deviation·ρ(p) of them, ρ(p)
-  /// its distance from the z axis (VehicleBrakingIntervals). The operations add that to
-  /// their radius. Both 0 (the default) for the paper's motion.
-  double path_deviation = 0.0;
-  double heading_deviation = 0.0;
+  /// Vehicle joint: how far the true path strays from the arcs above
+  /// (VehicleBrakingIntervals::deviation). The operations add deviation.at(p) to their
+  /// radius.
+  PathDeviation deviation;
 };
 
 // The motion sets of the inverse transforms, {X(q)^-1 : q ∈ Q}, for the joint kinds

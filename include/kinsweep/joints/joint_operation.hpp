@@ -74,6 +74,12 @@ class JointOperation {
   /// (StateError::UnsupportedMotion): the volumes would miss the sideways travel.
   virtual bool sweeps_travel_direction() const { return false; }
 
+  /// Whether the operation covers travel in the directions `phi`: any for one that sweeps
+  /// the travel direction, only straight ahead (phi = [0, 0]) for the others.
+  bool covers_travel(const Interval& phi) const {
+    return (phi.lo == 0.0 && phi.hi == 0.0) || sweeps_travel_direction();
+  }
+
   /// Upper bound on the points apply() writes for one input point.
   virtual int max_points() const = 0;
 
