@@ -6,9 +6,11 @@
 // found, the cycles it took and the query's cost, cold (no warm start) and warm (the
 // same query again, the steady state of a slowly changing scene), with every pair exact
 // with the verdict cycle (exact distances only below the safety distance), and with the
-// verdict cycle ending at the first pair that settles a STOP (CycleOptions::verdict_only).
+// verdict cycle ending at the first pair that settles a STOP (CycleOptions::verdict_only);
+// each with the ramp (SpeedScalingOptions::ramp, the default: after λ = 1 the pairs a
+// larger λ certified are not checked again) and with a full cycle for every λ.
 //
-//   kinsweep_speed_scaling [--reps N]     (run from the source tree)
+//   kinsweep_speed_scaling [--reps N] [--pair-checks N]     (run from the source tree)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,6 +70,7 @@ State fig8_state(const Model& model, const nlohmann::json& doc, double m) {
 struct Figures {
   double scale = 0.0;
   int cycles = 0;           // of the last query
+  int full_cycles = 0, pair_checks = 0;  // of the last query
   int max_cycles_seen = 0;
   double median_us = 0.0, max_us = 0.0;
 };
@@ -85,6 +88,8 @@ Figures measure(const Model& model, const State& state, Workspace& ws, const Spe
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     f.scale = r.verdict == Verdict::Safe ? r.scale : -1.0;
     f.cycles = r.cycles;
+    f.full_cycles = r.full_cycles;
+    f.pair_checks = r.pair_checks;
     f.max_cycles_seen = std::max(f.max_cycles_seen, r.cycles);
   }
   f.median_us = median(us);
@@ -99,8 +104,11 @@ Figures measure(const Model& model, const State& state, Workspace& ws, const Spe
 // (SpeedScalingOptions::verdict_only, the query's default; the other two rows turn it off).
 enum class CycleKind { Exact, Verdict, VerdictOnly };
 const char* name(CycleKind k) { return k == CycleKind::Exact ? "exact" : k == CycleKind::Verdict ? "verdict" : "v-only"; }
-SpeedScalingOptions query_options(const Model& model, CycleKind kind) {
+int pair_checks = SpeedScalingOptions{}.pair_checks;
+SpeedScalingOptions query_options(const Model& model, CycleKind kind, bool ramp) {
   SpeedScalingOptions o;
+  o.ramp = ramp;
+  o.pair_checks = pair_checks;
   if (kind != CycleKind::Exact) o.cycle.refine_below = model.safety_distance();
   o.verdict_only = kind == CycleKind::VerdictOnly;
   return o;
@@ -110,6 +118,7 @@ int main(int argc, char** argv) {
   int reps = 200;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (std::string(argv[i]) == "--pair-checks" && i + 1 < argc) pair_checks = std::atoi(argv[++i]);
   try {
     const Model model = load_model("models/justin_like/justin_like.yaml");
     std::ifstream in("bench/justin_like_state.json");
@@ -128,20 +137,24 @@ int main(int argc, char** argv) {
       std::printf("justin_like (%zu pairs, safety distance %.3f m): one cycle, every pair exact: median %.1f us\n\n",
                   model.pairs().size(), model.safety_distance(), median(us));
     }
-    std::printf("speed scaling, defaults (max_cycles %d, tolerance 1/%g), %d queries per row; lambda -1: STOP\n",
-                SpeedScalingOptions{}.max_cycles, 1.0 / SpeedScalingOptions{}.tolerance, reps);
-    std::printf("%5s %-8s %6s | %-7s %7s %6s %10s %10s | %-7s %7s %6s %10s %10s\n", "m", "cycles", "full", "cold", "lambda",
-                "cyc", "median us", "max us", "warm", "lambda", "cyc", "median us", "max us");
+    std::printf("speed scaling, defaults (max_cycles %d, tolerance 1/%g), pair checks up to %d, %d queries per row; "
+                "lambda -1: STOP\n",
+                SpeedScalingOptions{}.max_cycles, 1.0 / SpeedScalingOptions{}.tolerance, pair_checks, reps);
+    std::printf("%5s %-8s %-5s %6s | %-4s %7s %6s %9s %10s %10s | %-4s %7s %6s %9s %10s %10s\n", "m", "cycles", "ramp",
+                "full", "cold", "lambda", "cyc", "full/pair", "median us", "max us", "warm", "lambda", "cyc", "full/pair",
+                "median us", "max us");
     for (const double m : {0.5, 1.0, 2.0, 4.0, 8.0, 32.0}) {
       const State state = fig8_state(model, doc, m);
       const bool full_safe = run_cycle(model, state, ws).verdict == Verdict::Safe;
-      for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly}) {
-        const SpeedScalingOptions o = query_options(model, kind);
-        const Figures cold = measure(model, state, ws, o, false, reps), warm = measure(model, state, ws, o, true, reps);
-        std::printf("%5g %-8s %6s | %-7s %7.4f %6d %10.1f %10.1f | %-7s %7.4f %6d %10.1f %10.1f\n", m,
-                    name(kind), full_safe ? "SAFE" : "STOP", "", cold.scale, cold.max_cycles_seen,
-                    cold.median_us, cold.max_us, "", warm.scale, warm.cycles, warm.median_us, warm.max_us);
-      }
+      for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly})
+        for (const bool ramp : {true, false}) {
+          const SpeedScalingOptions o = query_options(model, kind, ramp);
+          const Figures cold = measure(model, state, ws, o, false, reps), warm = measure(model, state, ws, o, true, reps);
+          std::printf("%5g %-8s %-5s %6s | %-4s %7.4f %6d %4d/%-4d %10.1f %10.1f | %-4s %7.4f %6d %4d/%-4d %10.1f %10.1f\n",
+                      m, name(kind), ramp ? "yes" : "no", full_safe ? "SAFE" : "STOP", "", cold.scale,
+                      cold.max_cycles_seen, cold.full_cycles, cold.pair_checks, cold.median_us, cold.max_us, "",
+                      warm.scale, warm.cycles, warm.full_cycles, warm.pair_checks, warm.median_us, warm.max_us);
+        }
     }
     // The worst case in cycles: nothing certified, not even λ = 0 (a safety distance of 1 m
     // stops every posture of the room), so the search runs to max_cycles.
@@ -152,13 +165,14 @@ int main(int argc, char** argv) {
     const Model stop_model = load_model("models/justin_like/justin_like.yaml", far);
     Workspace stop_ws(stop_model);
     const State state = fig8_state(stop_model, doc, 1.0);
-    for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly}) {
-      const SpeedScalingOptions o = query_options(stop_model, kind);
-      const Figures cold = measure(stop_model, state, stop_ws, o, false, reps);
-      std::printf("%5s %-8s %6s | %-7s %7.4f %6d %10.1f %10.1f |  (safety distance 1 m: nothing certified)\n", "1",
-                  name(kind), "STOP", "", cold.scale, cold.max_cycles_seen, cold.median_us,
-                  cold.max_us);
-    }
+    for (const CycleKind kind : {CycleKind::Exact, CycleKind::Verdict, CycleKind::VerdictOnly})
+      for (const bool ramp : {true, false}) {
+        const SpeedScalingOptions o = query_options(stop_model, kind, ramp);
+        const Figures cold = measure(stop_model, state, stop_ws, o, false, reps);
+        std::printf("%5s %-8s %-5s %6s | %-4s %7.4f %6d %4d/%-4d %10.1f %10.1f |  (safety distance 1 m: nothing certified)\n",
+                    "1", name(kind), ramp ? "yes" : "no", "STOP", "", cold.scale, cold.max_cycles_seen,
+                    cold.full_cycles, cold.pair_checks, cold.median_us, cold.max_us);
+      }
   } catch (const Error& e) {
     std::fprintf(stderr, "kinsweep_speed_scaling: %s\n", e.what());
     return 2;

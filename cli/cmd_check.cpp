@@ -59,6 +59,8 @@ void add_speed_scale_options(CLI::App& app, bool& enabled, SpeedScalingOptions& 
       ->default_val(options.tolerance);
   app.add_option("--speed-scale-budget-us", options.budget_us, "Wall-clock budget of the speed-scale search [us]; 0: none")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("!--speed-scale-full-cycles", options.ramp,
+               "Judge every fraction by a full cycle instead of the ramp's pair checks (docs/speed-scaling.md#the-ramp)");
 }
 
 int run_check(const ModelOptions& options, const std::string& state_path, bool json, const CycleOptions& cycle,
@@ -193,6 +195,9 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       doc["speed_scale"] = {{"scale", scaled->scale},
                             {"stop", scaled->verdict == Verdict::Stop},
                             {"cycles", scaled->cycles},
+                            {"full_cycles", scaled->full_cycles},
+                            {"pair_checks", scaled->pair_checks},
+                            {"ramp", scaled->ramp},
                             {"out_of_budget", scaled->out_of_budget},
                             {"us", scaled_us}};
     std::cout << doc.dump() << "\n";
@@ -231,10 +236,12 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
     }
 #endif
     if (scaled && scaled->verdict == Verdict::Safe)
-      std::printf("speed scale: %.4f of the velocities certified SAFE (%d cycles%s, %.1f us)\n", scaled->scale,
-                  scaled->cycles, scaled->out_of_budget ? ", out of budget" : "", scaled_us);
+      std::printf("speed scale: %.4f of the velocities certified SAFE%s (%d cycles: %d full, %d pair checks%s, %.1f us)\n",
+                  scaled->scale, scaled->ramp ? ", and every slower speed" : "", scaled->cycles, scaled->full_cycles,
+                  scaled->pair_checks, scaled->out_of_budget ? ", out of budget" : "", scaled_us);
     else if (scaled)
-      std::printf("speed scale: STOP, no fraction of the velocities certified (%d cycles%s, %.1f us)\n", scaled->cycles,
+      std::printf("speed scale: STOP, no fraction of the velocities certified (%d cycles: %d full, %d pair checks%s, %.1f us)\n",
+                  scaled->cycles, scaled->full_cycles, scaled->pair_checks,
                   scaled->out_of_budget ? ", out of budget" : "", scaled_us);
     std::printf("verdict: %s\n", result.verdict == Verdict::Stop ? "STOP" : "SAFE");
   }

@@ -224,6 +224,9 @@ class Monitor {
     out["verdict"] = r.verdict == Verdict::Stop ? "stop" : "safe";
     out["stop"] = r.verdict == Verdict::Stop;
     out["cycles"] = r.cycles;
+    out["full_cycles"] = r.full_cycles;
+    out["pair_checks"] = r.pair_checks;
+    out["ramp"] = r.ramp;
     out["out_of_budget"] = r.out_of_budget;
     out["min_distance"] = r.cycle.min_distance;
     out["error"] = error.empty() ? py::object(py::none()) : py::str(error);
@@ -803,13 +806,15 @@ With a point cloud set, every checked body is also checked against it
           "speed_scale",
           [](Monitor& self, const std::optional<py::dict>& state, int max_cycles, double tolerance, double budget_us,
              double cycle_budget_us, int max_refinements, double refine_below, int subdivide, int subdivide_cycle,
-             bool verdict_only) {
+             bool verdict_only, bool ramp, int pair_checks) {
             SpeedScalingOptions o;
             o.max_cycles = max_cycles;
             o.tolerance = tolerance;
             o.budget_us = budget_us;
             o.cycle = cycle_options(cycle_budget_us, max_refinements, refine_below, subdivide, subdivide_cycle, false);
             o.verdict_only = verdict_only;
+            o.ramp = ramp;
+            o.pair_checks = pair_checks;
             return self.speed_scale(state, o);
           },
           py::arg("state") = py::none(), py::kw_only(), py::arg("max_cycles") = SpeedScalingOptions{}.max_cycles,
@@ -818,17 +823,19 @@ With a point cloud set, every checked body is also checked against it
           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
           py::arg("subdivide") = SubdivisionOptions{}.max_boxes,
           py::arg("subdivide_cycle") = SubdivisionOptions{}.max_boxes_per_cycle,
-          py::arg("verdict_only") = SpeedScalingOptions{}.verdict_only,
+          py::arg("verdict_only") = SpeedScalingOptions{}.verdict_only, py::arg("ramp") = SpeedScalingOptions{}.ramp,
+          py::arg("pair_checks") = SpeedScalingOptions{}.pair_checks,
           R"doc(The largest fraction λ in [0, 1] of the state's velocities (every joint and the
 vehicle's (v, omega), scaled together) from which braking is certified safe, found by
-bisection over full cycles (docs/speed-scaling.md). First set_state(state) when a state
-dict is given. The GIL is released while it runs.
+bisection (docs/speed-scaling.md). First set_state(state) when a state dict is given.
+The GIL is released while it runs.
 
-Returns a dict: scale (λ; certified by a cycle that said SAFE; 0 on 'stop'), verdict
-('safe', or 'stop' when no λ evaluated was certified, not even 0, or the state is
-invalid), stop, cycles (cycles evaluated), out_of_budget (a limit ended the search
-early; scale is still certified), min_distance (of the cycle at scale), error (None,
-or the message naming the joint).
+Returns a dict: scale (λ; certified; 0 on 'stop'), verdict ('safe', or 'stop' when no
+λ evaluated was certified, not even 0, or the state is invalid), stop, cycles (λ
+evaluated), full_cycles and pair_checks (what they took), ramp (scale holds for every
+slower speed too), out_of_budget (a limit ended the search early; scale is still
+certified), min_distance (a certified bound of the least distance at scale), error
+(None, or the message naming the joint).
     max_cycles: most cycles evaluated (default 8: λ = 1, six halvings, λ = 0).
     tolerance: stop once the certified λ is this close to an uncertified one above it.
     budget_us: wall-clock budget of the search [µs]; 0: none. A cycle starts only
@@ -837,6 +844,10 @@ or the message naming the joint).
         every cycle's options, as budget_us, ... of cycle().
     verdict_only: every cycle ends at the first pair that settles a STOP (default
         True): the uncertified λ cost less, and the λ found is the same.
+    ramp: after λ = 1 judge each λ by braking from every fraction of it at once, so
+        that pairs certified at a larger λ are not checked again (default True).
+    pair_checks: a ramp λ with at most this many uncertified pairs checks them alone
+        instead of running a full cycle (default 16).
 The monitor keeps the last λ as the next call's warm start (reset_speed_scale()
 forgets it). Afterwards call cycle() before volumes() or sweep_json(). Raises
 kinsweep.Error with a point cloud or tracked objects set (it checks the model's pairs).

@@ -21,8 +21,8 @@ def scaled(state, scale):
 
 def test_safe_state_keeps_full_speed_in_one_cycle(monitor):
     r = monitor.speed_scale(panda_state(0.4))
-    assert r == {"scale": 1.0, "verdict": "safe", "stop": False, "cycles": 1, "out_of_budget": False,
-                 "min_distance": r["min_distance"], "error": None}
+    assert r == {"scale": 1.0, "verdict": "safe", "stop": False, "cycles": 1, "full_cycles": 1, "pair_checks": 0,
+                 "ramp": True, "out_of_budget": False, "min_distance": r["min_distance"], "error": None}
     assert r["min_distance"] > monitor.model.safety_distance
 
 
@@ -90,7 +90,9 @@ def test_cli_reports_the_same_scale(monitor, tmp_path):
     assert doc["speed_scale"]["scale"] == ours["scale"] and doc["speed_scale"]["cycles"] == ours["cycles"]
     assert doc["speed_scale"]["stop"] is False and doc["speed_scale"]["out_of_budget"] is False
     run = subprocess.run([os.environ["KINSWEEP_CLI"], "check", *common], capture_output=True, text=True, timeout=60)
-    assert f"speed scale: {ours['scale']:.4f} of the velocities certified SAFE ({ours['cycles']} cycles" in run.stdout
+    assert doc["speed_scale"]["pair_checks"] == ours["pair_checks"] and doc["speed_scale"]["ramp"] is ours["ramp"]
+    assert (f"speed scale: {ours['scale']:.4f} of the velocities certified SAFE, and every slower speed "
+            f"({ours['cycles']} cycles: {ours['full_cycles']} full, {ours['pair_checks']} pair checks") in run.stdout
     assert run.stdout.rstrip().endswith("verdict: STOP")
 
 
@@ -101,3 +103,20 @@ def test_verdict_only_cycles_find_the_same_scale(monitor):
     monitor.reset_speed_scale()
     fast = monitor.speed_scale(state, verdict_only=True)
     assert (fast["scale"], fast["cycles"], fast["verdict"]) == (plain["scale"], plain["cycles"], plain["verdict"])
+
+
+def test_ramp_checks_pairs_alone_and_full_cycles_do_not(monitor):
+    state = panda_state(4.0)
+    monitor.reset_speed_scale()
+    ramp = monitor.speed_scale(state)
+    monitor.reset_speed_scale()
+    full = monitor.speed_scale(state, ramp=False)
+    assert ramp["ramp"] and not full["ramp"]
+    assert full["full_cycles"] == full["cycles"] and full["pair_checks"] == 0
+    assert ramp["full_cycles"] < full["full_cycles"] and ramp["pair_checks"] > 0
+    assert ramp["verdict"] == full["verdict"] == "safe"
+    for r in (ramp, full):
+        assert monitor.cycle(scaled(state, r["scale"])).verdict == "safe"
+    # The ramp's λ holds for every slower speed.
+    for fraction in (0.0, 0.25, 0.5):
+        assert monitor.cycle(scaled(state, fraction * ramp["scale"])).verdict == "safe"

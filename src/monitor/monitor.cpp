@@ -65,7 +65,20 @@ Interval map_interval(const Interval& x, double multiplier, double offset) {
 
 }  // namespace
 
-StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input) {
+namespace {
+
+// A vehicle's ramp widens the velocity uncertainty by half the range [min(0, λv), max(0, λv)]
+// about its centre λv/2, so that the braking box holds every true velocity within μv ± Δv
+// for every μ in [0, λ]. The relative 4ε covers the rounding of the centre and the sum.
+double ramp_centre(double scale, double v) { return 0.5 * (scale * v); }
+double ramp_spread(double scale, double v, double uncertainty) {
+  return (uncertainty + 0.5 * std::abs(scale * v)) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
+}
+
+// Step 1; with `ramp` (a scale λ), for the braking from every fraction μ ∈ [0, λ] of the
+// state's velocities at once (compute_ramp_motions).
+StateError motions_of(const Model& model, const State& state, const double* ramp, Workspace& ws,
+                      InputIndex* error_input) {
   const auto inputs = model.inputs();
   const auto joints = model.joints();
   auto motions = ws.motions();
@@ -86,8 +99,16 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
         x = s.interval;
       } else if (s.mode == InputState::Mode::PositionVelocity) {
         // The model's braking parameters are valid (ModelBuilder), the state finite (validate).
-        if (!try_braking_interval(s.position, s.velocity, input.braking, input.limits, x))
-          return refuse(StateError::InvalidParameter, index);  // a velocity too large for a finite braking distance
+        // A ramp: both ends of the interval, limits applied, are monotone in the velocity
+        // (docs/speed-scaling.md#the-ramp), so the hull of those at 0 and λv holds all between.
+        const double v = ramp ? *ramp * s.velocity : s.velocity;
+        bool finite_braking = try_braking_interval(s.position, v, input.braking, input.limits, x);
+        if (ramp) {
+          Interval at_rest;
+          finite_braking = finite_braking && try_braking_interval(s.position, 0.0, input.braking, input.limits, at_rest);
+          x = {std::min(x.lo, at_rest.lo), std::max(x.hi, at_rest.hi)};
+        }
+        if (!finite_braking) return refuse(StateError::InvalidParameter, index);  // a velocity too large for a finite braking distance
       }
       for (const JointIndex j : input.joints) {
         JointMotion& m = motions[j.index()];
@@ -109,8 +130,17 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
       phi = s.phi;
       if (s.from_velocity) {
         VehicleBrakingIntervals vb;
-        if (!try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb))
-          return refuse(StateError::InvalidParameter, index);
+        bool finite_braking = false;
+        if (ramp) {
+          VehicleBraking b = input.vehicle_braking;
+          b.linear_velocity_uncertainty = ramp_spread(*ramp, s.linear_velocity, b.linear_velocity_uncertainty);
+          b.angular_velocity_uncertainty = ramp_spread(*ramp, s.angular_velocity, b.angular_velocity_uncertainty);
+          finite_braking = try_vehicle_braking_intervals(ramp_centre(*ramp, s.linear_velocity),
+                                                         ramp_centre(*ramp, s.angular_velocity), b, vb);
+        } else {
+          finite_braking = try_vehicle_braking_intervals(s.linear_velocity, s.angular_velocity, input.vehicle_braking, vb);
+        }
+        if (!finite_braking) return refuse(StateError::InvalidParameter, index);
         sv = vb.s;
         av = vb.alpha;
         deviation = vb.deviation;
@@ -144,6 +174,21 @@ StateError compute_motions(const Model& model, const State& state, Workspace& ws
     }
   }
   return refuse(StateError::None, InputIndex());
+}
+
+}  // namespace
+
+StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input) {
+  return motions_of(model, state, nullptr, ws, error_input);
+}
+
+StateError compute_ramp_motions(const Model& model, const State& state, double scale, Workspace& ws,
+                                InputIndex* error_input) {
+  if (!(scale >= 0.0 && scale <= 1.0)) {  // NaN too
+    if (error_input) *error_input = InputIndex();
+    return StateError::InvalidParameter;
+  }
+  return motions_of(model, state, &scale, ws, error_input);
 }
 
 CycleResult run_cycle(const Model& model, const State& state, Workspace& ws, const CycleOptions& options) {

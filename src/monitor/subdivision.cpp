@@ -165,9 +165,26 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
     q(0, k) = motions[d.joints[static_cast<std::size_t>(k)].index()].*d.fields[static_cast<std::size_t>(k)];
   d.depth[0] = 0;
   set_motions(0);
+  double root_bound = 0.0;
+  if (options.lifted_root && lift_side >= 0) {
+    const BodyIndex body = lift_side == 0 ? bp.a : bp.b;
+    double* spread = lift_side == 0 ? d.spread_a.data() : d.spread_b.data();
+    const SschView low = chain.sweep_from(model, body, ws.shape_volume(body), 0, lift_level, d.motions, lift_side, spread, false);
+    const DistanceResult lifted = lifted_check(low);
+    if (lifted.lower_bound > safety) {  // certified in the pair's frame: one box
+      out.boxes = 1;
+      out.certified = true;
+      out.distance = lifted;
+      out.lower_bound = lifted.lower_bound;
+      out.in_pair_frame = true;
+      for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
+      return out;
+    }
+    if (lifted.lower_bound > root_bound) root_bound = lifted.lower_bound;  // NaN is not
+  }
   d.box_volume[0] = sweep_side(0);
   d.box_volume[1] = sweep_side(1);
-  evaluate(0, 0.0);
+  evaluate(0, root_bound);
   int used = 1;
   OpenBoxes open{d.heap.data(), 0, d.bound.data()};
   int closed_min = -1;  // the nearest box farther than the safety distance

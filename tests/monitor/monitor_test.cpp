@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "kinsweep/distance/reference_distance.hpp"
-#include "kinsweep/joints/operation_registry.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/models.hpp"
@@ -174,13 +173,7 @@ TEST(LiftedPieces, CycleAllocatesNothingAndIsDeterministic) {
 // swept by `vehicle_op`; a box on the base and a wall 1 m to its left (+y).
 Model planar_base(const std::string& vehicle_op) {
   ModelBuilder b("world", "planar base");
-  const auto op = [](const std::string& type) { return make_operation(parse_operation_spec(type), Vec3::UnitZ()); };
-  b.add_joint({.name = "base/location", .kind = JointKind::Location, .parent = "world", .child = "base/l",
-               .op = op("trans3d1"), .child_is_link = false});
-  b.add_joint({.name = "base/orientation", .kind = JointKind::Orientation, .parent = "base/l", .child = "base/o",
-               .op = op("rot3d1"), .child_is_link = false});
-  b.add_joint({.name = "base/vehicle", .kind = JointKind::Vehicle, .parent = "base/o", .child = "base", .op = op(vehicle_op)});
-  b.add_input("base", InputKind::Planar, {{"base/location"}, {"base/orientation"}, {"base/vehicle"}});
+  testing::add_planar_base(b, "world", vehicle_op);
   b.add_body("base", "base", testing::cube(0.2));
   Ssch wall = testing::cube(0.05);
   for (Vec3& p : wall.points) p += Vec3(0.0, 1.0, 0.0);

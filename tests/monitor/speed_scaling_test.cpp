@@ -1,5 +1,5 @@
-// Speed scaling: every returned λ is certified by its own cycle, λ = 1 when the full
-// cycle is safe, STOP when nothing is, warm start, budgets, bad inputs, no allocation,
+// Speed scaling: every returned λ is certified (re-checked by a cycle of its own), λ = 1
+// when the full cycle is safe, STOP when nothing is, warm start, budgets, bad inputs, no allocation,
 // determinism.
 #include <gtest/gtest.h>
 
@@ -181,10 +181,21 @@ TEST(SpeedScaling, NothingSafeStopsWithScaleZero) {
   EXPECT_EQ(r.scale, 0.0);
   EXPECT_EQ(r.error, StateError::None);
   EXPECT_EQ(r.cycles, SpeedScalingOptions{}.max_cycles);  // λ = 1, six halvings, λ = 0
-  EXPECT_EQ(r.workspace_scale, 0.0);
+  // On the ramp, λ = 1 is the one full cycle; every λ after it checks the one pair alone.
+  EXPECT_EQ(r.full_cycles, 1);
+  EXPECT_EQ(r.pair_checks, 8);  // λ = 1 itself after its ramp, six halvings, λ = 0
+  EXPECT_EQ(r.workspace_scale, 1.0);
   EXPECT_FALSE(r.out_of_budget);
   EXPECT_EQ(r.cycle.verdict, Verdict::Stop);
   EXPECT_EQ(scene.sws.warm_scale(), 0.0);
+  // A full cycle for every λ: the workspace holds the last, λ = 0.
+  SpeedScalingOptions full;
+  full.ramp = false;
+  const SpeedScalingResult f = scene.scale(moving(scene.model, 0.0, 1.0), full);
+  EXPECT_EQ(f.verdict, Verdict::Stop);
+  EXPECT_EQ(f.full_cycles, f.cycles);
+  EXPECT_EQ(f.pair_checks, 0);
+  EXPECT_EQ(f.workspace_scale, 0.0);
 }
 
 // λ = 0 is not the smallest motion set: with velocity uncertainty and latency the arm may
@@ -260,16 +271,25 @@ TEST(SpeedScaling, CycleAndTimeBudgetsHold) {
   // A scripted clock advancing 10 µs per read, so every cycle seems to take 10 µs: a 35 µs
   // budget allows the first cycle and two more (read at 10 and 20 µs after the start, a
   // cycle then ending by 30 µs), not a fourth (read at 30 µs, it would end at 40 µs).
+  // With the ramp, λ = 1's own pair check after its ramp takes the second slot.
   static double t = 0.0;
   SpeedScalingOptions o;
   o.max_cycles = 100;
   o.tolerance = 0.0;
   o.budget_us = 35.0;
   o.clock_us = [] { return t += 10.0; };
+  o.ramp = false;
   SpeedScalingWorkspace sws(model);
   const SpeedScalingResult r = speed_scale(model, state, ws, sws, o);
   EXPECT_EQ(r.cycles, 3);
   EXPECT_TRUE(r.out_of_budget);
+  o.ramp = true;
+  t = 0.0;
+  SpeedScalingWorkspace sws_ramp(model);
+  const SpeedScalingResult ramp = speed_scale(model, state, ws, sws_ramp, o);
+  EXPECT_EQ(ramp.cycles, 2);
+  EXPECT_EQ(ramp.pair_checks, 2);
+  EXPECT_TRUE(ramp.out_of_budget);
   // A NaN budget is no budget, as 0 is: max_cycles alone ends the search.
   o.budget_us = std::numeric_limits<double>::quiet_NaN();
   o.max_cycles = 6;

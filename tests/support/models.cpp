@@ -11,6 +11,18 @@ Ssch cube(double h) {
   return s;
 }
 
+void add_planar_base(ModelBuilder& b, const std::string& parent, const std::string& vehicle_op,
+                     const VehicleBraking& braking) {
+  const auto op = [](const std::string& type) { return make_operation(parse_operation_spec(type), Vec3::UnitZ()); };
+  b.add_joint({.name = "base/location", .kind = JointKind::Location, .parent = parent, .child = "base/l",
+               .op = op("trans3d1"), .child_is_link = false});
+  b.add_joint({.name = "base/orientation", .kind = JointKind::Orientation, .parent = "base/l", .child = "base/o",
+               .op = op("rot3d1"), .child_is_link = false});
+  b.add_joint({.name = "base/vehicle", .kind = JointKind::Vehicle, .parent = "base/o", .child = "base", .op = op(vehicle_op)});
+  b.add_input("base", InputKind::Planar, {{"base/location"}, {"base/orientation"}, {"base/vehicle"}}, std::nullopt, {},
+              braking);
+}
+
 ModelBuilder small_arm(PairFilter filter) {
   ModelBuilder b("world", "arm");
   const Interval limits{-2, 2};

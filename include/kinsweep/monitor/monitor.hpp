@@ -79,6 +79,17 @@ std::string describe_error(const Model& model, const CycleResult& result);
 /// never throws, never allocates.
 StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input);
 
+/// Step 1 for braking from every fraction μ ∈ [0, scale] of the state's velocities at once
+/// (speed scaling's ramp, docs/speed-scaling.md#the-ramp): a 1-DOF input given by position
+/// and velocity v gets the braking interval of every true velocity in
+/// [min(0, λv), max(0, λv)] ± its velocity uncertainty, which contains its interval at every
+/// such μ; a vehicle given from_velocity the box of every (μv, μω) likewise. Other inputs
+/// are as compute_motions(). The motion sets grow with `scale`: a pair certified at one
+/// scale is certified at every smaller one. A scale outside [0, 1] or NaN: InvalidParameter
+/// (no input named). Never throws, never allocates.
+StateError compute_ramp_motions(const Model& model, const State& state, double scale, Workspace& ws,
+                                InputIndex* error_input);
+
 /// Step 3 and 4 on the volumes in `ws` (after sweep()): pair distances in their common
 /// frames and the verdict. Never throws, never allocates.
 CycleResult update_distances(const Model& model, Workspace& ws, const CycleOptions& options = {});

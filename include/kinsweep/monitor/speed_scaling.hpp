@@ -5,6 +5,8 @@
 // docs/speed-scaling.md.
 #pragma once
 
+#include <vector>
+
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/state.hpp"
 #include "kinsweep/tree/model.hpp"
@@ -34,6 +36,16 @@ struct SpeedScalingOptions {
   /// (so every λ evaluated and returned) are the same; `ws` then holds a STOP cycle's pair
   /// table only as far as it went. false: cycle.verdict_only as given.
   bool verdict_only = true;
+  /// After λ = 1, judge every λ by the ramp: braking from every fraction of λ·q̇ at once
+  /// (compute_ramp_motions()). Its motion sets grow with λ, so a pair certified at one λ
+  /// stays certified at every smaller one, and later λ check only the pairs not yet
+  /// certified, each alone (subdivide_pair()). The λ returned then holds for every slower
+  /// speed as well. Needs a workspace with subdivision buffers
+  /// (WorkspaceOptions::subdivision_boxes > 0); without, or false: every λ is a full cycle.
+  bool ramp = true;
+  /// A ramp λ with at most this many pairs not yet certified checks them alone; with more,
+  /// it runs a full cycle, which certifies all pairs it clears at once.
+  int pair_checks = 16;
 };
 
 struct SpeedScalingResult {
@@ -41,15 +53,22 @@ struct SpeedScalingResult {
   /// state is invalid (`error`); scale is then 0.
   Verdict verdict = Verdict::Stop;
   double scale = 0.0;               ///< λ: command λ·q̇ (every joint and vehicle velocity)
-  int cycles = 0;                   ///< cycles evaluated by this query
+  int cycles = 0;                   ///< λ evaluated by this query (a full cycle or pair checks each)
+  int full_cycles = 0;              ///< of them, full cycles
+  int pair_checks = 0;              ///< pairs checked alone, over all λ evaluated (the ramp)
   StateError error = StateError::None;
   InputIndex error_input;             ///< input index the error refers to
   bool out_of_budget = false;       ///< max_cycles or budget_us ended the search early
   /// The cycle at `scale` when Safe; when Stop, the cycle at the smallest λ evaluated
-  /// (describe_error(model, cycle) names a bad input).
+  /// (describe_error(model, cycle) names a bad input). A λ certified by pair checks has no
+  /// full cycle: then closest_pair and min_distance are of the certified bounds that hold
+  /// at `scale` (each pair's from the largest λ that certified it), all pairs_bounded.
   CycleResult cycle;
-  /// The λ of the last cycle evaluated: the volumes and pair table `ws` holds now.
+  /// The λ of the last full cycle: the volumes and pair table `ws` holds now (of the ramp
+  /// at that λ, after λ = 1). ws.motions() may hold a later λ's.
   double workspace_scale = 1.0;
+  /// `scale` is certified for the ramp: braking from every fraction of it is safe too.
+  bool ramp = false;
 };
 
 /// The scratch state of the query and its warm start, sized for one model.
@@ -67,6 +86,10 @@ class SpeedScalingWorkspace {
                                         const SpeedScalingOptions&);
   State scaled_;
   double warm_scale_ = 0.0;
+  // Per pair, within one query: the largest ramp λ that certified it (< 0: none), and
+  // the certified bound of its distance there.
+  std::vector<double> certified_;
+  std::vector<double> bound_;
 };
 
 /// `state` with every velocity scaled by `scale`: the velocity of each 1-DOF input in
@@ -76,16 +99,18 @@ class SpeedScalingWorkspace {
 /// (no allocation when it already has that size). NaN stays NaN.
 void scale_state(const State& state, double scale, State& out);
 
-/// The largest λ found in [0, 1] whose scaled state (scale_state) a cycle certifies
-/// SAFE, by bisection: λ = 1 first (one cycle when the full cycle is safe); then the
-/// warm start (the last query's λ, when positive) and, when it held, its neighbour
-/// 2·tolerance above (when the warm start was 1, the neighbour below); then halving
-/// of the interval between the largest certified λ and the smallest uncertified one
-/// above it; λ = 0 last when nothing else was certified. Monotonicity in λ is not
-/// assumed: a larger safe λ may be missed, but the λ returned was itself evaluated and
-/// certified. An invalid state ends the search: Stop with the cycle's error. A state
-/// with no nonzero velocity is judged by its one cycle. At most max_cycles cycles (each
-/// bounded by options.cycle). Never throws, never allocates. `ws` holds the last cycle.
+/// The largest λ found in [0, 1] whose scaled state (scale_state) is certified SAFE, by
+/// bisection: λ = 1 first (one full cycle; the answer when it is safe); then the warm
+/// start (the last query's λ, when positive) and, when it held, its neighbour
+/// 2·tolerance above (when the warm start was 1, the neighbour below); then halving of
+/// the interval between the largest certified λ and the smallest uncertified one above
+/// it; λ = 0 last when nothing else was certified. After λ = 1 each λ is judged by its
+/// ramp (SpeedScalingOptions::ramp): the pairs a larger λ certified are not checked
+/// again. Monotonicity in λ is not assumed: a larger safe λ may be missed, but the λ
+/// returned was itself evaluated and certified. An invalid state ends the search: Stop
+/// with the cycle's error. A state with no nonzero velocity is judged by its one cycle.
+/// At most max_cycles λ (each a cycle bounded by options.cycle, or at most pair_checks
+/// pairs checked alone). Never throws, never allocates.
 SpeedScalingResult speed_scale(const Model& model, const State& state, Workspace& ws, SpeedScalingWorkspace& sws,
                                const SpeedScalingOptions& options = {});
 

@@ -34,6 +34,12 @@ struct SubdivisionOptions {
   /// is swept on to the common frame, keeping the larger bound (docs/subdivision.md#lifted-pairs).
   /// With reuse_chains only.
   bool lifted_frame = true;
+  /// With lifted_frame: the unsplit box too is first checked in the pair's frame against
+  /// the lifted obstacle and its pieces, and is certified there when that clears it. The
+  /// cycle has already done this check for its own motions; a caller that sets other
+  /// motions (speed scaling's pair checks) has not, and needs ws's lifted obstacles to
+  /// cover its motions (docs/speed-scaling.md#pair-checks).
+  bool lifted_root = false;
 };
 
 /// What the subdivision of one pair found.
