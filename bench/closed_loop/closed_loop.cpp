@@ -6,7 +6,8 @@
 //
 //   kinsweep_closed_loop [--robot panda|justin_like] [--small] [--episodes N] [--duration S]
 //                        [--seed S] [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
-//                        [--noise K] [--noise-kind uniform|bound|quantised]
+//                        [--noise K] [--noise-kind uniform|bound|quantised] [--scaling-full-cycles]
+//                        [--scaling-budget-us B]
 //
 // --robot: the Panda (default, panda_scene.yaml/.xml) or the Justin-class model with its
 // planar base as a velocity-controlled, non-holonomic vehicle (justin_scene.yaml/.xml): in
@@ -23,6 +24,10 @@
 // uniform draw every cycle), bound (at ±K times it, a fresh random sign every cycle: the
 // worst the proof admits) or quantised (rounded to a grid of 2·K times it, an encoder's
 // error: deterministic and correlated from cycle to cycle).
+// --scaling-full-cycles: the speed-scaling query runs a full cycle for every λ
+// (SpeedScalingOptions::ramp off), for a side-by-side run against the ramp's pair checks.
+// --scaling-budget-us: the query's wall-clock budget (default 700 µs: the 1 ms period less a
+// cycle near its worst).
 // --csv: one line per episode and run. Exit 1 when an episode with the monitor, a real
 // deceleration of at least the configured one over the safety factor and noise within the
 // declared uncertainty (K <= 1) touches anything,
@@ -214,7 +219,9 @@ struct RunResult {
   double scale_sum = 0.0;       ///< their λ, summed
   long slowed_cycles = 0;       ///< of them, λ < 1
   int max_query_cycles = 0;     ///< most cycles one query evaluated
+  long query_full_cycles = 0, query_pair_checks = 0;  ///< over the queries
   bool stopped_by_scaling = false;  ///< the query found no certified λ (not even 0): brake
+  bool scaling_out_of_budget = false;  ///< that query ended by its budget, not at λ = 0
   /// Distance travelled before the brake acts: joint space [rad], with the base's path [m]
   /// and heading change [rad] as three more coordinates.
   double path_rad = 0.0;
@@ -287,6 +294,11 @@ class Loop {
   Loop& operator=(const Loop&) = delete;
 
   Judge& judge() { return judge_; }
+  /// The speed-scaling query on its ramp (the default) or with a full cycle for every λ.
+  void set_scaling_ramp(bool ramp) { scaling_.ramp = ramp; }
+  /// The speed-scaling query's wall-clock budget [us] (kScalingBudgetUs by default).
+  void set_scaling_budget(double us) { scaling_.budget_us = us; }
+  double scaling_budget() const { return scaling_.budget_us; }
   /// Wall-clock times of the monitor's cycles so far [us] (up to the reserved count).
   std::vector<double>& cycle_us() { return cycle_us_; }
   /// The same for a cycle and its speed-scaling query together (RunOptions::speed_scaling).
@@ -428,8 +440,11 @@ class Loop {
           if (query_us_.size() < query_us_.capacity()) query_us_.push_back(us + qus);
           ++r.scaled_cycles;
           r.max_query_cycles = std::max(r.max_query_cycles, sr.cycles);
+          r.query_full_cycles += sr.full_cycles;
+          r.query_pair_checks += sr.pair_checks;
           if (sr.verdict == kinsweep::Verdict::Stop) {
             braking_requested = r.stopped = r.stopped_by_scaling = true;
+            r.scaling_out_of_budget = sr.out_of_budget;
             r.t_stop = t;
             brake_from = t + kActuatorLatency;
           } else {
@@ -779,6 +794,8 @@ int main(int argc, char** argv) {
   double noise = 0.0;
   auto noise_kind = Loop::NoiseKind::Uniform;
   std::string noise_kind_name = "uniform";
+  bool scaling_full_cycles = false;
+  double scaling_budget_us = kScalingBudgetUs;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto value = [&]() -> std::string {
@@ -809,6 +826,11 @@ int main(int argc, char** argv) {
       else if (noise_kind_name == "bound") noise_kind = Loop::NoiseKind::Bound;
       else if (noise_kind_name == "quantised") noise_kind = Loop::NoiseKind::Quantised;
       else fail("unknown --noise-kind " + noise_kind_name + " (uniform, bound, quantised)");
+    }
+    else if (arg == "--scaling-full-cycles") scaling_full_cycles = true;
+    else if (arg == "--scaling-budget-us") {
+      scaling_budget_us = std::stod(value());
+      if (!(scaling_budget_us > 0.0)) fail("--scaling-budget-us must be > 0");
     }
     else fail("unknown option " + arg);
   }
@@ -867,6 +889,8 @@ int main(int argc, char** argv) {
 
   Loop loop(robot, model, sim, limits);
   loop.set_noise(noise, noise_kind, seed);
+  loop.set_scaling_ramp(!scaling_full_cycles);
+  loop.set_scaling_budget(scaling_budget_us);
   {
     // The judge compares the pairs kinsweep checks, no more and no fewer (the scene's
     // frame is MuJoCo's world body).
@@ -1009,13 +1033,14 @@ int main(int argc, char** argv) {
   // has to brake fully and how far it gets.
   struct ScaledRow {
     double scale = 1.0;
-    int contacts = 0, stops = 0, stops_by_query = 0;
+    int contacts = 0, stops = 0, stops_by_query = 0, stops_by_budget = 0;
     std::vector<double> standstill_clearance;
     double min_clearance = kContactMarginM, max_drive_accel = 0.0;
     double max_base_accel = 0.0, max_base_yaw_accel = 0.0;
     long cycles = 0, slowed = 0;
     double scale_sum = 0.0, path_scaled = 0.0, path_stop_only = 0.0;
     int max_query_cycles = 0;
+    long full_cycles = 0, pair_checks = 0;
   };
   std::vector<ScaledRow> scaled_rows;
   std::vector<double> query_cycles_us;
@@ -1038,6 +1063,7 @@ int main(int argc, char** argv) {
       row.contacts += r.contact;
       row.stops += r.stopped;
       row.stops_by_query += r.stopped_by_scaling;
+      row.stops_by_budget += r.stopped_by_scaling && r.scaling_out_of_budget;
       if (r.standstill) row.standstill_clearance.push_back(r.clearance_standstill);
       row.min_clearance = std::min(row.min_clearance, r.min_clearance);
       row.max_drive_accel = std::max(row.max_drive_accel, r.max_drive_accel);
@@ -1047,6 +1073,8 @@ int main(int argc, char** argv) {
       row.slowed += r.slowed_cycles;
       row.scale_sum += r.scale_sum;
       row.max_query_cycles = std::max(row.max_query_cycles, r.max_query_cycles);
+      row.full_cycles += r.query_full_cycles;
+      row.pair_checks += r.query_pair_checks;
       row.path_scaled += r.path_rad;
       if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
         ++failures;
@@ -1142,20 +1170,28 @@ int main(int argc, char** argv) {
   }
   std::printf("\nstops in episodes that have no contact without the monitor at all: %d\n", stops_in_clear_episodes);
   std::printf("\nwith the monitor and speed scaling (the drive follows the certified fraction of its command):\n\n"
-              "| real / configured deceleration | contacts | full stops | of them: no λ certified | standstill clearance "
-              "min [mm] | smallest clearance, to 50 [mm] | mean λ | cycles slowed | path, against stop-only |\n"
-              "|---|---|---|---|---|---|---|---|---|\n");
+              "| real / configured deceleration | contacts | full stops | of them: no λ certified | of those: out of "
+              "budget | standstill clearance min [mm] | smallest clearance, to 50 [mm] | mean λ | cycles slowed | path, "
+              "against stop-only |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const ScaledRow& row : scaled_rows) {
     const double mn = percentile(row.standstill_clearance, 0.0);
-    std::printf("| %g | %d | %d | %d | %.1f | %.1f | %.3f | %.1f %% | %.2f |\n", row.scale, row.contacts, row.stops,
-                row.stops_by_query, 1000.0 * mn, 1000.0 * row.min_clearance,
+    std::printf("| %g | %d | %d | %d | %d | %.1f | %.1f | %.3f | %.1f %% | %.2f |\n", row.scale, row.contacts, row.stops,
+                row.stops_by_query, row.stops_by_budget, 1000.0 * mn, 1000.0 * row.min_clearance,
                 row.cycles ? row.scale_sum / static_cast<double>(row.cycles) : 0.0,
                 row.cycles ? 100.0 * static_cast<double>(row.slowed) / static_cast<double>(row.cycles) : 0.0,
                 row.path_stop_only > 0.0 ? row.path_scaled / row.path_stop_only : 0.0);
   }
-  std::printf("speed-scaling query: budget %.0f us, at most %d cycles per query; cycle and query together (wall clock): "
+  {
+    const ScaledRow& nominal_row = scaled_rows.front();
+    const double queries = static_cast<double>(std::max(1L, nominal_row.cycles));
+    std::printf("speed-scaling queries at k = 1: %ld, a mean %.2f full cycles and %.2f pair checks each\n",
+                nominal_row.cycles, static_cast<double>(nominal_row.full_cycles) / queries,
+                static_cast<double>(nominal_row.pair_checks) / queries);
+  }
+  std::printf("speed-scaling query (%s): budget %.0f us, at most %d cycles per query; cycle and query together (wall clock): "
               "median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",
-              kScalingBudgetUs, scaled_rows.front().max_query_cycles, percentile(query_cycles_us, 0.5),
+              scaling_full_cycles ? "a full cycle per scale" : "ramp", loop.scaling_budget(), scaled_rows.front().max_query_cycles, percentile(query_cycles_us, 0.5),
               percentile(query_cycles_us, 0.99), percentile(query_cycles_us, 1.0), query_cycles_us.size());
   const Row& nominal = rows.front();
   std::printf("drive: largest joint acceleration before the brake acts %.2f rad/s^2 (model's latency_acceleration %g), "
