@@ -79,6 +79,7 @@ double ramp_spread(double scale, double v, double uncertainty) {
 // state's velocities at once (compute_ramp_motions).
 StateError motions_of(const Model& model, const State& state, const double* ramp, Workspace& ws,
                       InputIndex* error_input) {
+  ws.motions_changed();  // even when refused: the motions are partly written
   const auto inputs = model.inputs();
   const auto joints = model.joints();
   auto motions = ws.motions();

@@ -278,6 +278,45 @@ TEST(SpeedScalingRamp, FewerFullCyclesThanOnePerScale) {
   EXPECT_LE(worst_gap, 4.0 * SpeedScalingOptions{}.tolerance);
 }
 
+// The pair checks set the ramp's motions without sweeping. The volumes computed on demand
+// (a lifted body's pieces) must then follow those motions, not stay those of an earlier,
+// smaller motion, which would not cover them.
+TEST(SpeedScalingRamp, LiftedPiecesFollowTheMotionsWithoutASweep) {
+  const Justin justin;
+  const Model& model = justin.model;
+  Workspace ws(model), fresh(model);
+  PairIndex pair;
+  for (const PairIndex p : indices<PairIndex>(model.pairs().size()))
+    if (ws.pair_pieces(p) > 0) pair = p;
+  ASSERT_TRUE(pair.is_valid()) << "no lifted body split into pieces";
+  const auto driving = [&](double v) {
+    State s = justin.posture;
+    for (std::size_t i = 0; i < s.inputs.size(); ++i)
+      if (model.inputs()[i].kind == InputKind::Planar) {
+        s.inputs[i].from_velocity = true;
+        s.inputs[i].linear_velocity = v;
+        s.inputs[i].angular_velocity = v;
+      }
+    return s;
+  };
+  const auto points = [](std::span<const SweptVolumes::LiftedPiece> pieces) {
+    std::vector<Vec3> out;
+    for (const auto& piece : pieces) out.insert(out.end(), piece.volume.points.begin(), piece.volume.points.end());
+    return out;
+  };
+  ASSERT_EQ(compute_motions(model, driving(0.05), ws, nullptr), StateError::None);
+  sweep(model, ws);
+  const std::vector<Vec3> slow = points(lifted_pieces(model, ws, pair));
+  ASSERT_EQ(compute_motions(model, driving(0.5), ws, nullptr), StateError::None);  // no sweep
+  const std::vector<Vec3> after = points(lifted_pieces(model, ws, pair));
+  ASSERT_EQ(compute_motions(model, driving(0.5), fresh, nullptr), StateError::None);
+  sweep(model, fresh);
+  const std::vector<Vec3> expected = points(lifted_pieces(model, fresh, pair));
+  ASSERT_EQ(after.size(), expected.size());
+  for (std::size_t k = 0; k < after.size(); ++k) EXPECT_EQ(after[k], expected[k]) << k;
+  EXPECT_NE(slow, expected);  // not vacuous: the faster base lifts the pieces elsewhere
+}
+
 TEST(SpeedScalingRamp, AllocatesNothingAndIsDeterministic) {
   const Justin justin;
   const Model& model = justin.model;

@@ -75,8 +75,9 @@ struct CycleOptions {
 /// Human-readable description of a cycle error, naming the input.
 std::string describe_error(const Model& model, const CycleResult& result);
 
-/// Step 1: fills ws.motions() from the state. Returns the error (None on success);
-/// never throws, never allocates.
+/// Step 1: fills ws.motions() from the state, and marks the volumes computed on demand as
+/// stale (SweptVolumes::motions_changed()). Returns the error (None on success); never
+/// throws, never allocates.
 StateError compute_motions(const Model& model, const State& state, Workspace& ws, InputIndex* error_input);
 
 /// Step 1 for braking from every fraction μ ∈ [0, scale] of the state's velocities at once

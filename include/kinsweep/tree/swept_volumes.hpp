@@ -120,6 +120,11 @@ class SweptVolumes {
 
   std::span<JointMotion> motions() { return motions_; }
   std::span<const JointMotion> motions() const { return motions_; }
+  /// Call after writing motions(): the volumes computed on demand (lifted pieces,
+  /// common-frame volumes) are computed anew from them at their next use, as after
+  /// sweep(). Without it a caller that changes the motions but does not sweep would get
+  /// those of the old motions, which need not cover the new ones.
+  void motions_changed() { ++epoch_; }
   /// Level of the pair's common frame (BodyPair::frame) in the path of body a / b.
   int pair_level_a(PairIndex pair) const { return pair_level_a_[pair]; }
   int pair_level_b(PairIndex pair) const { return pair_level_b_[pair]; }
