@@ -181,6 +181,17 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
       return out;
     }
     if (lifted.lower_bound > root_bound) root_bound = lifted.lower_bound;  // NaN is not
+    // A box that cannot be split ends here: the sweep on through the base to the common
+    // frame costs several times the check in P and hardly ever clears what P did not
+    // (docs/speed-scaling.md#pair-checks).
+    if (box_limit < 3) {
+      out.boxes = 1;
+      out.distance = lifted;
+      out.lower_bound = root_bound;
+      out.in_pair_frame = true;
+      for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
+      return out;
+    }
   }
   d.box_volume[0] = sweep_side(0);
   d.box_volume[1] = sweep_side(1);

@@ -35,10 +35,12 @@ struct SubdivisionOptions {
   /// With reuse_chains only.
   bool lifted_frame = true;
   /// With lifted_frame: the unsplit box too is first checked in the pair's frame against
-  /// the lifted obstacle and its pieces, and is certified there when that clears it. The
-  /// cycle has already done this check for its own motions; a caller that sets other
-  /// motions (speed scaling's pair checks) has not, and needs ws's lifted obstacles to
-  /// cover its motions (docs/speed-scaling.md#pair-checks).
+  /// the lifted obstacle and its pieces, and is certified there when that clears it; when
+  /// it does not and the box cannot be split (box_limit < 3), the result is that bound,
+  /// uncertified, without the sweep on to the common frame. The cycle has already done
+  /// this check for its own motions; a caller that sets other motions (speed scaling's pair
+  /// checks) has not, and needs ws's lifted obstacles to cover its motions
+  /// (docs/speed-scaling.md#pair-checks).
   bool lifted_root = false;
 };
 
