@@ -1,7 +1,9 @@
-// Speed scaling by certified bisection. Only λ that a full cycle certified is ever
-// returned, so the answer is safe whatever the shape of the verdict over λ (it need not
-// be monotone: the braking interval's far end grows with λ while its near end shrinks,
-// and the SSCH bounds are not monotone either). Proof and cost: docs/speed-scaling.md.
+// Speed scaling by certified bisection. Only λ that every pair was certified at (by a
+// cycle, or alone on a ramp at least as large) is ever returned, so the answer is safe
+// whatever the shape of the verdict over λ (it need not be monotone: the braking
+// interval's far end grows with λ while its near end shrinks, and the SSCH bounds are not
+// monotone either; only the ramp's motion sets are nested). Proof and cost:
+// docs/speed-scaling.md.
 #include "kinsweep/monitor/speed_scaling.hpp"
 
 #include <algorithm>

@@ -1,8 +1,10 @@
 // Speed scaling: the largest fraction λ ∈ [0, 1] of the commanded velocity from which
 // braking is certified safe, for a controller that slows down instead of stopping
-// (speed and separation monitoring). Each λ is judged by a full cycle (run_cycle) on
-// the state with every velocity scaled by λ. Proof, worst-case cost and use:
-// docs/speed-scaling.md.
+// (speed and separation monitoring). Each λ is judged by the cycle's sweep and pair
+// distances on its ramp, braking from every fraction of λ at once (compute_ramp_motions),
+// so that pairs certified at a larger λ are not checked again; or, with the ramp off, by
+// a full cycle on the state with every velocity scaled by λ. Proof, worst-case cost and
+// use: docs/speed-scaling.md.
 #pragma once
 
 #include <vector>
