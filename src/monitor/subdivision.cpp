@@ -163,6 +163,10 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
 
   for (int k = 0; k < n; ++k)
     q(0, k) = motions[d.joints[static_cast<std::size_t>(k)].index()].*d.fields[static_cast<std::size_t>(k)];
+  // The candidates' slots are reset for the next pair on every return.
+  const auto release_slots = [&] {
+    for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
+  };
   d.depth[0] = 0;
   set_motions(0);
   double root_bound = 0.0;
@@ -171,25 +175,18 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
     double* spread = lift_side == 0 ? d.spread_a.data() : d.spread_b.data();
     const SschView low = chain.sweep_from(model, body, ws.shape_volume(body), 0, lift_level, d.motions, lift_side, spread, false);
     const DistanceResult lifted = lifted_check(low);
-    if (lifted.lower_bound > safety) {  // certified in the pair's frame: one box
-      out.boxes = 1;
-      out.certified = true;
-      out.distance = lifted;
-      out.lower_bound = lifted.lower_bound;
-      out.in_pair_frame = true;
-      for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
-      return out;
-    }
+    const bool certified = lifted.lower_bound > safety;
     if (lifted.lower_bound > root_bound) root_bound = lifted.lower_bound;  // NaN is not
-    // A box that cannot be split ends here: the sweep on through the base to the common
-    // frame costs several times the check in P and hardly ever clears what P did not
-    // (docs/speed-scaling.md#pair-checks).
-    if (box_limit < 3) {
+    // Certified in the pair's frame: one box. A box that cannot be split ends here too: the
+    // sweep on through the base to the common frame costs several times the check in P and
+    // hardly ever clears what P did not (docs/speed-scaling.md#pair-checks).
+    if (certified || box_limit < 3) {
       out.boxes = 1;
+      out.certified = certified;
       out.distance = lifted;
       out.lower_bound = root_bound;
       out.in_pair_frame = true;
-      for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
+      release_slots();
       return out;
     }
   }
@@ -281,7 +278,7 @@ SubdivisionResult subdivide_pair(const Model& model, Workspace& ws, PairIndex pa
   out.distance = d.result[static_cast<std::size_t>(nearest)];
   out.lower_bound = d.bound[static_cast<std::size_t>(nearest)];
   out.in_pair_frame = d.in_pair_frame[static_cast<std::size_t>(nearest)] != 0;
-  for (int k = 0; k < n; ++k) d.joint_slot[d.joints[static_cast<std::size_t>(k)].index()] = -1;
+  release_slots();
   return out;
 }
 
