@@ -51,8 +51,9 @@ find_package(assimp REQUIRED)
 #   and fitting bodies to meshes (assimp, Qhull).
 # - kinsweep::viz: camera pose, overlays and exports (OpenCV).
 # kinsweep::kinsweep is core + io. cmake/check_layers.cmake fails the build when a core
-# file includes a header of a layer above, or core links anything but Eigen.
-set(KINSWEEP_CORE_MODULES core geometry distance joints tree sensing monitor)
+# file includes a header of a layer above, or core links anything but Eigen (and Highway,
+# privately, for the SIMD kernels of src/simd).
+set(KINSWEEP_CORE_MODULES core simd geometry distance joints tree sensing monitor)
 set(KINSWEEP_CORE_SOURCES "")
 foreach(module IN LISTS KINSWEEP_CORE_MODULES)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${module}/*.cpp)
@@ -65,6 +66,27 @@ target_include_directories(kinsweep_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(kinsweep_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(kinsweep_core PUBLIC Eigen3::Eigen)
+# The SIMD kernels (docs/performance.md#simd): Highway's run-time dispatch when found, the
+# scalar path otherwise. Both give the same bits.
+option(KINSWEEP_SIMD "Build the point kernels for SIMD instruction sets (Highway)" ON)
+if(KINSWEEP_SIMD)
+  find_package(hwy 1.0 CONFIG QUIET)
+endif()
+set(KINSWEEP_CORE_HWY OFF)
+if(hwy_FOUND)
+  set(KINSWEEP_CORE_HWY ON)
+  target_link_libraries(kinsweep_core PRIVATE hwy::hwy)
+  target_compile_definitions(kinsweep_core PRIVATE KINSWEEP_HAVE_HWY=1)
+  # src/simd/point_kernels.cpp includes itself once per target, by this path.
+  target_include_directories(kinsweep_core PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  message(STATUS "kinsweep SIMD kernels: Highway ${hwy_VERSION}, dispatched at run time")
+else()
+  target_compile_definitions(kinsweep_core PRIVATE KINSWEEP_HAVE_HWY=0)
+  message(STATUS "kinsweep SIMD kernels: off (scalar path; KINSWEEP_SIMD=${KINSWEEP_SIMD}, Highway found: ${hwy_FOUND})")
+endif()
+# The kernels' bits must not depend on the target: no a·b + c contracted into an FMA,
+# which GCC does by default in C++ (and its AVX2 target has FMA).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/simd/point_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 set_target_properties(kinsweep_core PROPERTIES EXPORT_NAME core)
 
 file(GLOB_RECURSE KINSWEEP_IO_SOURCES CONFIGURE_DEPENDS
@@ -153,12 +175,13 @@ if(KINSWEEP_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The layers: core includes nothing of the layers above it and links Eigen alone.
+# The layers: core includes nothing of the layers above it and links Eigen alone, with
+# Highway privately for its SIMD kernels.
 set(KINSWEEP_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 include(cmake/check_layers.cmake)
 get_target_property(KINSWEEP_CORE_LINKS kinsweep_core LINK_LIBRARIES)
-if(NOT KINSWEEP_CORE_LINKS STREQUAL "Eigen3::Eigen")
-  message(FATAL_ERROR "kinsweep::core must link Eigen3::Eigen alone, links: ${KINSWEEP_CORE_LINKS}")
+if(NOT KINSWEEP_CORE_LINKS STREQUAL "Eigen3::Eigen" AND NOT KINSWEEP_CORE_LINKS STREQUAL "Eigen3::Eigen;hwy::hwy")
+  message(FATAL_ERROR "kinsweep::core must link Eigen3::Eigen alone (and hwy::hwy), links: ${KINSWEEP_CORE_LINKS}")
 endif()
 
 # Which optional parts this tree builds: scripts/hardening (CI) fails when one is missing,

@@ -1,6 +1,6 @@
 # Layers that only look down (docs/architecture.md#layers). Every header and source of a
 # module may include kinsweep headers of the modules listed for it, and, in the core,
-# no third-party header but Eigen's. Run at configure time by the top-level CMakeLists
+# no third-party header but Eigen's (and Highway's in the sources of src/simd). Run at configure time by the top-level CMakeLists
 # and as the `layers` test:
 #   cmake -DKINSWEEP_SOURCE_DIR=<tree> -P cmake/check_layers.cmake
 if(NOT KINSWEEP_SOURCE_DIR)
@@ -8,7 +8,7 @@ if(NOT KINSWEEP_SOURCE_DIR)
 endif()
 
 # The core, bottom up: each module may include those before it.
-set(core_order core geometry distance joints tree sensing monitor)
+set(core_order core simd geometry distance joints tree sensing monitor)
 set(allowed_core core)
 set(below "")
 foreach(module IN LISTS core_order)
@@ -44,7 +44,12 @@ foreach(module IN LISTS core_order ITEMS fitting io viz sensor_io ompl)
       elseif(in_core GREATER -1 AND delimiter STREQUAL "<")
         # Standard headers have no directory and no extension; Eigen's are the one
         # third-party library the core may use.
-        if(NOT header MATCHES "^Eigen/" AND (header MATCHES "/" OR header MATCHES "\\.h(pp)?$"))
+        # Highway is private to the SIMD kernels' sources: no header of the core shows it.
+        set(hwy_ok FALSE)
+        if(module STREQUAL "simd" AND header MATCHES "^hwy/" AND rel MATCHES "^src/")
+          set(hwy_ok TRUE)
+        endif()
+        if(NOT hwy_ok AND NOT header MATCHES "^Eigen/" AND (header MATCHES "/" OR header MATCHES "\\.h(pp)?$"))
           list(APPEND violations "${rel}: the core includes <${header}>, which is not Eigen or the standard library")
         endif()
       endif()

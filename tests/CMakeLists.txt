@@ -11,7 +11,7 @@ target_compile_definitions(kinsweep_test_support PUBLIC
   KINSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One executable per source module, mirroring src/.
-foreach(module core geometry joints tree distance monitor sensing sensor_io fitting io viz cli)
+foreach(module core simd geometry joints tree distance monitor sensing sensor_io fitting io viz cli)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   # The CLI tests run the kinsweep executable: none without it (KINSWEEP_BUILD_CLI=OFF).
   if(sources AND NOT (module STREQUAL "cli" AND NOT TARGET kinsweep_cli))

@@ -42,7 +42,8 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 // The extreme point of every direction: points outer, directions inner, so the inner loop
 // vectorises. Built for AVX2 too where the CPU has it (chosen at load time): the same
-// multiplies and adds in wider lanes (no FMA contraction in ISO C++), so bit-identical.
+// multiplies and adds in wider lanes (the avx2 clone has no FMA to contract them into), so
+// bit-identical.
 // Not under ThreadSanitizer: it instruments the clones' load-time resolver, which then
 // runs before the sanitizer's runtime is up and crashes.
 #if defined(__SANITIZE_THREAD__)

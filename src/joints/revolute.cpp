@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/simd/point_kernels.hpp"
 #include "checks.hpp"
 
 namespace kinsweep {
@@ -75,20 +76,8 @@ struct ArcPlan {
     return kind == Kind::Ball || (kind == Kind::Arc && rho2 <= 1e-24 * c.squaredNorm());
   }
 
-  // The points of p (no radius); returns ρ², and -1 for the ball.
-  int points(const Vec3& axis, const Vec3& p, Vec3* out, double& rho2) const {
-    const Vec3 c = axis.dot(p) * axis;
-    rho2 = (p - c).squaredNorm();
-    if (ball(c, rho2)) {
-      out[0] = X ? R * c + t : c;
-      return -1;
-    }
-    for (int i = 0; i < count; ++i) out[i] = m[i] * p + t;
-    return count;
-  }
-
-  // The flops of apply_all() on `in`, branch by branch as points() and apply_all() take
-  // them: c and ρ² 16, the axis test 6 (arcs), a map M_i·p + t 18 per point written or
+  // The flops of apply_all() on `in`, branch by branch as arc_points() takes them:
+  // c and ρ² 16, the axis test 6 (arcs), a map M_i·p + t 18 per point written or
   // the ball's centre (18 when bound with X); per batch a square root and product per
   // kind of radius.
   double apply_flops(const Vec3& axis, std::span<const Vec3> in) const {
@@ -109,27 +98,25 @@ struct ArcPlan {
     return f + (arcs ? 2 : 0) + (balls ? 1 : 0);
   }
 
-  // The points of every p of `in`, and the largest radius, with one square root per
-  // batch: sqrt and the product with factor >= 0 are monotone, so the largest radius is
-  // the one of the point with the largest ρ².
+  // The points of every p of `in` (simd/point_kernels.hpp: M_i·p + t, or the centre c
+  // for the ball and for points on the axis), and the largest radius, with one square
+  // root per batch: sqrt and the product with factor >= 0 are monotone, so the largest
+  // radius is the one of the point with the largest ρ².
   PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
-    int total = 0;
-    double arc_rho2 = -1.0, ball_rho2 = -1.0;
-    for (const Vec3& p : in) {
-      double rho2 = 0.0;
-      const int n = points(axis, p, out + total, rho2);
-      if (n < 0) {
-        ball_rho2 = std::max(ball_rho2, rho2);
-        total += 1;
-      } else {
-        arc_rho2 = std::max(arc_rho2, rho2);
-        total += n;
-      }
-    }
+    simd::ArcMaps maps;
+    maps.m = m;
+    maps.count = count;
+    maps.axis = axis;
+    maps.t = t;
+    maps.R = R;
+    maps.bound = X;
+    maps.axis_test = kind == Kind::Arc;
+    maps.all_centres = kind == Kind::Ball;
+    const simd::ArcPoints r = simd::arc_points(maps, in.data(), in.size(), out);
     double radius = 0.0;
-    if (arc_rho2 >= 0.0) radius = std::max(radius, factor * std::sqrt(arc_rho2));
-    if (ball_rho2 >= 0.0) radius = std::max(radius, std::sqrt(ball_rho2));
-    return {total, radius};
+    if (r.mapped_rho2 >= 0.0) radius = std::max(radius, factor * std::sqrt(r.mapped_rho2));
+    if (r.centre_rho2 >= 0.0) radius = std::max(radius, std::sqrt(r.centre_rho2));
+    return {r.count, radius};
   }
 };
 

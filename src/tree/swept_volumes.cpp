@@ -9,6 +9,7 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/geometry/pieces.hpp"
 #include "kinsweep/geometry/point_reduction.hpp"
+#include "kinsweep/simd/point_kernels.hpp"
 #include "kinsweep/tree/model.hpp"
 
 namespace kinsweep {
@@ -370,8 +371,8 @@ const BoundingSphere& SweptVolumes::bounds(BodyIndex body, int level) const {
 }
 
 BoundingSphere bounding_sphere(SschView v, BoundingBox* box) {
-  Vec3 lo = v.points[0], hi = v.points[0];
-  for (const Vec3& p : v.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  Vec3 lo, hi;
+  simd::box(v.points.data(), v.points.size(), lo, hi);
   if (box) {
     // The radius added in floating point could round inwards: pad by a relative margin.
     const double pad = v.radius + 1e-12 * (std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) + v.radius);
@@ -380,8 +381,7 @@ BoundingSphere bounding_sphere(SschView v, BoundingBox* box) {
   }
   BoundingSphere s;
   s.center = 0.5 * (lo + hi);
-  double r2 = 0.0;
-  for (const Vec3& p : v.points) r2 = std::max(r2, (p - s.center).squaredNorm());
+  const double r2 = simd::max_squared_distance(v.points.data(), v.points.size(), s.center);
   // Rounding of the centre and the norm: a relative margin keeps the sphere containing.
   s.radius = std::sqrt(r2) * (1.0 + 1e-12) + v.radius;
   return s;

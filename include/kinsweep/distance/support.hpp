@@ -8,6 +8,7 @@
 #include <span>
 
 #include "kinsweep/core/types.hpp"
+#include "kinsweep/simd/point_kernels.hpp"
 
 namespace kinsweep {
 
@@ -36,20 +37,8 @@ struct PointSetSupport {
  private:
   template <bool kExtent>
   int scan(const Vec3& d, double* extent) const {
-    const Vec3* p = points.data();
-    const int n = static_cast<int>(points.size());
-    const Vec3 p0 = p[0];
-    Vec3 e = Vec3::Zero();
-    int best = 0;
-    double best_score = 0.0;  // p_0 scores exactly 0
-    for (int i = 1; i < n; ++i) {
-      const Vec3 q = p[i] - p0;  // Eigen packs x, y into one SIMD lane pair
-      const double s = d.dot(q);
-      if (s > best_score) best_score = s, best = i;
-      if constexpr (kExtent) e = e.cwiseMax(q.cwiseAbs());
-    }
-    if constexpr (kExtent) *extent = e.sum();
-    return best;
+    // In SIMD lanes (simd/point_kernels.hpp): the same scores, the same choice.
+    return simd::support_scan(points.data(), points.size(), d, kExtent ? extent : nullptr);
   }
 };
 
