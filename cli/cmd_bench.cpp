@@ -27,6 +27,7 @@
 #include "kinsweep/distance/reference_distance.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
+#include "kinsweep/simd/point_kernels.hpp"
 
 namespace kinsweep::cli {
 namespace {
@@ -85,6 +86,10 @@ struct Row {
   double verdict_dist_us = 0, verdict_total_us = 0, verdict_p99_us = 0;
   int verdict_exact = 0, verdict_bounded = 0;
   bool verdict_stop = false;
+  // The SIMD kernels (simd/point_kernels.hpp): the verdict and the all-exact cycle on the
+  // best target and on the scalar path, interleaved cycle by cycle in one run.
+  std::string simd_target;
+  double simd_verdict_us = 0, scalar_verdict_us = 0, simd_exact_us = 0, scalar_exact_us = 0;
   // --budget-us B: cycles whose exact distances stop when B is spent.
   double budget_us = 0, budget_dist_median_us = 0, budget_dist_p999_us = 0, budget_total_p999_us = 0, budget_dist_max_us = 0;
   double budget_exact_median = 0;
@@ -132,6 +137,34 @@ Loaded load_row(const fs::path& model_path, const json& bench, const json& state
   }
   State parsed = parse_state(state, model, where + ": state");
   return {std::move(model), std::move(parsed)};
+}
+
+// The verdict and the all-exact cycle on the best SIMD target and on the scalar path, one
+// cycle of each in turn, so that both see the same load. Ends on the best target.
+void time_simd(const Model& model, const State& state, Workspace& ws, const CycleOptions& exact,
+               const CycleOptions& verdict, std::size_t cycles, Row& r) {
+  simd::set_target("");
+  r.simd_target = simd::target();
+  std::vector<double> t[4];
+  for (std::vector<double>& v : t) v.resize(cycles);
+  const auto time = [&](const std::string& target, const CycleOptions& o) {
+    simd::set_target(target);
+    run_cycle(model, state, ws, o);  // the other target's warm start is as good: one cycle to settle
+    const auto t0 = Clock::now();
+    run_cycle(model, state, ws, o);
+    return us_between(t0, Clock::now());
+  };
+  for (std::size_t i = 0; i < cycles; ++i) {
+    t[0][i] = time("", verdict);
+    t[1][i] = time("scalar", verdict);
+    t[2][i] = time("", exact);
+    t[3][i] = time("scalar", exact);
+  }
+  simd::set_target("");
+  r.simd_verdict_us = median(t[0]);
+  r.scalar_verdict_us = median(t[1]);
+  r.simd_exact_us = median(t[2]);
+  r.scalar_exact_us = median(t[3]);
 }
 
 Row run_row(const Model& model, const State& state, const BenchOptions& options, std::vector<PairVolumes>* keep_pairs) {
@@ -239,6 +272,7 @@ Row run_row(const Model& model, const State& state, const BenchOptions& options,
     r.verdict_stop = v.verdict == Verdict::Stop;
     // The last cycle leaves the exact distances for the flop count and the baselines.
     run_cycle(model, state, ws, co);
+    time_simd(model, state, ws, co, verdict, sv.size(), r);
   }
   if (options.budget_us > 0) {
     CycleOptions budgeted = co;
@@ -605,6 +639,11 @@ int run_bench(const std::string& path, const BenchOptions& options) {
                             {"pairs_bounded", r.verdict_bounded},
                             {"verdict", r.verdict_stop ? "STOP" : "SAFE"}};
       if (!std::isnan(pt)) j["verdict_cycle"]["speedup"] = round_to(1000.0 * pt / r.verdict_total_us, 1);
+      j["simd"] = {{"target", r.simd_target},
+                   {"verdict_us", round_to(r.simd_verdict_us, 2)},
+                   {"verdict_scalar_us", round_to(r.scalar_verdict_us, 2)},
+                   {"exact_us", round_to(r.simd_exact_us, 2)},
+                   {"exact_scalar_us", round_to(r.scalar_exact_us, 2)}};
       if (r.budget_us > 0)
         j["budget_cycle"] = {{"budget_us", r.budget_us},
                              {"dist_median_us", round_to(r.budget_dist_median_us, 2)},
@@ -658,6 +697,16 @@ int run_bench(const std::string& path, const BenchOptions& options) {
     else std::snprintf(speedup, sizeof speedup, "%.1fx", 1000.0 * ms / r.verdict_total_us);
     std::printf("%-18s %-15.1f %-15s %8.1f %8d %8d %8s\n", r.name.c_str(), r.verdict_dist_us, total, r.verdict_p99_us,
                 r.verdict_exact, r.verdict_bounded, speedup);
+  }
+  if (!rows.empty() && options.verdict) {
+    std::printf("\nSIMD kernels (docs/performance.md#simd), target %s against the scalar path, one cycle of each in\n"
+                "turn; the same results bit for bit. Medians [us]:\n", rows.front().simd_target.c_str());
+    std::printf("%-18s %10s %10s %8s   %10s %10s %8s\n", "row", "verdict", "scalar", "speedup", "all exact", "scalar",
+                "speedup");
+    for (const Row& r : rows)
+      std::printf("%-18s %10.1f %10.1f %7.2fx   %10.1f %10.1f %7.2fx\n", r.name.c_str(), r.simd_verdict_us,
+                  r.scalar_verdict_us, r.scalar_verdict_us / r.simd_verdict_us, r.simd_exact_us, r.scalar_exact_us,
+                  r.scalar_exact_us / r.simd_exact_us);
   }
   if (options.budget_us > 0) {
     std::printf("\nBudgeted cycle (--budget-us %.1f: exact distances until the budget is spent, smallest bound first):\n",
