@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "kinsweep/core/error.hpp"
+#include "kinsweep/core/flop_count.hpp"
+#include "kinsweep/simd/point_kernels.hpp"
 #include "checks.hpp"
 
 namespace kinsweep {
@@ -15,28 +17,53 @@ using detail::checked_unit_axis;
 
 }  // namespace
 
-Trans1::Trans1(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans1")) {}
+namespace {
 
-PointSweep Trans1::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  out[0] = p_child + motion.q.mid() * axis_;
-  return {1, 0.5 * std::abs(motion.q.width())};
+// The outputs p + d_i·a of every point, mapped by X when given: M = R and the
+// translations R·(d_i·a) + t, or M = I and d_i·a.
+void sweep_ends(const Vec3& axis, const double* d, int count, double radius, const Isometry* X,
+                std::span<SweepTask> tasks) {
+  Vec3 t[2];
+  for (int i = 0; i < count; ++i) t[i] = X ? Vec3(X->linear() * (d[i] * axis) + X->translation()) : Vec3(d[i] * axis);
+  const Mat3 M = X ? Mat3(X->linear()) : Mat3::Identity();
+  for (SweepTask& task : tasks) {
+    simd::affine_points(M, t, count, task.in.data(), task.in.size(), task.out);
+    task.result = {static_cast<int>(task.in.size()) * count, radius};
+  }
 }
 
-// The midpoint 2, its product and sum 6; the radius 2.
-std::optional<double> Trans1::point_flops(const JointMotion&, const Vec3&) const { return 10; }
+// Planning: per end its product d·a (3), and with X its map and sum (18); per point and
+// end one map M·p + t (18, core/flop_count.hpp's transform).
+double ends_flops(int count, const Isometry* X, std::size_t points) {
+  return count * (3.0 + (X ? flop_cost::kTransform : 0.0)) + flop_cost::kTransform * count * static_cast<double>(points);
+}
+
+}  // namespace
+
+Trans1::Trans1(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans1")) {}
+
+// One point at the midpoint, radius half the width.
+void Trans1::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
+  const double mid = motion.q.mid();
+  sweep_ends(axis_, &mid, 1, 0.5 * std::abs(motion.q.width()), X_parent_joint, tasks);
+}
+
+// The midpoint 2 and the radius 2, then the ends' cost.
+std::optional<double> Trans1::flops(const JointMotion&, const Isometry* X_parent_joint, std::span<const Vec3> in) const {
+  return 4.0 + ends_flops(1, X_parent_joint, in.size());
+}
 
 Trans2::Trans2(const Vec3& axis_joint) : axis_(checked_unit_axis(axis_joint, "trans2")) {}
 
-PointSweep Trans2::apply_point(const JointMotion& motion, const Vec3& p_child, Vec3* out) const {
-  out[0] = p_child + motion.q.lo * axis_;
-  if (motion.q.hi == motion.q.lo) return {1, 0.0};
-  out[1] = p_child + motion.q.hi * axis_;
-  return {2, 0.0};
+// The exact segment between the ends, one point for a zero-width interval.
+void Trans2::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
+  const double ends[2] = {motion.q.lo, motion.q.hi};
+  sweep_ends(axis_, ends, motion.q.hi == motion.q.lo ? 1 : 2, 0.0, X_parent_joint, tasks);
 }
 
-// A product and a sum, 6, per end written.
-std::optional<double> Trans2::point_flops(const JointMotion& motion, const Vec3&) const {
-  return motion.q.hi == motion.q.lo ? 6 : 12;
+std::optional<double> Trans2::flops(const JointMotion& motion, const Isometry* X_parent_joint,
+                                    std::span<const Vec3> in) const {
+  return ends_flops(motion.q.hi == motion.q.lo ? 1 : 2, X_parent_joint, in.size());
 }
 
 }  // namespace kinsweep

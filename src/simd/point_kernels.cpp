@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 // The scalar path, once: Highway includes this file again for each target.
 #ifndef KINSWEEP_SIMD_SCALAR_KERNELS
@@ -74,6 +76,42 @@ inline int arc_point(const ArcMaps& maps, const Vec3& p, Vec3* out, ArcPoints& r
 inline void arc_points(const ArcMaps& maps, const Vec3* in, std::size_t begin, std::size_t n, Vec3* out,
                        ArcPoints& r) {
   for (std::size_t k = begin; k < n; ++k) r.count += arc_point(maps, in[k], out + r.count, r);
+}
+
+// The three nearest so far, nearest first, and their squared distances.
+struct Nearest {
+  double d[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                 std::numeric_limits<double>::infinity()};
+  std::size_t* at;
+
+  inline void offer(double e, std::size_t k) {
+    if (e < d[0]) {
+      d[2] = d[1], at[2] = at[1], d[1] = d[0], at[1] = at[0], d[0] = e, at[0] = k;
+    } else if (e < d[1]) {
+      d[2] = d[1], at[2] = at[1], d[1] = e, at[1] = k;
+    } else if (e < d[2]) {
+      d[2] = e, at[2] = k;
+    }
+  }
+};
+
+inline void nearest_three(const double* x, const double* y, const double* z, std::size_t begin, std::size_t n,
+                          const Vec3& p, Nearest& near) {
+  for (std::size_t k = begin; k < n; ++k) {
+    const double ex = x[k] - p.x(), ey = y[k] - p.y(), ez = z[k] - p.z();
+    near.offer(ex * ex + ey * ey + ez * ez, k);
+  }
+}
+
+inline void affine_points(const Mat3& M, const Vec3* t, std::size_t count, const Vec3* in, std::size_t begin,
+                          std::size_t n, Vec3* out) {
+  const double* m = M.data();  // column-major: m[3·col + row]
+  for (std::size_t k = begin; k < n; ++k) {
+    const Vec3& p = in[k];
+    for (std::size_t i = 0; i < count; ++i)
+      for (int row = 0; row < 3; ++row)
+        out[k * count + i][row] = m[row] * p.x() + m[3 + row] * p.y() + m[6 + row] * p.z() + t[i][row];
+  }
 }
 
 }  // namespace scalar
@@ -242,6 +280,52 @@ void ArcPointsKernel(const ArcMaps& maps, const Vec3* in, std::size_t n, Vec3* o
   scalar::arc_points(maps, in, k, n, out, r);
 }
 
+void AffinePoints(const Mat3& M, const Vec3* t, std::size_t count, const Vec3* in, std::size_t n, Vec3* out) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  MapLanes map;
+  map.set(d, M);
+  HWY_ALIGN double block[3 * kMaxLanes];
+  std::size_t k = 0;
+  for (; k + N <= n; k += N) {
+    V x, y, z;
+    hn::LoadInterleaved3(d, in[k].data(), x, y, z);
+    for (std::size_t i = 0; i < count; ++i) {
+      const V ti[3] = {hn::Set(d, t[i].x()), hn::Set(d, t[i].y()), hn::Set(d, t[i].z())};
+      V ox, oy, oz;
+      map.apply(ti, x, y, z, ox, oy, oz);
+      if (count == 1) {
+        hn::StoreInterleaved3(ox, oy, oz, d, out[k].data());
+        continue;
+      }
+      hn::StoreInterleaved3(ox, oy, oz, d, block);
+      for (std::size_t l = 0; l < N; ++l)
+        out[(k + l) * count + i] = Vec3(block[3 * l], block[3 * l + 1], block[3 * l + 2]);
+    }
+  }
+  scalar::affine_points(M, t, count, in, k, n, out);
+}
+
+void NearestThree(const double* x, const double* y, const double* z, std::size_t n, const Vec3& p,
+                  scalar::Nearest& near) {
+  const D d;
+  const std::size_t N = hn::Lanes(d);
+  const V px = hn::Set(d, p.x()), py = hn::Set(d, p.y()), pz = hn::Set(d, p.z());
+  HWY_ALIGN double block[kMaxLanes];
+  std::size_t k = 0;
+  for (; k + N <= n; k += N) {
+    const V ex = hn::Sub(hn::LoadU(d, x + k), px), ey = hn::Sub(hn::LoadU(d, y + k), py);
+    const V ez = hn::Sub(hn::LoadU(d, z + k), pz);
+    const V e = dot3(ex, ey, ez, ex, ey, ez);
+    // No point of the block nearer than the third nearest: the selection would pass over
+    // every one of them.
+    if (hn::AllFalse(d, hn::Lt(e, hn::Set(d, near.d[2])))) continue;
+    hn::Store(e, d, block);
+    for (std::size_t l = 0; l < N; ++l) near.offer(block[l], k + l);
+  }
+  scalar::nearest_three(x, y, z, k, n, p, near);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace kinsweep::simd
 HWY_AFTER_NAMESPACE();
@@ -255,6 +339,8 @@ HWY_EXPORT(SupportScan);
 HWY_EXPORT(Box);
 HWY_EXPORT(MaxSquaredDistance);
 HWY_EXPORT(ArcPointsKernel);
+HWY_EXPORT(AffinePoints);
+HWY_EXPORT(NearestThree);
 HWY_EXPORT(Target);
 #endif
 
@@ -304,6 +390,28 @@ ArcPoints arc_points(const ArcMaps& maps, const Vec3* in, std::size_t n, Vec3* o
 #endif
   scalar::arc_points(maps, in, 0, n, out, r);
   return r;
+}
+
+void affine_points(const Mat3& M, const Vec3* t, int count, const Vec3* in, std::size_t n, Vec3* out) {
+  const auto c = static_cast<std::size_t>(count);
+#if KINSWEEP_HAVE_HWY
+  if (!use_scalar()) return HWY_DYNAMIC_DISPATCH(AffinePoints)(M, t, c, in, n, out);
+#endif
+  scalar::affine_points(M, t, c, in, 0, n, out);
+}
+
+double nearest_three(const double* x, const double* y, const double* z, std::size_t n, const Vec3& p,
+                     std::size_t nearest[3]) {
+  nearest[0] = nearest[1] = nearest[2] = 0;
+  scalar::Nearest near{.at = nearest};
+#if KINSWEEP_HAVE_HWY
+  if (!use_scalar()) {
+    HWY_DYNAMIC_DISPATCH(NearestThree)(x, y, z, n, p, near);
+    return near.d[0];
+  }
+#endif
+  scalar::nearest_three(x, y, z, 0, n, p, near);
+  return near.d[0];
 }
 
 std::vector<std::string> targets() {

@@ -1,7 +1,10 @@
 // The SIMD point kernels: every instruction set gives the scalar path's bits, the scalar
-// path agrees with a plain reference, and a whole cycle is bit-identical on every target.
+// path agrees with a plain reference, and a whole cycle is bit-identical on every target
+// (the Justin-class model for the revolute maps, the Stretch for the prismatic ones).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -46,8 +49,10 @@ std::vector<Vec3> random_points(Rng& rng, std::size_t n) {
 // What each kernel gives on one input, for comparing targets.
 struct Outputs {
   std::vector<int> support;
+  std::vector<std::size_t> nearest;  // three per case
+  std::vector<double> nearest_d2;
   std::vector<double> extent, r2;
-  std::vector<Vec3> lo, hi, arc;
+  std::vector<Vec3> lo, hi, arc, affine;
   std::vector<simd::ArcPoints> arc_results;
 };
 
@@ -56,6 +61,7 @@ struct Case {
   Vec3 d, c;
   std::vector<Mat3> maps;
   simd::ArcMaps arc;
+  std::vector<Vec3> shifts;  // affine_points: M = maps[0], t_i = shifts[i]
 };
 
 std::vector<Case> random_cases(int count) {
@@ -81,6 +87,8 @@ std::vector<Case> random_cases(int count) {
     c.arc.bound = k % 2 == 1;
     c.arc.axis_test = k % 3 != 0;
     c.arc.all_centres = k % 11 == 0;
+    c.shifts.resize(static_cast<std::size_t>(1 + k % 2));
+    for (Vec3& t : c.shifts) t = testing::in_ball(rng, 2.0);
   }
   return cases;
 }
@@ -99,6 +107,15 @@ Outputs run(const std::vector<Case>& cases) {
     std::vector<Vec3> out(c.p.size() * c.maps.size(), Vec3::Constant(-7.0));
     o.arc_results.push_back(simd::arc_points(c.arc, c.p.data(), c.p.size(), out.data()));
     o.arc.insert(o.arc.end(), out.begin(), out.end());
+    std::vector<Vec3> moved(c.p.size() * c.shifts.size(), Vec3::Constant(-7.0));
+    simd::affine_points(c.maps[0], c.shifts.data(), static_cast<int>(c.shifts.size()), c.p.data(), c.p.size(),
+                        moved.data());
+    o.affine.insert(o.affine.end(), moved.begin(), moved.end());
+    std::vector<double> x, y, z;
+    for (const Vec3& q : c.p) x.push_back(q.x()), y.push_back(q.y()), z.push_back(q.z());
+    std::size_t near[3];
+    o.nearest_d2.push_back(simd::nearest_three(x.data(), y.data(), z.data(), c.p.size(), c.c, near));
+    o.nearest.insert(o.nearest.end(), near, near + 3);
   }
   return o;
 }
@@ -129,6 +146,12 @@ TEST(PointKernels, EveryTargetGivesTheScalarBits) {
       EXPECT_TRUE(same_bits(o.arc_results[i].centre_rho2, ref.arc_results[i].centre_rho2)) << t << " case " << i;
     }
     for (std::size_t i = 0; i < ref.arc.size(); ++i) ASSERT_TRUE(same_bits(o.arc[i], ref.arc[i])) << t << " point " << i;
+    ASSERT_EQ(o.nearest, ref.nearest) << t;
+    for (std::size_t i = 0; i < ref.nearest_d2.size(); ++i)
+      EXPECT_TRUE(same_bits(o.nearest_d2[i], ref.nearest_d2[i])) << t << " case " << i;
+    ASSERT_EQ(o.affine.size(), ref.affine.size());
+    for (std::size_t i = 0; i < ref.affine.size(); ++i)
+      ASSERT_TRUE(same_bits(o.affine[i], ref.affine[i])) << t << " affine point " << i;
   }
   EXPECT_FALSE(simd::set_target("no-such-target"));
 }
@@ -185,6 +208,24 @@ TEST(PointKernels, AgreeWithAPlainReference) {
       }
     }
     EXPECT_EQ(static_cast<std::size_t>(o.arc_results[k].count), w) << "case " << k;
+    // The three nearest: sorted by distance, then index (a stable sort is the scalar
+    // selection's order), as many as there are points.
+    std::vector<std::size_t> order(c.p.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return (c.p[a] - c.c).squaredNorm() < (c.p[b] - c.c).squaredNorm(); });
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, order.size()); ++i)
+      EXPECT_EQ(o.nearest[3 * k + i], order[i]) << "case " << k << ", nearest " << i;
+    EXPECT_EQ(o.nearest_d2[k], (c.p[order[0]] - c.c).squaredNorm()) << "case " << k;
+    // The affine maps: M·p + t_i, point by point, then shift by shift.
+    std::size_t moved_at = 0;
+    for (std::size_t k2 = 0; k2 < k; ++k2) moved_at += cases[k2].p.size() * cases[k2].shifts.size();
+    for (std::size_t j = 0; j < c.p.size(); ++j)
+      for (std::size_t i = 0; i < c.shifts.size(); ++i) {
+        const Vec3 want = c.maps[0] * c.p[j] + c.shifts[i];
+        EXPECT_LE((o.affine[moved_at + j * c.shifts.size() + i] - want).norm(), 1e-13 * (1 + want.norm()))
+            << "case " << k;
+      }
   }
   // The cases reach what they are meant to: ties between repeated points, and centres.
   EXPECT_GT(ties, 50);
@@ -194,17 +235,16 @@ TEST(PointKernels, AgreeWithAPlainReference) {
 
 // The whole verdict cycle, on every target: the same distances and bounds, bit for bit,
 // and no allocation.
-TEST(PointKernels, CycleIsBitIdenticalOnEveryTarget) {
-  TargetGuard guard;
-  const Model m = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
-  const State posture = load_state(std::string(KINSWEEP_TEST_DATA) + "/justin_like_fig8_state.json", m);
-  Rng rng(7);
+void expect_cycle_bit_identical(const Model& m, const State* posture, std::uint64_t seed) {
+  Rng rng(seed);
   std::vector<State> states;
-  for (int i = 0; i < 24; ++i) states.push_back(testing::random_state(rng, m, &posture));
+  for (int i = 0; i < 24; ++i) states.push_back(testing::random_state(rng, m, posture));
+  int stops = 0;
   const auto distances = [&](const std::string& t) {
     EXPECT_TRUE(simd::set_target(t));
     std::vector<double> d;
     d.reserve(2 * states.size() * (1 + 2 * m.pairs().size()));
+    stops = 0;
     for (const bool verdict : {false, true}) {
       Workspace ws(m);
       CycleOptions o;
@@ -213,6 +253,8 @@ TEST(PointKernels, CycleIsBitIdenticalOnEveryTarget) {
       const long before = testing::allocations.load();
       for (const State& s : states) {
         const CycleResult r = run_cycle(m, s, ws, o);
+        EXPECT_EQ(r.error, StateError::None);
+        stops += r.verdict == Verdict::Stop;
         d.push_back(static_cast<double>(r.verdict));
         for (const PairResult& p : ws.pairs()) d.push_back(p.distance.distance), d.push_back(p.distance.lower_bound);
       }
@@ -228,6 +270,27 @@ TEST(PointKernels, CycleIsBitIdenticalOnEveryTarget) {
     for (std::size_t i = 0; i < d.size(); ++i) differ += !same_bits(d[i], ref[i]);
     EXPECT_EQ(differ, 0u) << t << ": " << differ << " of " << d.size() << " values differ from the scalar path";
   }
+  // Stopping cycles occur: their pairs at contact are compared too. (The verdict cycles
+  // keep bounds for the far pairs and exact distances for the near ones: both compared.)
+  EXPECT_GT(stops, 0);
+  std::printf("%zu pairs, %zu states, %d of %zu cycles stop\n", m.pairs().size(), states.size(), stops,
+              2 * states.size());
+}
+
+TEST(PointKernels, CycleIsBitIdenticalOnEveryTarget) {
+  TargetGuard guard;
+  const Model m = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
+  const State posture = load_state(std::string(KINSWEEP_TEST_DATA) + "/justin_like_fig8_state.json", m);
+  expect_cycle_bit_identical(m, &posture, 7);
+}
+
+TEST(PointKernels, PrismaticCycleIsBitIdenticalOnEveryTarget) {
+  TargetGuard guard;
+  const Model m = load_model(std::string(KINSWEEP_TEST_DATA) + "/stretch/stretch_re2.fitted.yaml");
+  int prismatic = 0;
+  for (const Joint& j : m.joints()) prismatic += j.kind == JointKind::Prismatic;
+  ASSERT_GT(prismatic, 0);
+  expect_cycle_bit_identical(m, nullptr, 8);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// The base of joint operations that sweep one point at a time: the five built-ins with
-// nothing to plan per motion, and user-defined types (docs/custom-joints.md).
+// The base of joint operations that sweep one point at a time: the built-ins with nothing
+// to plan per motion (Rot3D1/4, Trans3D1, Vehicle_x and the omnidirectional vehicles), and
+// user-defined types (docs/custom-joints.md).
 #pragma once
 
 #include <optional>

@@ -1,5 +1,6 @@
 // The loops over points that the cycle spends its time in, in SIMD lanes: the revolute
-// maps, GJK's support scan and the bounds of a swept volume (docs/performance.md#simd).
+// and prismatic maps, GJK's support scan, the bounds of a swept volume and the point
+// reduction's nearest-point search (docs/performance.md#simd).
 //
 // Points stay Vec3 arrays (x, y, z interleaved), the layout every other reader of a
 // volume takes; each kernel deinterleaves a block of lanes into x, y and z vectors as it
@@ -60,6 +61,19 @@ struct ArcPoints {
 /// The points of every p of in[0..n) under `maps`, those of point k right after those of
 /// point k − 1, at `out` (at most n·count points).
 ArcPoints arc_points(const ArcMaps& maps, const Vec3* in, std::size_t n, Vec3* out);
+
+/// Translated copies of every point under one linear map (the prismatic operations, their
+/// ends with the fixed transform folded in): out[k·count + i] = M·in[k] + t[i], i < count.
+void affine_points(const Mat3& M, const Vec3* t, int count, const Vec3* in, std::size_t n, Vec3* out);
+
+/// The point reduction's nearest kept points (geometry/point_reduction.cpp): of the n
+/// points (x[k], y[k], z[k]), the indices of the three nearest to p (fewer when n < 3;
+/// ties keep the lower index), nearest first, in `nearest`; returns the squared distance
+/// to the nearest (+inf for n = 0). The lanes compute the distances; a block none of whose
+/// points is nearer than the third nearest so far is passed over without the scalar
+/// selection, which would not change anything for it.
+double nearest_three(const double* x, const double* y, const double* z, std::size_t n, const Vec3& p,
+                     std::size_t nearest[3]);
 
 /// The instruction sets the kernels can run on here, best first: those this build
 /// carries that the CPU runs (Highway's names: "AVX2", "SSE4", ...), then "scalar".
