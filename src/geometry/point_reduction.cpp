@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <limits>
+
+#include "kinsweep/simd/point_kernels.hpp"
 
 namespace kinsweep {
 
@@ -76,27 +77,10 @@ void extreme_points(const Vec3* points, std::size_t count, const Vec3& origin, c
 }  // namespace
 
 // The indices of the three points of kept[0..n) nearest to p (fewer when n < 3), nearest
-// first; returns the squared distance to the nearest. Reads kx_ and fills d2_.
+// first; returns the squared distance to the nearest. Reads kx_, ky_, kz_, in SIMD lanes.
 double PointReducer::nearest_three(const Vec3& p, std::size_t n, std::size_t nearest[3]) {
-  double* d2 = d2_.data();
   work_.distances += static_cast<double>(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double ex = kx_[k] - p.x(), ey = ky_[k] - p.y(), ez = kz_[k] - p.z();
-    d2[k] = ex * ex + ey * ey + ez * ez;
-  }
-  nearest[0] = nearest[1] = nearest[2] = 0;
-  double d0 = std::numeric_limits<double>::infinity(), d1 = d0, d2b = d0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double d = d2[k];
-    if (d < d0) {
-      d2b = d1, nearest[2] = nearest[1], d1 = d0, nearest[1] = nearest[0], d0 = d, nearest[0] = k;
-    } else if (d < d1) {
-      d2b = d1, nearest[2] = nearest[1], d1 = d, nearest[1] = k;
-    } else if (d < d2b) {
-      d2b = d, nearest[2] = k;
-    }
-  }
-  return d0;
+  return simd::nearest_three(kx_.data(), ky_.data(), kz_.data(), n, p, nearest);
 }
 
 namespace {
@@ -144,7 +128,7 @@ PointReducer::PointReducer(std::size_t cap, std::size_t max_count) : cap_(cap) {
   for (const Vec3& v : d) dx_.push_back(v.x()), dy_.push_back(v.y()), dz_.push_back(v.z());
   best_.assign(cap, 0.0);
   index_.assign(cap, 0);
-  kx_.assign(cap, 0.0), ky_.assign(cap, 0.0), kz_.assign(cap, 0.0), d2_.assign(cap, 0.0);
+  kx_.assign(cap, 0.0), ky_.assign(cap, 0.0), kz_.assign(cap, 0.0);
   keep_.assign(max_count, 0);
   score_.assign(max_count, 0.0);
   order_.assign(max_count, 0);

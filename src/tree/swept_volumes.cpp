@@ -81,6 +81,8 @@ SweptVolumes::SweptVolumes(const Model& model, const WorkspaceOptions& options) 
   if (options.reduction_hull_queries < 0) throw Error("reduction_hull_queries must be >= 0");
   if (options.subdivision_boxes < 0) throw Error("subdivision_boxes must be >= 0");
   fill_on_demand_ = options.fill_on_demand;
+  // The SIMD kernels choose their instruction set now, not in the first cycle.
+  (void)simd::target();
 
   const CheckPlan checks = plan_checks(model, options);
   const SlotPlan slots = plan_slots(model, options, checks);

@@ -70,7 +70,7 @@ class PointReducer {
   HullBound tighten_ = nullptr;
   int max_tighten_ = 0;
   Vec3 tighten_state_ = Vec3::Zero();
-  std::vector<double> dx_, dy_, dz_, best_, kx_, ky_, kz_, d2_;  // directions, scores, kept points (SoA)
+  std::vector<double> dx_, dy_, dz_, best_, kx_, ky_, kz_;  // directions, scores, kept points (SoA)
   std::vector<double> index_;
   std::vector<unsigned char> keep_;
   std::vector<double> score_;  // per point: its triangle bound (filling the cap)
