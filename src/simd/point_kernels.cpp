@@ -148,9 +148,11 @@ int SupportScan(const double* p, std::size_t n, const double* dir, double* exten
   const V x0 = hn::Set(d, p[0]), y0 = hn::Set(d, p[1]), z0 = hn::Set(d, p[2]);
   const V dx = hn::Set(d, dir[0]), dy = hn::Set(d, dir[1]), dz = hn::Set(d, dir[2]);
   V best = hn::Zero(d), index = hn::Zero(d), ex = hn::Zero(d), ey = ex, ez = ex;
-  V lane_index = hn::Iota(d, 1.0);  // indices as doubles: exact below 2^53
+  V lane_index = hn::Iota(d, 0.0);  // indices as doubles: exact below 2^53
   const V step = hn::Set(d, static_cast<double>(N));
-  std::size_t i = 1;
+  // From p_0 itself, which scores exactly ±0 and never beats the best (>= 0): so a set of
+  // a multiple of N points, the common case, leaves no tail.
+  std::size_t i = 0;
   for (; i + N <= n; i += N) {
     V x, y, z;
     hn::LoadInterleaved3(d, p + 3 * i, x, y, z);
@@ -166,7 +168,7 @@ int SupportScan(const double* p, std::size_t n, const double* dir, double* exten
   // that never found a positive score hold index 0.
   double best_score = 0.0, e[3] = {0.0, 0.0, 0.0};
   std::size_t best_i = 0;
-  if (i > 1) {
+  if (i > 0) {
     HWY_ALIGN double score[kMaxLanes], at[kMaxLanes];
     hn::Store(best, d, score);
     hn::Store(index, d, at);
@@ -177,7 +179,7 @@ int SupportScan(const double* p, std::size_t n, const double* dir, double* exten
     if (extent) e[0] = max_lane(d, ex), e[1] = max_lane(d, ey), e[2] = max_lane(d, ez);
   }
   // The last partial block the scalar way, from the blocks' state.
-  scalar::scan(p, i, n, dir, best_score, best_i, extent ? e : nullptr);
+  scalar::scan(p, std::max<std::size_t>(i, 1), n, dir, best_score, best_i, extent ? e : nullptr);
   if (extent) *extent = e[0] + e[1] + e[2];
   return static_cast<int>(best_i);
 }
