@@ -98,11 +98,9 @@ struct ArcPlan {
     return f + (arcs ? 2 : 0) + (balls ? 1 : 0);
   }
 
-  // The points of every p of `in` (simd/point_kernels.hpp: M_i·p + t, or the centre c
-  // for the ball and for points on the axis), and the largest radius, with one square
-  // root per batch: sqrt and the product with factor >= 0 are monotone, so the largest
-  // radius is the one of the point with the largest ρ².
-  PointSweep apply_all(const Vec3& axis, std::span<const Vec3> in, Vec3* out) const {
+  // The kernel's view of these maps for `axis` (simd/point_kernels.hpp: M_i·p + t, or the
+  // centre c for the ball and for points on the axis), made once per sweep_batch() call.
+  simd::ArcMaps kernel_maps(const Vec3& axis) const {
     simd::ArcMaps maps;
     maps.m = m;
     maps.count = count;
@@ -112,6 +110,13 @@ struct ArcPlan {
     maps.bound = X;
     maps.axis_test = kind == Kind::Arc;
     maps.all_centres = kind == Kind::Ball;
+    return maps;
+  }
+
+  // The points of every p of `in`, and the largest radius, with one square root per
+  // batch: sqrt and the product with factor >= 0 are monotone, so the largest radius is
+  // the one of the point with the largest ρ².
+  PointSweep apply_all(const simd::ArcMaps& maps, std::span<const Vec3> in, Vec3* out) const {
     const simd::ArcPoints r = simd::arc_points(maps, in.data(), in.size(), out);
     double radius = 0.0;
     if (r.mapped_rho2 >= 0.0) radius = std::max(radius, factor * std::sqrt(r.mapped_rho2));
@@ -260,7 +265,8 @@ template <class PlanInto>
 void sweep_planned(PlanInto plan_into, const Vec3& axis, std::span<SweepTask> tasks) {
   ArcPlan plan;
   plan_into(plan);
-  for (SweepTask& t : tasks) t.result = plan.apply_all(axis, t.in, t.out);
+  const simd::ArcMaps maps = plan.kernel_maps(axis);
+  for (SweepTask& t : tasks) t.result = plan.apply_all(maps, t.in, t.out);
 }
 
 template <class PlanInto>

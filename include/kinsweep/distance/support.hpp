@@ -26,19 +26,13 @@ concept SupportMap = requires(const S& s, const Vec3& d) {
 struct PointSetSupport {
   std::span<const Vec3> points;
 
-  int support_index(const Vec3& d) const { return scan<false>(d, nullptr); }
-  const Vec3& support(const Vec3& d) const { return points[scan<false>(d, nullptr)]; }
+  // In SIMD lanes (simd/point_kernels.hpp).
+  int support_index(const Vec3& d) const { return simd::support_scan(points.data(), points.size(), d, nullptr); }
+  const Vec3& support(const Vec3& d) const { return points[support_index(d)]; }
   /// support(d), and in the same pass extent = ‖max_i |p_i − p_0|‖₁ (componentwise
   /// max), which bounds ‖p_i − p_0‖₁ and so the rounding of every score.
   const Vec3& support(const Vec3& d, double& extent) const {
-    return points[scan<true>(d, &extent)];
-  }
-
- private:
-  template <bool kExtent>
-  int scan(const Vec3& d, double* extent) const {
-    // In SIMD lanes (simd/point_kernels.hpp): the same scores, the same choice.
-    return simd::support_scan(points.data(), points.size(), d, kExtent ? extent : nullptr);
+    return points[simd::support_scan(points.data(), points.size(), d, &extent)];
   }
 };
 
