@@ -11,15 +11,6 @@
 namespace kinsweep {
 namespace {
 
-std::size_t input_size(InputKind kind) {
-  switch (kind) {
-    case InputKind::OneDof: return 1;
-    case InputKind::Planar: return 3;
-    case InputKind::Floating: return 6;
-  }
-  return 1;
-}
-
 void require_size(const Model& model, std::span<const double> q, const char* what) {
   const std::size_t n = configuration_size(model);
   require(q.size() == n, std::string(what) + ": configuration of model '" + model.name() + "' has " +
@@ -33,9 +24,18 @@ double with_margin(double r, double scale) { return r * (1.0 + 1e-12) + 1e-15 * 
 
 }  // namespace
 
+std::size_t configuration_coordinates(InputKind kind) {
+  switch (kind) {
+    case InputKind::OneDof: return 1;
+    case InputKind::Planar: return 3;
+    case InputKind::Floating: return 6;
+  }
+  return 1;
+}
+
 std::size_t configuration_size(const Model& model) {
   std::size_t n = 0;
-  for (const Input& input : model.inputs()) n += input_size(input.kind);
+  for (const Input& input : model.inputs()) n += configuration_coordinates(input.kind);
   return n;
 }
 
@@ -53,7 +53,7 @@ State segment_state(const Model& model, std::span<const double> q_from, std::spa
     InputState& s = state.inputs[i];
     const double* a = q_from.data() + k;
     const double* b = q_to.data() + k;
-    k += input_size(input.kind);
+    k += configuration_coordinates(input.kind);
     if (input.kind == InputKind::OneDof) {
       // Each coordinate of a straight segment moves monotonically between its ends.
       s.mode = InputState::Mode::Interval;
@@ -63,7 +63,7 @@ State segment_state(const Model& model, std::span<const double> q_from, std::spa
       continue;
     }
     s.mode = InputState::Mode::Pose;
-    const bool same = std::equal(a, a + input_size(input.kind), b);
+    const bool same = std::equal(a, a + configuration_coordinates(input.kind), b);
     if (input.kind == InputKind::Planar) {
       const Vec3 pa(a[0], a[1], 0.0), pb(b[0], b[1], 0.0);
       s.xyz = 0.5 * (pa + pb);

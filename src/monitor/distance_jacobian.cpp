@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-int input_size(InputKind kind) { return kind == InputKind::OneDof ? 1 : kind == InputKind::Planar ? 3 : 6; }
+int input_size(InputKind kind) { return static_cast<int>(configuration_coordinates(kind)); }
 
 // The configuration coordinates a joint's motion depends on (offset: its input's first).
 int joint_coordinates(const Joint& joint, InputKind kind, int offset, int* out) {

@@ -19,7 +19,7 @@ struct Piece {
 std::string non_finite(const Model& model, std::span<const double> q) {
   std::size_t k = 0;
   for (const Input& in : model.inputs()) {
-    const std::size_t n = in.kind == InputKind::OneDof ? 1 : in.kind == InputKind::Planar ? 3 : 6;
+    const std::size_t n = configuration_coordinates(in.kind);
     for (std::size_t c = k; c < k + n; ++c)
       if (!std::isfinite(q[c])) return "joint '" + in.name + "': NaN or infinite value";
     k += n;

@@ -22,6 +22,9 @@ namespace kinsweep {
 /// one (x, y, z, roll, pitch, yaw).
 std::size_t configuration_size(const Model& model);
 
+/// Coordinates one input takes in a configuration vector: 1, 3 (planar) or 6 (floating).
+std::size_t configuration_coordinates(InputKind kind);
+
 /// The State of one configuration: 1-DOF inputs at the zero-width interval [q, q],
 /// planar / floating inputs at their pose with zero errors and no braking motion.
 /// Throws Error when q.size() != configuration_size(model).
