@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -82,6 +83,7 @@ struct Robot {
   double table_top;        ///< z of the table top in the base frame [m]
   bool add_table;          ///< false: the model's room has the table
   double gap;              ///< window width of the narrow-gap scene [m]
+  std::map<std::string, PlanarBounds> planar = {};  ///< planned planar inputs
 };
 
 std::vector<Robot> robots() {
@@ -90,6 +92,10 @@ std::vector<Robot> robots() {
       // The vehicle input is held at the origin (yaw 0): the arms and torso plan, the base
       // stays, as justin_like_fixed of bench/false_stops.cpp.
       {"justin_like_fixed", "models/justin_like/justin_like.yaml", "world", "right_hand", 0.6, 1.1, 0.75, false, 0.44},
+      // The base plans too: x, y in a 0.6 x 1 m patch in front of the scene, yaw free
+      // (OMPL's SE2 space; an omnidirectional base).
+      {"justin_like_base", "models/justin_like/justin_like.yaml", "world", "right_hand", 0.6, 1.1, 0.75, false, 0.44,
+       {{"vehicle", PlanarBounds{{-0.6, 0.0}, {-0.5, 0.5}}}}},
   };
 }
 
@@ -141,6 +147,13 @@ Model scene_model(const Robot& r, const Scene& s) {
 struct Motion {
   std::vector<double> q_from, q_to;
 };
+
+// The motion OMPL interpolates between two states, as a straight configuration segment.
+Motion motion_of(const PlanningSpace& space, const ob::State* s1, const ob::State* s2) {
+  Motion m{space.fixed_configuration(), space.fixed_configuration()};
+  space.motion(s1, s2, m.q_from, m.q_to);
+  return m;
+}
 
 class DenseJudge {
  public:
@@ -228,7 +241,7 @@ class Recording : public ob::MotionValidator {
  private:
   void accept(const ob::State* s1, const ob::State* s2) const {
     ++accepted_;
-    Motion m{space_.configuration(s1), space_.configuration(s2)};
+    Motion m = motion_of(space_, s1, s2);
     if (static_cast<long>(sample_.size()) < keep_) {
       sample_.push_back(std::move(m));
     } else {
@@ -271,16 +284,11 @@ std::vector<Query> make_queries(const PlanningSpace& space, const Robot& r, cons
   const auto tool = model.find_frame(r.tool_frame);
   require(tool >= 0, "no frame '" + r.tool_frame + "'");
   std::mt19937 rng(seed);
-  // Planned coordinates go into q through an OMPL state of the space.
-  ob::ScopedState<ob::RealVectorStateSpace> st(space.make_state_space());
   auto sample = [&](bool in_goal) {
     std::vector<double> q = space.fixed_configuration();
     for (long attempt = 0; attempt < 20000000; ++attempt) {
-      for (std::size_t i = 0; i < space.dimension(); ++i) {
-        const Interval& range = *model.inputs()[static_cast<std::size_t>(space.input(i))].limits;
-        st[static_cast<unsigned>(i)] = std::uniform_real_distribution<double>(range.lo, range.hi)(rng);
-      }
-      space.configuration(st.get(), q);
+      for (std::size_t i = 0; i < space.dimension(); ++i)
+        q[space.coordinate(i)] = std::uniform_real_distribution<double>(space.bounds(i).lo, space.bounds(i).hi)(rng);
       if (in_goal &&
           !s.goal.contains(frame_poses(model, configuration_state(model, q))[static_cast<std::size_t>(tool)].translation()))
         continue;
@@ -359,7 +367,7 @@ int main(int argc, char** argv) {
       for (const Scene& scene : scenes(robot)) {
         if (!set.only_scene.empty() ? scene.name != set.only_scene : small && scene.name == "narrow_gap") continue;
         const Model model = scene_model(robot, scene);
-        const PlanningSpace space(model);
+        const PlanningSpace space(model, {}, {}, robot.planar);
         DenseJudge judge(model);
         const std::vector<Query> queries = make_queries(space, robot, scene, set.queries, set.seed, judge);
         for (const char* validator : {"kinsweep", "discrete", "discrete/4"}) {
@@ -400,8 +408,7 @@ int main(int argc, char** argv) {
               const og::PathGeometric& path = setup.getSolutionPath();
               for (std::size_t k = 0; k + 1 < path.getStateCount(); ++k) {
                 ++row.path_motions;
-                if (judge.collides({space.configuration(path.getState(k)), space.configuration(path.getState(k + 1))},
-                                   set.path_dense))
+                if (judge.collides(motion_of(space, path.getState(k), path.getState(k + 1)), set.path_dense))
                   ++row.path_colliding;
               }
             }

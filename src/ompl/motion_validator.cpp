@@ -21,7 +21,11 @@ CertifiedMotionValidator::CertifiedMotionValidator(const ompl::base::SpaceInform
 
 MotionCertification CertifiedMotionValidator::certify(const ompl::base::State* s1, const ompl::base::State* s2,
                                                       bool want_last_valid) const {
-  const std::vector<double> q1 = space_.configuration(s1), q2 = space_.configuration(s2);
+  // The straight segment between q1 and q2 is the motion the space interpolates (a
+  // planar yaw turns the short way round).
+  const std::size_t n = space_.fixed_configuration().size();
+  std::vector<double> q1(n), q2(n);
+  space_.motion(s1, s2, q1, q2);
   std::lock_guard<std::mutex> lock(mutex_);
   MotionCertification c = certify_motion(checker_, q1, q2, options_, want_last_valid);
   MotionValidatorStatistics& s = statistics_;

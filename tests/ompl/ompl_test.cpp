@@ -6,12 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <vector>
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/distance/reference_distance.hpp"
@@ -240,6 +243,153 @@ TEST_F(OmplPanda, PlanningSpaceNamesBadInputs) {
   std::vector<double> q(configuration_size(model_), 0.0);
   q[7] = INFINITY;  // the finger input
   EXPECT_NE(message({}, q).find("panda_finger_joint1"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// A planar base: the Justin-class model's vehicle input planned in an SE2 space beside its
+// arms and torso.
+
+class OmplPlanarBase : public ::testing::Test {
+ protected:
+  OmplPlanarBase()
+      : model_(load_model(KINSWEEP_SOURCE_DIR "/models/justin_like/justin_like.yaml")),
+        space_(model_, {}, {}, {{"vehicle", PlanarBounds{{-0.5, 0.5}, {-0.5, 0.5}}}}),
+        si_(std::make_shared<ob::SpaceInformation>(space_.make_state_space())),
+        checker_(model_, 1) {
+    si_->setStateValidityChecker(std::make_shared<ExactStateValidityChecker>(si_, space_));
+    validator_ = std::make_shared<CertifiedMotionValidator>(si_, space_);
+    si_->setMotionValidator(validator_);
+    si_->setup();
+    for (std::size_t i = 0; i < space_.dimension(); ++i)
+      if (model_.input(space_.input(i)).kind == InputKind::Planar) yaw_ = space_.coordinate(i);  // the third
+  }
+
+  // Uniform in the planned bounds; half of them with the yaw within 0.3 rad of ±π, where
+  // a short turn crosses the wrap.
+  std::vector<double> random_configuration() {
+    std::vector<double> q = space_.fixed_configuration();
+    for (std::size_t i = 0; i < space_.dimension(); ++i)
+      q[space_.coordinate(i)] = uniform(space_.bounds(i).lo, space_.bounds(i).hi);
+    if (uniform(0.0, 1.0) < 0.5) q[yaw_] = std::remainder(std::numbers::pi + uniform(-0.3, 0.3), 2.0 * std::numbers::pi);
+    return q;
+  }
+  // Every planned coordinate moved by at most `step` (the yaw too, unclamped: to_state wraps it).
+  std::vector<double> near(const std::vector<double>& q, double step) {
+    std::vector<double> p = q;
+    for (std::size_t i = 0; i < space_.dimension(); ++i) {
+      const std::size_t c = space_.coordinate(i);
+      p[c] = q[c] + uniform(-step, step);
+      if (c != yaw_) p[c] = std::clamp(p[c], space_.bounds(i).lo, space_.bounds(i).hi);
+    }
+    return p;
+  }
+  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double distance(const std::vector<double>& q) { return check_configuration(checker_, q).min_distance; }
+  ob::ScopedState<> state(const std::vector<double>& q) {
+    ob::ScopedState<> s(si_);
+    space_.to_state(q, s.get());
+    return s;
+  }
+  // The configuration OMPL's own interpolation gives at t.
+  std::vector<double> interpolated(const ob::State* a, const ob::State* b, double t) {
+    ob::ScopedState<> s(si_);
+    si_->getStateSpace()->interpolate(a, b, t, s.get());
+    return space_.configuration(s.get());
+  }
+
+  Model model_;
+  PlanningSpace space_;
+  ob::SpaceInformationPtr si_;
+  BatchChecker checker_;
+  std::shared_ptr<CertifiedMotionValidator> validator_;
+  std::size_t yaw_ = 0;
+  std::mt19937 rng_{11};
+};
+
+TEST_F(OmplPlanarBase, MotionIsTheSegmentOmplInterpolates) {
+  ASSERT_TRUE(space_.has_planar());
+  const auto* compound = si_->getStateSpace()->as<ob::CompoundStateSpace>();
+  ASSERT_EQ(compound->getSubspaceCount(), 2u);
+  EXPECT_EQ(compound->getSubspace(0)->getName(), "vehicle");
+  EXPECT_EQ(compound->getSubspace(1)->getDimension(), space_.dimension() - 3);
+  const std::size_t n = space_.fixed_configuration().size();
+  int wrapped = 0;
+  const int pairs = 300;
+  for (int k = 0; k < pairs; ++k) {
+    std::vector<double> a = random_configuration(), b = near(a, 0.8);
+    // Round trip: every coordinate back, the yaw wrapped into [-π, π].
+    const std::vector<double> back = space_.configuration(state(b).get());
+    for (std::size_t c = 0; c < n; ++c)
+      ASSERT_NEAR(c == yaw_ ? std::remainder(back[c] - b[c], 2.0 * std::numbers::pi) : back[c] - b[c], 0.0, 1e-12);
+    ASSERT_LE(std::abs(back[yaw_]), std::numbers::pi);
+    ob::ScopedState<> sa = state(a), sb = state(b);
+    std::vector<double> q1(n), q2(n);
+    space_.motion(sa.get(), sb.get(), q1, q2);
+    ASSERT_LE(std::abs(q2[yaw_] - q1[yaw_]), std::numbers::pi);
+    if (std::abs(space_.configuration(sb.get())[yaw_] - q1[yaw_]) > std::numbers::pi) ++wrapped;
+    for (double t : {0.0, 0.1, 0.25, 0.5, 0.77, 1.0}) {
+      const std::vector<double> omp = interpolated(sa.get(), sb.get(), t);
+      for (std::size_t c = 0; c < n; ++c) {
+        const double lerp = q1[c] + (q2[c] - q1[c]) * t;
+        ASSERT_NEAR(c == yaw_ ? std::remainder(omp[c] - lerp, 2.0 * std::numbers::pi) : omp[c] - lerp, 0.0, 1e-12)
+            << "coordinate " << c << " at t = " << t;
+      }
+    }
+  }
+  // The wrap is exercised: a naive segment between the two yaws would turn the long way.
+  EXPECT_GE(wrapped, pairs / 10);
+  std::printf("%d of %d motions turn through the yaw wrap\n", wrapped, pairs);
+}
+
+TEST_F(OmplPlanarBase, CertifiedMotionIsCollisionFreeOnDenseSamples) {
+  const int motions = scaled(12, 6);
+  const int samples = 500;
+  int certified = 0, close = 0, wrapped = 0;
+  while (certified < motions) {
+    const std::vector<double> a = random_configuration();
+    if (distance(a) <= 0.0) continue;
+    const std::vector<double> b = near(a, 0.25);
+    ob::ScopedState<> sa = state(a), sb = state(b);
+    const MotionCertification c = validator_->certify(sa.get(), sb.get());
+    if (!c.certified()) continue;
+    ++certified;
+    if (std::abs(space_.configuration(sb.get())[yaw_] - space_.configuration(sa.get())[yaw_]) > std::numbers::pi)
+      ++wrapped;
+    if (c.min_distance < 0.02) ++close;
+    for (int s = 0; s <= samples; ++s) {
+      const double t = static_cast<double>(s) / samples;
+      const double d = distance(interpolated(sa.get(), sb.get(), t));
+      ASSERT_GT(d, 0.0) << "certified motion " << certified << " collides at t = " << t;
+      ASSERT_LE(c.min_distance, d + 1e-9);
+    }
+  }
+  EXPECT_GE(wrapped, 1) << "no certified motion turned through the yaw wrap";
+  EXPECT_GE(close, motions / 6) << "too few certified motions near an obstacle";
+  std::printf("certified base motions: %d, %d through the yaw wrap, %d within 2 cm\n", certified, wrapped, close);
+}
+
+TEST_F(OmplPlanarBase, PlanningSpaceNamesBadPlanarBounds) {
+  auto message = [&](std::vector<std::string> planned, std::map<std::string, PlanarBounds> planar) {
+    try {
+      PlanningSpace space(model_, std::move(planned), {}, std::move(planar));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const PlanarBounds ok{{-1.0, 1.0}, {-1.0, 1.0}};
+  EXPECT_NE(message({"vehicle"}, {}).find("'vehicle' has no x, y bounds"), std::string::npos);
+  EXPECT_NE(message({"torso_j1"}, {{"vehicle", ok}}).find("'vehicle' has planar bounds but is not planned"),
+            std::string::npos);
+  EXPECT_NE(message({}, {{"torso_j1", ok}}).find("'torso_j1' has planar bounds but is not planar"),
+            std::string::npos);
+  EXPECT_NE(message({}, {{"vehicle", {{0.0, NAN}, {0.0, 1.0}}}}).find("'vehicle': planar bounds"), std::string::npos);
+  EXPECT_NE(message({}, {{"vehicle", {{1.0, 0.0}, {0.0, 1.0}}}}).find("'vehicle': planar bounds"), std::string::npos);
+  EXPECT_EQ(message({"vehicle", "torso_j1"}, {{"vehicle", ok}}), "");
+  // Without bounds the base is held, as before: a RealVectorStateSpace of the 1-DOF inputs.
+  const PlanningSpace held(model_);
+  EXPECT_FALSE(held.has_planar());
+  EXPECT_NE(dynamic_cast<ob::RealVectorStateSpace*>(held.make_state_space().get()), nullptr);
 }
 
 }  // namespace
