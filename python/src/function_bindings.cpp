@@ -82,7 +82,8 @@ Raises kinsweep.Error naming the parameter on non-finite or invalid values
       "vehicle_braking_intervals",
       [](double v, double omega, double latency, double linear_deceleration, double angular_deceleration,
          double safety_factor, double linear_velocity_uncertainty, double angular_velocity_uncertainty,
-         double latency_linear_acceleration, double latency_angular_acceleration, bool with_deviation) {
+         double latency_linear_acceleration, double latency_angular_acceleration, double slip_speed,
+         bool with_deviation) {
         const VehicleBraking braking{.latency = latency,
                                      .linear_deceleration = linear_deceleration,
                                      .angular_deceleration = angular_deceleration,
@@ -90,7 +91,8 @@ Raises kinsweep.Error naming the parameter on non-finite or invalid values
                                      .linear_velocity_uncertainty = linear_velocity_uncertainty,
                                      .angular_velocity_uncertainty = angular_velocity_uncertainty,
                                      .latency_linear_acceleration = latency_linear_acceleration,
-                                     .latency_angular_acceleration = latency_angular_acceleration};
+                                     .latency_angular_acceleration = latency_angular_acceleration,
+                                     .slip_speed = slip_speed};
         const VehicleBrakingIntervals r = vehicle_braking_intervals(v, omega, braking);
         const py::tuple s = py::make_tuple(r.s.lo, r.s.hi), alpha = py::make_tuple(r.alpha.lo, r.alpha.hi);
         if (!with_deviation) return py::make_tuple(s, alpha);
@@ -100,14 +102,15 @@ Raises kinsweep.Error naming the parameter on non-finite or invalid values
       py::arg("angular_deceleration") = 1.0, py::arg("safety_factor") = 1.0,
       py::arg("linear_velocity_uncertainty") = 0.0, py::arg("angular_velocity_uncertainty") = 0.0,
       py::arg("latency_linear_acceleration") = 0.0, py::arg("latency_angular_acceleration") = 0.0,
-      py::arg("with_deviation") = false, R"doc(Braking distance and heading-change intervals ((s_lo, s_hi), (alpha_lo, alpha_hi)) of
+      py::arg("slip_speed") = 0.0, py::arg("with_deviation") = false, R"doc(Braking distance and heading-change intervals ((s_lo, s_hi), (alpha_lo, alpha_hi)) of
 a vehicle with linear velocity v [m/s] and yaw rate omega [rad/s] under circular
 braking (v and omega decrease proportionally). Every braking motion is
 λ·(s', α') with s' in s, α' in alpha, λ in [0, 1] (eq. (21)); these are the 's'
 and 'alpha' of a planar joint in STATE.json. Derivation: docs/braking.md.
 
 With latency accelerations (the drive may change v and omega until the brake acts)
-the path strays from those arcs: with_deviation=True also returns path_deviation [m]
+or slip_speed (the base slides off its arc at up to that speed until it stops) the
+path strays from those arcs: with_deviation=True also returns path_deviation [m]
 and heading_deviation [rad], the bound path_deviation + heading_deviation·rho on how
 far a point at rho from the z axis strays (the monitor adds it to the volumes).
 

@@ -87,6 +87,20 @@ def test_vehicle_latency_acceleration():
         kinsweep.vehicle_braking_intervals(1.0, 0.5, latency_angular_acceleration=-1.0)
 
 
+def test_vehicle_slip_adds_its_slide_to_the_path_deviation():
+    # A base that slides off its arc at up to 0.05 m/s until (v, ω) stop: every point
+    # strays by 0.05 times the stop time more, the heading not at all (docs/braking.md#slip).
+    kw = dict(latency=0.1, linear_deceleration=1.0, angular_deceleration=2.0)
+    s, alpha, path, heading = kinsweep.vehicle_braking_intervals(1.0, 0.5, **kw, slip_speed=0.05,
+                                                                 with_deviation=True)
+    assert (s, alpha) == kinsweep.vehicle_braking_intervals(1.0, 0.5, **kw)
+    assert heading == 0.0
+    t_stop = 0.1 + max(1.0 / 1.0, 0.5 / 2.0)  # the latency, then v and ω braked together
+    assert path == pytest.approx(0.05 * t_stop, rel=1e-14)
+    with pytest.raises(kinsweep.Error, match="slip_speed"):
+        kinsweep.vehicle_braking_intervals(1.0, 0.5, slip_speed=-1.0)
+
+
 def test_ssch_distance_known_values():
     # Two capsules along x, 3 m apart between axes' ends, radii 0.5 and 0.25.
     a = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])

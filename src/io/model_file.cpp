@@ -202,7 +202,8 @@ void apply_vehicle_braking(const Reader& r, const YAML::Node& n, const std::stri
   if (!n) return;
   r.map(n, key,
         {"latency", "linear_deceleration", "angular_deceleration", "safety_factor", "linear_velocity_uncertainty",
-         "angular_velocity_uncertainty", "latency_linear_acceleration", "latency_angular_acceleration"});
+         "angular_velocity_uncertainty", "latency_linear_acceleration", "latency_angular_acceleration",
+         "slip_speed"});
   if (n["latency"]) b.latency = r.non_negative(n["latency"], Reader::join(key, "latency"));
   if (n["linear_deceleration"])
     b.linear_deceleration = r.positive(n["linear_deceleration"], Reader::join(key, "linear_deceleration"));
@@ -224,6 +225,7 @@ void apply_vehicle_braking(const Reader& r, const YAML::Node& n, const std::stri
   if (n["latency_angular_acceleration"])
     b.latency_angular_acceleration =
         r.non_negative(n["latency_angular_acceleration"], Reader::join(key, "latency_angular_acceleration"));
+  if (n["slip_speed"]) b.slip_speed = r.non_negative(n["slip_speed"], Reader::join(key, "slip_speed"));
 }
 
 /// Everything the file says about operations, braking and shapes, shared by the

@@ -80,6 +80,7 @@ void require_valid(const VehicleBraking& braking, const char* fn) {
   require_nonnegative(braking.angular_velocity_uncertainty, fn, "angular_velocity_uncertainty");
   require_nonnegative(braking.latency_linear_acceleration, fn, "latency_linear_acceleration");
   require_nonnegative(braking.latency_angular_acceleration, fn, "latency_angular_acceleration");
+  require_nonnegative(braking.slip_speed, fn, "slip_speed");
 }
 
 // The velocity uncertainties the brake starts from: the measurement's, and what the
@@ -204,15 +205,21 @@ bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking&
   // differs by at most A_ω·L²/2 and the position by A_v·L²/2 + V·A_ω·L³/3. A point at
   // ρ from the axis then differs by that plus the heading error times its distance from
   // the vehicle, at most ρ + max|s| + the position error (docs/braking.md).
+  //
+  // Slip slides the base without turning it: a translation of at most slip_speed times
+  // the time until (v, ω) reach 0, added to every point's deviation, forward or lifted.
   const double L = braking.latency;
   const double a_v = braking.latency_linear_acceleration, a_w = braking.latency_angular_acceleration;
-  if (a_v > 0.0 || a_w > 0.0) {
+  if (a_v > 0.0 || a_w > 0.0 || braking.slip_speed > 0.0) {
     const double v_max = std::abs(v) + dv;
     const double pos = 0.5 * a_v * L * L + v_max * a_w * L * L * L / 3.0;
     const double heading = 0.5 * a_w * L * L;
     const double s_max = std::max(std::abs(out.s.lo), std::abs(out.s.hi));
+    // t_b grows with |v| and |ω|: its largest value over the box is at the largest magnitudes.
+    const double t_stop = L + std::max(v_max / a_lin, (std::abs(omega) + dw) / a_ang);
+    const double slide = braking.slip_speed > 0.0 ? braking.slip_speed * t_stop : 0.0;
     out.deviation.heading = heading * (1.0 + kRoundingMargin);
-    out.deviation.path = (pos + heading * (s_max + pos)) * (1.0 + kRoundingMargin);
+    out.deviation.path = (pos + heading * (s_max + pos) + slide) * (1.0 + kRoundingMargin);
     if (!std::isfinite(out.deviation.path) || !std::isfinite(out.deviation.heading)) return false;
   }
   return true;

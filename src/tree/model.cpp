@@ -143,6 +143,7 @@ InputIndex ModelBuilder::add_input(const std::string& name, InputKind kind, cons
   nonneg(vehicle_braking.angular_velocity_uncertainty, "angular_velocity_uncertainty");
   nonneg(vehicle_braking.latency_linear_acceleration, "latency_linear_acceleration");
   nonneg(vehicle_braking.latency_angular_acceleration, "latency_angular_acceleration");
+  nonneg(vehicle_braking.slip_speed, "slip_speed");
   if (limits)
     require(std::isfinite(limits->lo) && std::isfinite(limits->hi) && limits->lo <= limits->hi, where + ": invalid limits");
   Input in;

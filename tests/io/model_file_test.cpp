@@ -81,6 +81,7 @@ void expect_same_model(const Model& a, const Model& b) {
     EXPECT_EQ(x.vehicle_braking.linear_deceleration, y.vehicle_braking.linear_deceleration);
     EXPECT_EQ(x.vehicle_braking.latency_linear_acceleration, y.vehicle_braking.latency_linear_acceleration);
     EXPECT_EQ(x.vehicle_braking.latency_angular_acceleration, y.vehicle_braking.latency_angular_acceleration);
+    EXPECT_EQ(x.vehicle_braking.slip_speed, y.vehicle_braking.slip_speed);
   }
   ASSERT_EQ(a.bodies().size(), b.bodies().size());
   for (std::size_t k = 0; k < a.bodies().size(); ++k) {
@@ -216,7 +217,7 @@ braking:
   latency: 0.01
   revolute: {deceleration: 3}
   prismatic: {deceleration: 0.5, latency: 0.02}
-  vehicle: {linear_deceleration: 0.7, latency_linear_acceleration: 0.4, latency_angular_acceleration: 0.6}
+  vehicle: {linear_deceleration: 0.7, latency_linear_acceleration: 0.4, latency_angular_acceleration: 0.6, slip_speed: 0.03}
   inputs: {wrist: {deceleration: 6}, drive: {angular_deceleration: 0.9}}
 safety_distance: 0.05
 pairs: {skip_adjacent: false, disable: [[base, tool]], allow: [[slider, finger]]}
@@ -233,13 +234,15 @@ pairs: {skip_adjacent: false, disable: [[base, tool]], allow: [[slider, finger]]
   o.vehicle_braking = {.latency = 0.01,
                        .linear_deceleration = 0.7,
                        .latency_linear_acceleration = 0.4,
-                       .latency_angular_acceleration = 0.6};
+                       .latency_angular_acceleration = 0.6,
+                       .slip_speed = 0.03};
   o.input_braking["wrist"] = {.latency = 0.01, .deceleration = 6};
   o.input_vehicle_braking["drive"] = {.latency = 0.01,
                                       .linear_deceleration = 0.7,
                                       .angular_deceleration = 0.9,
                                       .latency_linear_acceleration = 0.4,
-                                      .latency_angular_acceleration = 0.6};
+                                      .latency_angular_acceleration = 0.6,
+                                      .slip_speed = 0.03};
   ModelBuilder b = import_urdf(dir.path / "cart.urdf", o);
   b.set_safety_distance(0.05);
   PairFilter f;
@@ -253,6 +256,7 @@ pairs: {skip_adjacent: false, disable: [[base, tool]], allow: [[slider, finger]]
   EXPECT_EQ(input(loaded, "drive").vehicle_braking.angular_deceleration, 0.9);
   EXPECT_EQ(input(loaded, "drive").vehicle_braking.latency_linear_acceleration, 0.4);
   EXPECT_EQ(input(loaded, "drive").vehicle_braking.latency_angular_acceleration, 0.6);
+  EXPECT_EQ(input(loaded, "drive").vehicle_braking.slip_speed, 0.03);
   EXPECT_EQ(input(loaded, "wrist").braking.deceleration, 6.0);
   EXPECT_EQ(joint(loaded, "drive/vehicle").op->name(), "vehicle_circ_omni:3");
 }

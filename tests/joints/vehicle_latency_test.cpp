@@ -6,6 +6,7 @@
 // exact point-to-hull distance, and so do the lifted (inverse) motions of points of
 // the parent frame. Without the deviation terms, or without the widened
 // box, the same motions are caught outside: the samples reach the volume's boundary.
+// A base that also slides off its arcs (VehicleBraking::slip_speed) is covered the same way.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -79,9 +80,21 @@ Vec3 sample(const Pose& g, const Vec3& p, bool lifted) { return lifted ? place_i
 
 // One true motion of the point p (lifted: of the parent frame's point p, seen from the
 // vehicle): positions at random times, the end of the latency and standstill among them.
+// With slip, the base slides without turning: at a constant rate of up to slip_speed
+// (most draws at it) in a random direction of the parent frame, from the measurement
+// until (v, ω) reach 0, which is the farthest a slide within the bound gets by then.
 std::vector<Vec3> true_motion(std::mt19937_64& rng, const Case& c, double phi, const Vec3& p, int k, bool lifted) {
   const VehicleBraking& b = c.b;
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double slide_x = 0.0, slide_y = 0.0;  // the slide's velocity [m/s]
+  if (b.slip_speed > 0.0) {
+    const double rate = b.slip_speed * (k % 3 == 2 ? std::abs(unit(rng)) : 1.0), psi = M_PI * unit(rng);
+    slide_x = rate * std::cos(psi), slide_y = rate * std::sin(psi);
+  }
+  auto slid = [&](Pose g, double t) {
+    g.x += slide_x * t, g.y += slide_y * t;
+    return g;
+  };
   // The measurement's error: at the bounds for most draws, inside for the rest.
   auto err = [&](double bound) { return bound * (k % 3 == 2 ? unit(rng) : (unit(rng) < 0 ? -1.0 : 1.0)); };
   double v = c.v + err(b.linear_velocity_uncertainty), w = c.w + err(b.angular_velocity_uncertainty);
@@ -98,10 +111,10 @@ std::vector<Vec3> true_motion(std::mt19937_64& rng, const Case& c, double phi, c
       // deviations the test is about.
       drive(g, v + 0.5 * av * dt, w + 0.5 * aw * dt, dt, phi);
       v += av * dt, w += aw * dt;
-      if (rng() % 64 == 0) out.push_back(sample(g, p, lifted));
+      if (rng() % 64 == 0) out.push_back(sample(slid(g, (piece * steps + i + 1) * dt), p, lifted));
     }
   }
-  out.push_back(sample(g, p, lifted));
+  out.push_back(sample(slid(g, b.latency), p, lifted));
   // Circular braking from (v, w): the arc (v, w)·t_b/2, at the assumed brake or a
   // stronger one (a shorter part of it), sampled along it and at its end.
   const double a_lin = b.linear_deceleration / b.safety_factor, a_ang = b.angular_deceleration / b.safety_factor;
@@ -110,7 +123,8 @@ std::vector<Vec3> true_motion(std::mt19937_64& rng, const Case& c, double phi, c
   for (const double f : {uniform_real(rng, 0, 1), uniform_real(rng, 0, 1), 1.0}) {
     Pose h = start;
     drive(h, v, w, f * 0.5 * t_b, phi);
-    out.push_back(sample(h, p, lifted));
+    // The arc's share f of τ = t_b/2 is reached t_b·(1 − √(1 − f)) after the brake acts.
+    out.push_back(sample(slid(h, b.latency + t_b * (1.0 - std::sqrt(1.0 - f))), p, lifted));
   }
   return out;
 }
@@ -124,17 +138,25 @@ Vec3 draw_point(std::mt19937_64& rng, int i) {
   }
 }
 
-enum class Drop { Nothing, Deviation, Widening };
+enum class Drop { Nothing, Deviation, Widening, Slip };
 
+// slip_max > 0: every case's base slides at up to a slip_speed drawn in [0, slip_max]
+// (a third of them with no latency acceleration, where the slide is all the deviation).
 ContainmentStats latency_monte_carlo(const testing::LabelledOperation& oc, std::uint64_t seed, Drop drop, int cases,
-                                     bool lifted = false) {
+                                     bool lifted = false, double slip_max = 0.0, double* slack_share = nullptr) {
   const JointOperationPtr& op = oc.op;
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng(seed), slip_rng(seed + 77);
   ContainmentStats total;
   double slack_used = 0.0;
   for (int i = 0; i < cases; ++i) {
-    const Case c = draw_case(rng, i);
-    VehicleBrakingIntervals vb = vehicle_braking_intervals(c.v, c.w, c.b);
+    Case c = draw_case(rng, i);
+    if (slip_max > 0.0) {
+      c.b.slip_speed = uniform_real(slip_rng, 0.0, slip_max);
+      if (i % 3 == 0) c.b.latency_linear_acceleration = c.b.latency_angular_acceleration = 0.0;
+    }
+    VehicleBraking declared = c.b;
+    if (drop == Drop::Slip) declared.slip_speed = 0.0;
+    VehicleBrakingIntervals vb = vehicle_braking_intervals(c.v, c.w, declared);
     if (drop == Drop::Deviation) vb.deviation = {};
     if (drop == Drop::Widening) {
       VehicleBraking held = c.b;
@@ -165,8 +187,9 @@ ContainmentStats latency_monte_carlo(const testing::LabelledOperation& oc, std::
         }
     }
   }
-  std::printf("%s\n", total.summary(std::string(oc.label) + (lifted ? " lifted" : "")).c_str());
+  std::printf("%s\n", total.summary(std::string(oc.label) + (lifted ? " lifted" : "") + (slip_max > 0 ? " slipping" : "")).c_str());
   if (drop == Drop::Nothing) std::printf("  largest share of the latency slack a sample needs: %.3f\n", slack_used);
+  if (slack_share) *slack_share = slack_used;
   return total;
 }
 
@@ -198,6 +221,70 @@ TEST(VehicleLatencyAcceleration, DroppingTheDeviationOrTheWideningIsCaught) {
         latency_monte_carlo(testing::vehicle_operations()[i], 900 + i, Drop::Deviation, cases).violations;
     if (std::string(testing::vehicle_operations()[i].label).find("vehicle_x") == std::string::npos) EXPECT_GT(without_deviation, 0);
     EXPECT_GT(latency_monte_carlo(testing::vehicle_operations()[i], 900 + i, Drop::Widening, cases).violations, 0);
+  }
+}
+
+TEST(VehicleSlip, SlidingBaseStaysInsideEveryOperationsVolume) {
+  const int cases = testing::scaled(400, 60);
+  for (std::size_t i = 0; i < testing::vehicle_operations().size(); ++i) {
+    SCOPED_TRACE(testing::vehicle_operations()[i].label);
+    // A slide in a random direction reaches the boundary only where it points outwards, so
+    // few samples are near it; but some need all of the deviation's slack.
+    double share = 0.0;
+    const ContainmentStats st =
+        latency_monte_carlo(testing::vehicle_operations()[i], 1900 + i, Drop::Nothing, cases, false, 0.3, &share);
+    EXPECT_EQ(st.violations, 0);
+    EXPECT_GE(st.samples, 100000 * cases / 400);
+    EXPECT_GT(st.hit_rate(), 0.005);
+    EXPECT_GT(share, 0.99);
+    JointMotion probe;
+    if (!testing::vehicle_operations()[i].op->invert(probe)) continue;
+    const ContainmentStats lifted =
+        latency_monte_carlo(testing::vehicle_operations()[i], 1950 + i, Drop::Nothing, cases / 2, true, 0.3, &share);
+    EXPECT_EQ(lifted.violations, 0);
+    EXPECT_GT(lifted.hit_rate(), 0.005);
+    EXPECT_GT(share, 0.99);
+  }
+}
+
+TEST(VehicleSlip, UndeclaredSlipIsCaught) {
+  const int cases = testing::scaled(200, 60);
+  for (std::size_t i = 0; i < testing::vehicle_operations().size(); ++i) {
+    SCOPED_TRACE(testing::vehicle_operations()[i].label);
+    const std::int64_t outside =
+        latency_monte_carlo(testing::vehicle_operations()[i], 1900 + i, Drop::Slip, cases, false, 0.3).violations;
+    EXPECT_GT(outside, 0);
+  }
+}
+
+TEST(VehicleSlip, SlideAddsToThePathDeviation) {
+  VehicleBraking b;
+  b.latency = 0.1;
+  b.linear_deceleration = 1.0;
+  b.angular_deceleration = 2.0;
+  b.linear_velocity_uncertainty = 0.05;
+  b.angular_velocity_uncertainty = 0.02;
+  b.latency_linear_acceleration = 2.0;
+  b.latency_angular_acceleration = 3.0;
+  const VehicleBrakingIntervals held = vehicle_braking_intervals(1.0, 0.5, b);
+  b.slip_speed = 0.04;
+  const VehicleBrakingIntervals slid = vehicle_braking_intervals(1.0, 0.5, b);
+  EXPECT_EQ(slid.s.lo, held.s.lo);
+  EXPECT_EQ(slid.s.hi, held.s.hi);
+  EXPECT_EQ(slid.alpha.lo, held.alpha.lo);
+  EXPECT_EQ(slid.alpha.hi, held.alpha.hi);
+  EXPECT_EQ(slid.deviation.heading, held.deviation.heading);  // a slide does not turn the base
+  // The slide: slip_speed times the stop time, without its rounding margin.
+  EXPECT_NEAR(slid.deviation.path - held.deviation.path, 0.04 * vehicle_stop_time(1.0, 0.5, b), 1e-14);
+  // Alone, it is the whole deviation.
+  b.latency_linear_acceleration = b.latency_angular_acceleration = 0.0;
+  EXPECT_NEAR(vehicle_braking_intervals(1.0, 0.5, b).deviation.path, 0.04 * vehicle_stop_time(1.0, 0.5, b), 1e-14);
+  b.slip_speed = -0.01;
+  try {
+    vehicle_braking_intervals(1.0, 0.5, b);
+    ADD_FAILURE() << "a negative slip_speed was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("slip_speed"), std::string::npos) << e.what();
   }
 }
 

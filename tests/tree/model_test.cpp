@@ -117,6 +117,7 @@ TEST(Model, InvalidBrakingIsRefusedNamingTheInputAndParameter) {
   const std::vector<std::pair<const char*, VehicleBraking>> bad_vehicle = {
       {"latency_linear_acceleration", VehicleBraking{.latency_linear_acceleration = -1.0}},
       {"latency_angular_acceleration", VehicleBraking{.latency_angular_acceleration = nan}},
+      {"slip_speed", VehicleBraking{.slip_speed = -0.1}},
   };
   for (const auto& [parameter, braking] : bad_vehicle) {
     ModelBuilder b("world");

@@ -45,6 +45,11 @@ struct VehicleBraking {
   /// sweep (docs/braking.md#latency-acceleration-of-a-vehicle).
   double latency_linear_acceleration = 0.0;
   double latency_angular_acceleration = 0.0;
+  /// Bound [m/s] (>= 0) on the speed at which the base slides off the arc its (v, ω)
+  /// drive it on: side slip, wheel slip, from the measurement until (v, ω) reach 0. It
+  /// moves the base without turning it, so every point strays by at most slip_speed times
+  /// the stop time (docs/braking.md#slip). 0: the wheels hold.
+  double slip_speed = 0.0;
 };
 
 /// Interval of every position the joint can take from now until standstill, when
@@ -59,7 +64,7 @@ Interval braking_interval(double q, double v, const JointBraking& braking,
 /// Braking distance and heading-change intervals of a vehicle moving with linear
 /// velocity v [m/s] and yaw rate omega [rad/s], for eq. (21): every circular
 /// braking motion is λ·(s', α') with (s', α') in s × alpha. With latency accelerations
-/// the true path strays from those arcs by at most `deviation` (0 without them).
+/// or slip the true path strays from those arcs by at most `deviation` (0 without them).
 struct VehicleBrakingIntervals {
   Interval s;
   Interval alpha;
