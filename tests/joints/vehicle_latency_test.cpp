@@ -257,13 +257,17 @@ TEST(VehicleSlip, UndeclaredSlipIsCaught) {
   }
 }
 
+// A base braking from (1 m/s, 0.5 rad/s) after 0.1 s, (v, ω) held through the latency.
+VehicleBraking held_braking() {
+  return {.latency = 0.1,
+          .linear_deceleration = 1.0,
+          .angular_deceleration = 2.0,
+          .linear_velocity_uncertainty = 0.05,
+          .angular_velocity_uncertainty = 0.02};
+}
+
 TEST(VehicleSlip, SlideAddsToThePathDeviation) {
-  VehicleBraking b;
-  b.latency = 0.1;
-  b.linear_deceleration = 1.0;
-  b.angular_deceleration = 2.0;
-  b.linear_velocity_uncertainty = 0.05;
-  b.angular_velocity_uncertainty = 0.02;
+  VehicleBraking b = held_braking();
   b.latency_linear_acceleration = 2.0;
   b.latency_angular_acceleration = 3.0;
   const VehicleBrakingIntervals held = vehicle_braking_intervals(1.0, 0.5, b);
@@ -289,12 +293,7 @@ TEST(VehicleSlip, SlideAddsToThePathDeviation) {
 }
 
 TEST(VehicleLatencyAcceleration, IntervalsWidenAndDeviationsFollowTheBound) {
-  VehicleBraking b;
-  b.latency = 0.1;
-  b.linear_deceleration = 1.0;
-  b.angular_deceleration = 2.0;
-  b.linear_velocity_uncertainty = 0.05;
-  b.angular_velocity_uncertainty = 0.02;
+  VehicleBraking b = held_braking();
   const VehicleBrakingIntervals held = vehicle_braking_intervals(1.0, 0.5, b);
   EXPECT_EQ(held.deviation.path, 0.0);
   EXPECT_EQ(held.deviation.heading, 0.0);
