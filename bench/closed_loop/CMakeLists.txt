@@ -13,6 +13,10 @@ if(KINSWEEP_BUILD_TESTS)
   add_test(NAME closed_loop_small_noise COMMAND kinsweep_closed_loop --robot justin_like --small --noise 1
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(closed_loop_small_noise PROPERTIES TIMEOUT 120)
+  # Only the base drives, its wheels slipping at the declared 0.05 m/s: still no contact.
+  add_test(NAME closed_loop_small_base_slip COMMAND kinsweep_closed_loop --robot justin_like --small --base-only
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(closed_loop_small_base_slip PROPERTIES TIMEOUT 120)
   # The Panda's encoders: errors at the bound every cycle, then quantised readings.
   add_test(NAME closed_loop_small_panda_noise_bound
            COMMAND kinsweep_closed_loop --small --noise 1 --noise-kind bound WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -7,7 +7,7 @@
 //   kinsweep_closed_loop [--robot panda|justin_like] [--small] [--episodes N] [--duration S]
 //                        [--seed S] [--model FILE] [--mjcf FILE] [--csv FILE] [--sensitivity a,b,...]
 //                        [--noise K] [--noise-kind uniform|bound|quantised] [--scaling-full-cycles]
-//                        [--scaling-budget-us B]
+//                        [--scaling-budget-us B] [--slip S] [--base-only]
 //
 // --robot: the Panda (default, panda_scene.yaml/.xml) or the Justin-class model with its
 // planar base as a velocity-controlled, non-holonomic vehicle (justin_scene.yaml/.xml): in
@@ -28,9 +28,15 @@
 // (SpeedScalingOptions::ramp off), for a side-by-side run against the ramp's pair checks.
 // --scaling-budget-us: the query's wall-clock budget (default 700 µs: the 1 ms period less a
 // cycle near its worst).
+// --slip S: the base slides sideways at up to S m/s while it moves (wheel slip; default: the
+// vehicle's declared slip_speed, 0.05 m/s in justin_scene.yaml; 0 for an ideal base): per
+// episode one side, per 250 ms a speed drawn in [S/2, S], reached at 0.5 m/s² and faded out
+// as the base comes to rest. Beyond the declared speed the contacts are reported, not failed.
+// --base-only: the arm's joints hold their start posture and only the base drives, so that
+// stops come from the base's own motion (where its braking and slip matter most).
 // --csv: one line per episode and run. Exit 1 when an episode with the monitor, a real
 // deceleration of at least the configured one over the safety factor and noise within the
-// declared uncertainty (K <= 1) touches anything,
+// declared uncertainty (K <= 1) and slip within the declared (S <= slip_speed) touches anything,
 // when the drive accelerated beyond the braking model's latency acceleration (the base:
 // beyond the vehicle's latency accelerations), or when the
 // run proves nothing (no contact without the monitor, or no stop); 2 on an input error or
@@ -298,6 +304,13 @@ class Loop {
   void set_scaling_ramp(bool ramp) { scaling_.ramp = ramp; }
   /// The speed-scaling query's wall-clock budget [us] (kScalingBudgetUs by default).
   void set_scaling_budget(double us) { scaling_.budget_us = us; }
+  /// The base's sideways slide while it moves: up to `speed` [m/s], drawn from `seed`.
+  void set_slip(double speed, std::uint64_t seed) {
+    slip_ = speed;
+    slip_seed_ = seed;
+  }
+  /// Only the base drives; the arm's joints are commanded to rest.
+  void set_base_only(bool on) { base_only_ = on; }
   double scaling_budget() const { return scaling_.budget_us; }
   /// Wall-clock times of the monitor's cycles so far [us] (up to the reserved count).
   std::vector<double>& cycle_us() { return cycle_us_; }
@@ -352,6 +365,11 @@ class Loop {
     mj_resetData(sim_, d_);
     std::mt19937_64 noise_rng(noise_seed_ * 1000003ULL + 7919ULL * static_cast<std::uint64_t>(e.index) + 1ULL);
     std::uniform_real_distribution<double> unit_noise(-1.0, 1.0);
+    // The base's sideways slide: one side per episode, a speed in [S/2, S] per 250 ms; the
+    // same draws in every run of an episode.
+    std::mt19937_64 slip_rng(slip_seed_ * 1000033ULL + 104729ULL * static_cast<std::uint64_t>(e.index) + 3ULL);
+    const double slip_side = slip_rng() % 2 ? 1.0 : -1.0;
+    double slide = 0.0, slide_target = 0.0;
     sws_.reset();
     double scale = 1.0;  // λ of the drive's command (1 without speed scaling)
     for (int i = 0; i < n_; ++i) d_->qpos[qadr_[i]] = e.q_start[i];
@@ -485,7 +503,7 @@ class Loop {
       }
       if (nb_ > 0) {
         // The base's next (v, ω), then the slides' and hinge's accelerations that realise it
-        // without side slip (MuJoCo's Euler moves the pose with the new velocities).
+        // with the slip's sideways slide (MuJoCo's Euler moves the pose with the new velocities).
         const double v = base_v(), w = base_w();
         double v_next, w_next;
         if (brake_now) {
@@ -497,8 +515,14 @@ class Loop {
           w_next = w + std::clamp(scale * vw[1] - w, -base_decel_[1] * kDt, base_decel_[1] * kDt);
         }
         const double yaw_next = d_->qpos[base_qadr_[2]] + kDt * w_next;
-        qacc[0] = (v_next * std::cos(yaw_next) - d_->qvel[0]) / kDt;
-        qacc[1] = (v_next * std::sin(yaw_next) - d_->qvel[1]) / kDt;
+        // Slip: a slide across the heading while the base moves, smooth so that it does not
+        // jolt the arms: toward each draw at 0.5 m/s², and faded out below 0.1 m/s and
+        // 0.1 rad/s, so a standing base holds (the model's assumption).
+        if (k % 250 == 0) slide_target = slip_side * slip_ * std::uniform_real_distribution<double>(0.5, 1.0)(slip_rng);
+        slide += std::clamp(slide_target - slide, -0.5 * kDt, 0.5 * kDt);
+        const double lateral = slide * std::min(1.0, std::max(std::abs(v_next) / 0.1, std::abs(w_next) / 0.1));
+        qacc[0] = (v_next * std::cos(yaw_next) - lateral * std::sin(yaw_next) - d_->qvel[0]) / kDt;
+        qacc[1] = (v_next * std::sin(yaw_next) + lateral * std::cos(yaw_next) - d_->qvel[1]) / kDt;
         qacc[2] = (w_next - d_->qvel[2]) / kDt;
       }
       if (!brake_now) {
@@ -537,7 +561,9 @@ class Loop {
   double command(const Episode& e, int i, double t) const {
     const double q = d_->qpos[qadr_[i]];
     double v_cmd;
-    if (e.kind == Kind::Random) {
+    if (base_only_) {
+      v_cmd = 0.0;
+    } else if (e.kind == Kind::Random) {
       const std::size_t seg = std::min(e.random_velocity.size() - 1, static_cast<std::size_t>(t / e.segment_s));
       v_cmd = e.random_velocity[seg][i];
     } else {
@@ -645,6 +671,9 @@ class Loop {
   double safety_factor_ = 1.0;
   double noise_ = 0.0;  // --noise
   NoiseKind noise_kind_ = NoiseKind::Uniform;
+  double slip_ = 0.0;  // --slip [m/s]
+  std::uint64_t slip_seed_ = 1;
+  bool base_only_ = false;  // --base-only
   // The value read for a true `x`, at most `bound` off (`unit`: a uniform draw in [-1, 1]).
   double measure(double x, double bound, double unit) const {
     if (!(bound > 0.0)) return x;
@@ -796,6 +825,8 @@ int main(int argc, char** argv) {
   std::string noise_kind_name = "uniform";
   bool scaling_full_cycles = false;
   double scaling_budget_us = kScalingBudgetUs;
+  double slip = -1.0;  // < 0: the model's declared slip_speed
+  bool base_only = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto value = [&]() -> std::string {
@@ -831,6 +862,11 @@ int main(int argc, char** argv) {
     else if (arg == "--scaling-budget-us") {
       scaling_budget_us = std::stod(value());
       if (!(scaling_budget_us > 0.0)) fail("--scaling-budget-us must be > 0");
+    }
+    else if (arg == "--base-only") base_only = true;
+    else if (arg == "--slip") {
+      slip = std::stod(value());
+      if (!(slip >= 0.0) || !std::isfinite(slip)) fail("--slip must be a finite number >= 0");
     }
     else fail("unknown option " + arg);
   }
@@ -887,8 +923,17 @@ int main(int argc, char** argv) {
       fail("the vehicle's latency accelerations do not cover the drive's acceleration during the latency");
   }
 
+  double declared_slip = 0.0;
+  if (has_base) declared_slip = model.inputs()[model.find_input(robot.vehicle)].vehicle_braking.slip_speed;
+  if (slip < 0.0) slip = declared_slip;
+  if (!has_base && slip > 0.0) fail("--slip: the robot has no base");
+  if (!has_base && base_only) fail("--base-only: the robot has no base");
+  const bool slip_declared = slip <= declared_slip * (1.0 + 1e-12);
+
   Loop loop(robot, model, sim, limits);
   loop.set_noise(noise, noise_kind, seed);
+  loop.set_slip(slip, seed);
+  loop.set_base_only(base_only);
   loop.set_scaling_ramp(!scaling_full_cycles);
   loop.set_scaling_budget(scaling_budget_us);
   {
@@ -1017,7 +1062,7 @@ int main(int argc, char** argv) {
       row.max_base_accel = std::max(row.max_base_accel, r.max_base_accel);
       row.max_base_yaw_accel = std::max(row.max_base_yaw_accel, r.max_base_yaw_accel);
       row.path += r.path_rad;
-      if (r.contact && scale * safety_factor >= 1.0 - 1e-12 && noise <= 1.0) {
+      if (r.contact && scale * safety_factor >= 1.0 - 1e-12 && noise <= 1.0 && slip_declared) {
         ++failures;
         std::fprintf(stderr, "CONTACT with the monitor: episode %d (%s), real deceleration %g of configured, t = %.3f s\n",
                      eps[i].index, kind_name(eps[i].kind), scale, r.t_contact);
@@ -1076,7 +1121,7 @@ int main(int argc, char** argv) {
       row.full_cycles += r.query_full_cycles;
       row.pair_checks += r.query_pair_checks;
       row.path_scaled += r.path_rad;
-      if (r.contact && scale * safety_factor >= 1.0 - 1e-12) {
+      if (r.contact && scale * safety_factor >= 1.0 - 1e-12 && slip_declared) {
         ++failures;
         std::fprintf(stderr, "CONTACT with the monitor and speed scaling: episode %d (%s), real deceleration %g of "
                              "configured, t = %.3f s\n",
@@ -1206,6 +1251,9 @@ int main(int argc, char** argv) {
                 nominal.max_base_accel, nominal.max_base_yaw_accel, vb.linear_deceleration, vb.angular_deceleration,
                 vb.latency_linear_acceleration, vb.latency_angular_acceleration, vb.linear_velocity_uncertainty,
                 vb.angular_velocity_uncertainty);
+    std::printf("base slip: slides sideways at up to %g m/s while moving (the model declares slip_speed %g m/s%s)%s\n",
+                slip, vb.slip_speed, slip_declared ? "" : ": beyond it, contacts are reported, not failed",
+                base_only ? "; only the base drives, the arm holds its start posture" : "");
   }
   const std::vector<double>& cyc = nominal_cycles_us;
   std::printf("monitor cycle (wall clock, shared machine): median %.1f us, p99 %.1f us, max %.1f us over %zu cycles\n",

@@ -27,13 +27,14 @@ safety_distance: 0.02
 # the driver may still accelerate at its limits: the joints' by latency_acceleration (8 =
 # the largest joint acceleration limit, which equal the decelerations), the base's by its
 # latency accelerations (1.0 m/s^2 and 1.5 rad/s^2). The base's (v, w) are MuJoCo's, exact.
+# Its wheels slip: it may slide sideways at up to 0.05 m/s until it stands (slip_speed).
 braking:
   latency: 0.004
   safety_factor: 2
   latency_acceleration: 8.0
   revolute: {deceleration: 8.0, position_uncertainty: 0.001, velocity_uncertainty: 0.01}
   vehicle: {linear_deceleration: 1.0, angular_deceleration: 1.5,
-            latency_linear_acceleration: 1.0, latency_angular_acceleration: 1.5}
+            latency_linear_acceleration: 1.0, latency_angular_acceleration: 1.5, slip_speed: 0.05}
   inputs:
     torso_j1: {deceleration: 4.0}
 
