@@ -92,6 +92,13 @@ double angular_spread(const VehicleBraking& b) {
   return b.angular_velocity_uncertainty + b.latency_angular_acceleration * b.latency;
 }
 
+// The latest time (v, ω) reach 0 after the measurement, over the box the brake may start
+// from: t_b grows with |v| and |ω|, so its largest value is at the largest magnitudes.
+double latest_standstill(double v, double omega, const VehicleBraking& b) {
+  const double a_lin = b.linear_deceleration / b.safety_factor, a_ang = b.angular_deceleration / b.safety_factor;
+  return b.latency + std::max((std::abs(v) + linear_spread(b)) / a_lin, (std::abs(omega) + angular_spread(b)) / a_ang);
+}
+
 }  // namespace
 
 Interval braking_interval(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits) {
@@ -215,9 +222,7 @@ bool try_vehicle_braking_intervals(double v, double omega, const VehicleBraking&
     const double pos = 0.5 * a_v * L * L + v_max * a_w * L * L * L / 3.0;
     const double heading = 0.5 * a_w * L * L;
     const double s_max = std::max(std::abs(out.s.lo), std::abs(out.s.hi));
-    // t_b grows with |v| and |ω|: its largest value over the box is at the largest magnitudes.
-    const double t_stop = L + std::max(v_max / a_lin, (std::abs(omega) + dw) / a_ang);
-    const double slide = braking.slip_speed > 0.0 ? braking.slip_speed * t_stop : 0.0;
+    const double slide = braking.slip_speed * latest_standstill(v, omega, braking);
     out.deviation.heading = heading * (1.0 + kRoundingMargin);
     out.deviation.path = (pos + heading * (s_max + pos) + slide) * (1.0 + kRoundingMargin);
     if (!std::isfinite(out.deviation.path) || !std::isfinite(out.deviation.heading)) return false;
@@ -246,12 +251,7 @@ double vehicle_stop_time(double v, double omega, const VehicleBraking& braking) 
   require_finite(v, fn, "linear_velocity");
   require_finite(omega, fn, "angular_velocity");
   require_valid(braking, fn);
-  const double a_lin = braking.linear_deceleration / braking.safety_factor;
-  const double a_ang = braking.angular_deceleration / braking.safety_factor;
-  // t_b is increasing in |v| and |ω|: its maximum over the box is at the largest magnitudes.
-  const double t_b = std::max((std::abs(v) + linear_spread(braking)) / a_lin,
-                              (std::abs(omega) + angular_spread(braking)) / a_ang);
-  const double t = braking.latency + t_b;
+  const double t = latest_standstill(v, omega, braking);
   if (!std::isfinite(t)) fail(fn, "linear_velocity", "small enough for a finite stop time", v);
   return t + kRoundingMargin * t;
 }
