@@ -20,6 +20,15 @@ constexpr double kPi = std::numbers::pi;
 
 bool finite_nonempty(const Interval& r) { return std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi; }
 
+// The 1-DOF part of a state of make_state_space(): the whole RealVector state, or the
+// compound's component after its `planar` SE2 ones. State: ob::State or const ob::State.
+template <class State>
+auto* one_dof_part(State* state, std::size_t planar) {
+  using Real = ob::RealVectorStateSpace::StateType;
+  if (planar == 0) return state->template as<Real>();
+  return state->template as<ob::CompoundStateSpace::StateType>()->template as<Real>(static_cast<unsigned int>(planar));
+}
+
 }  // namespace
 
 PlanningSpace::PlanningSpace(const Model& model, std::vector<std::string> planned, std::vector<double> q_fixed,
@@ -124,20 +133,15 @@ ob::StateSpacePtr PlanningSpace::make_state_space() const {
 void PlanningSpace::configuration(const ob::State* state, std::span<double> q) const {
   require(q.size() == q_fixed_.size(), "PlanningSpace::configuration: output of wrong size");
   std::copy(q_fixed_.begin(), q_fixed_.end(), q.begin());
-  if (!has_planar()) {
-    const double* x = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    for (std::size_t d = 0; d < one_dof_.size(); ++d) q[one_dof_[d]] = x[d];
-    return;
-  }
-  const auto* c = state->as<ob::CompoundStateSpace::StateType>();
   for (std::size_t p = 0; p < planar_.size(); ++p) {
-    const auto* se2 = c->as<ob::SE2StateSpace::StateType>(static_cast<unsigned int>(p));
+    const auto* se2 = state->as<ob::CompoundStateSpace::StateType>()->as<ob::SE2StateSpace::StateType>(
+        static_cast<unsigned int>(p));
     q[planar_[p]] = se2->getX();
     q[planar_[p] + 1] = se2->getY();
     q[planar_[p] + 2] = se2->getYaw();
   }
   if (one_dof_.empty()) return;
-  const double* x = c->as<ob::RealVectorStateSpace::StateType>(static_cast<unsigned int>(planar_.size()))->values;
+  const double* x = one_dof_part(state, planar_.size())->values;
   for (std::size_t d = 0; d < one_dof_.size(); ++d) q[one_dof_[d]] = x[d];
 }
 
@@ -160,20 +164,15 @@ void PlanningSpace::motion(const ob::State* s1, const ob::State* s2, std::span<d
 
 void PlanningSpace::to_state(std::span<const double> q, ob::State* state) const {
   require(q.size() == q_fixed_.size(), "PlanningSpace::to_state: configuration of wrong size");
-  double* x = nullptr;
-  if (!has_planar()) {
-    x = state->as<ob::RealVectorStateSpace::StateType>()->values;
-  } else {
-    auto* c = state->as<ob::CompoundStateSpace::StateType>();
-    for (std::size_t p = 0; p < planar_.size(); ++p) {
-      auto* se2 = c->as<ob::SE2StateSpace::StateType>(static_cast<unsigned int>(p));
-      se2->setXY(q[planar_[p]], q[planar_[p] + 1]);
-      // remainder() maps into [-π, π]; the rotation is the same.
-      se2->setYaw(std::remainder(q[planar_[p] + 2], 2.0 * kPi));
-    }
-    if (one_dof_.empty()) return;
-    x = c->as<ob::RealVectorStateSpace::StateType>(static_cast<unsigned int>(planar_.size()))->values;
+  for (std::size_t p = 0; p < planar_.size(); ++p) {
+    auto* se2 = state->as<ob::CompoundStateSpace::StateType>()->as<ob::SE2StateSpace::StateType>(
+        static_cast<unsigned int>(p));
+    se2->setXY(q[planar_[p]], q[planar_[p] + 1]);
+    // remainder() maps into [-π, π]; the rotation is the same.
+    se2->setYaw(std::remainder(q[planar_[p] + 2], 2.0 * kPi));
   }
+  if (one_dof_.empty()) return;
+  double* x = one_dof_part(state, planar_.size())->values;
   for (std::size_t d = 0; d < one_dof_.size(); ++d) x[d] = q[one_dof_[d]];
 }
 

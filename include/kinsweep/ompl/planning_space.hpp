@@ -27,7 +27,7 @@ class PlanningSpace {
  public:
   /// `planned`: names of 1-DOF inputs with limits, and of planar inputs with an entry in
   /// `planar`, in the order of the OMPL coordinates; empty: every 1-DOF input of the model
-  /// and every planar input `planar` bounds. `q_fixed`: a configuration vector
+  /// and every planar input that `planar` bounds. `q_fixed`: a configuration vector
   /// (configuration_size, batch.hpp) whose other coordinates are held; empty: zeros.
   /// Throws Error naming the input for an unknown, repeated, floating, unlimited or
   /// unbounded input, for bounds of an input that is not planned or not planar, for empty
