@@ -879,6 +879,7 @@ int main(int argc, char** argv) {
   if (model_path.empty()) model_path = robot.model_path;
   if (mjcf_path.empty()) mjcf_path = robot.mjcf_path;
   const bool has_base = !robot.vehicle.empty();
+  double declared_slip = 0.0;  // the vehicle's slip_speed
 
   kinsweep::Model model = [&] {
     try {
@@ -914,6 +915,7 @@ int main(int argc, char** argv) {
     if (veh < 0) fail("no vehicle input " + robot.vehicle + " in " + model_path);
     const kinsweep::VehicleBraking& vb = model.inputs()[veh].vehicle_braking;
     safety_factor = vb.safety_factor;
+    declared_slip = vb.slip_speed;
     if (vb.latency + 1e-12 < kDt + kActuatorLatency) fail("the vehicle's braking latency is shorter than cycle + actuator");
     const bool accelerations = vb.latency_linear_acceleration + 1e-12 >= vb.linear_deceleration &&
                                vb.latency_angular_acceleration + 1e-12 >= vb.angular_deceleration;
@@ -923,8 +925,6 @@ int main(int argc, char** argv) {
       fail("the vehicle's latency accelerations do not cover the drive's acceleration during the latency");
   }
 
-  double declared_slip = 0.0;
-  if (has_base) declared_slip = model.inputs()[model.find_input(robot.vehicle)].vehicle_braking.slip_speed;
   if (slip < 0.0) slip = declared_slip;
   if (!has_base && slip > 0.0) fail("--slip: the robot has no base");
   if (!has_base && base_only) fail("--base-only: the robot has no base");
