@@ -71,6 +71,17 @@ double max_displacement(double u, double latency, double latency_acceleration, d
   return std::max(0.0, p + v_pos * v_pos / (2.0 * a));
 }
 
+// max_displacement()'s derivative in u; false at the kink where the reach leaves 0.
+bool max_displacement_slope(double u, double latency, double latency_acceleration, double a, double& slope) {
+  const double p = u * latency + 0.5 * latency_acceleration * latency * latency;
+  const double v = u + latency_acceleration * latency;
+  const double v_pos = std::max(0.0, v);
+  const double inner = p + v_pos * v_pos / (2.0 * a);
+  const double grows = latency + v_pos / a;  // the inner term's slope
+  slope = inner > 0.0 ? grows : 0.0;
+  return inner != 0.0 || grows == 0.0;
+}
+
 void require_valid(const VehicleBraking& braking, const char* fn) {
   require_nonnegative(braking.latency, fn, "latency");
   require_positive(braking.linear_deceleration, fn, "linear_deceleration");
@@ -153,6 +164,42 @@ bool try_braking_interval(double q, double v, const JointBraking& braking, const
   }
   out = x;
   return true;
+}
+
+bool braking_interval_derivative(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits,
+                                 BrakingIntervalDerivative& out) noexcept {
+  // try_braking_interval() term by term: x.hi = q + dq + d_hi(v + Δv) widened by
+  // kRoundingMargin·(|q| + dq + d_hi), x.lo the mirror image, then the limits.
+  const double a = braking.deceleration / braking.safety_factor;
+  const double dq = braking.position_uncertainty;
+  const double u_hi = v + braking.velocity_uncertainty, u_lo = v - braking.velocity_uncertainty;
+  double s_hi = 0.0, s_lo = 0.0;
+  bool smooth = max_displacement_slope(u_hi, braking.latency, braking.latency_acceleration, a, s_hi);
+  smooth = max_displacement_slope(-u_lo, braking.latency, braking.latency_acceleration, a, s_lo) && smooth;
+  const double d_hi = max_displacement(u_hi, braking.latency, braking.latency_acceleration, a);
+  const double d_lo = max_displacement(-u_lo, braking.latency, braking.latency_acceleration, a);
+  const double sign_q = q > 0.0 ? 1.0 : q < 0.0 ? -1.0 : 0.0;
+  const double m_hi = dq + d_hi > 0.0 ? kRoundingMargin : 0.0, m_lo = dq + d_lo > 0.0 ? kRoundingMargin : 0.0;
+  out.hi_q = 1.0 + m_hi * sign_q;
+  out.hi_v = (1.0 + m_hi) * s_hi;
+  out.lo_q = 1.0 - m_lo * sign_q;
+  out.lo_v = (1.0 + m_lo) * s_lo;  // d_lo grows as −u_lo does
+  Interval x;
+  if (!try_braking_interval(q, v, braking, std::nullopt, x)) return false;
+  if (limits) {
+    const auto held = [&](double& d_q, double& d_v) { d_q = 0.0, d_v = 0.0; };
+    if (x.hi < limits->lo) {
+      held(out.hi_q, out.hi_v);
+    } else if (x.lo > limits->hi) {
+      held(out.lo_q, out.lo_v);
+    } else {
+      if (x.lo < limits->lo) held(out.lo_q, out.lo_v);
+      if (x.hi > limits->hi) held(out.hi_q, out.hi_v);
+      if (x.lo == limits->lo || x.hi == limits->hi) smooth = false;
+    }
+    if (x.hi == limits->lo || x.lo == limits->hi) smooth = false;
+  }
+  return smooth;
 }
 
 VehicleBrakingIntervals vehicle_braking_intervals(double v, double omega, const VehicleBraking& braking) {

@@ -61,6 +61,20 @@ struct VehicleBraking {
 Interval braking_interval(double q, double v, const JointBraking& braking,
                           const std::optional<Interval>& limits = std::nullopt);
 
+/// The derivatives of braking_interval()'s ends in the position q and the velocity v.
+struct BrakingIntervalDerivative {
+  double lo_q = 0.0, lo_v = 0.0;  ///< ∂lo/∂q, ∂lo/∂v
+  double hi_q = 0.0, hi_v = 0.0;  ///< ∂hi/∂q, ∂hi/∂v
+};
+
+/// braking_interval()'s derivatives at (q, v), for the swept-distance Jacobians
+/// (docs/jacobians.md#swept-distances). False where an end has a kink: a reach that
+/// starts to grow from 0 (a joint at rest with no velocity uncertainty), or an end at a
+/// limit; `out` then holds the derivatives of one side. Same preconditions as
+/// try_braking_interval(); never throws.
+bool braking_interval_derivative(double q, double v, const JointBraking& braking, const std::optional<Interval>& limits,
+                                 BrakingIntervalDerivative& out) noexcept;
+
 /// Braking distance and heading-change intervals of a vehicle moving with linear
 /// velocity v [m/s] and yaw rate omega [rad/s], for eq. (21): every circular
 /// braking motion is λ·(s', α') with (s', α') in s × alpha. With latency accelerations
