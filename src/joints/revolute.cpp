@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/simd/point_kernels.hpp"
@@ -28,6 +29,27 @@ int checked_subarcs(int max_subarcs, const char* op) {
 
 namespace detail {
 
+// A value and its derivative with respect to the interval's width: the planners below
+// run on it to give the slopes of their coefficients (differentiate()), and on double
+// for the cycle.
+struct Slope {
+  double v = 0.0, d = 0.0;
+};
+inline Slope operator+(Slope x, Slope y) { return {x.v + y.v, x.d + y.d}; }
+inline Slope operator-(Slope x, Slope y) { return {x.v - y.v, x.d - y.d}; }
+inline Slope operator-(Slope x) { return {-x.v, -x.d}; }
+inline Slope operator*(Slope x, Slope y) { return {x.v * y.v, x.d * y.v + x.v * y.d}; }
+inline Slope operator*(double c, Slope x) { return {c * x.v, c * x.d}; }
+inline Slope operator*(Slope x, double c) { return {x.v * c, x.d * c}; }
+inline Slope operator/(Slope x, double c) { return {x.v / c, x.d / c}; }
+inline Slope operator/(Slope x, Slope y) { return {x.v / y.v, (x.d * y.v - x.v * y.d) / (y.v * y.v)}; }
+inline Slope cos(Slope x) { return {std::cos(x.v), -std::sin(x.v) * x.d}; }
+inline Slope sin(Slope x) { return {std::sin(x.v), std::cos(x.v) * x.d}; }
+inline double value(double x) { return x; }
+inline double value(Slope x) { return x.v; }
+inline double slope(double) { return 0.0; }
+inline double slope(Slope x) { return x.d; }
+
 // Every output point is c + A_i·e1 + B_i·e2 with coefficients that depend only on the
 // interval, and the radius is factor·ρ. With c = (a·p)a, e1 = p − c and e2 = a × p, that
 // point is the linear map M_i·p, M_i = A_i·I + (1 − A_i)·aaᵀ + B_i·[a]×, so an ArcPlan
@@ -37,6 +59,8 @@ struct ArcPlan {
   enum class Kind { Point, Arc, Ball } kind = Kind::Point;
   int count = 0;
   double a[kMax], b[kMax];
+  double da[kMax], db[kMax];  // their derivatives in the width (planned with slopes only)
+  double dfactor = 0.0;       // factor's
   Mat3 m[kMax];             // M_i, or X.linear()·M_i when bound with a transform X
   Vec3 t = Vec3::Zero();    // X.translation()
   Mat3 R = Mat3::Identity();  // X.linear()
@@ -46,10 +70,19 @@ struct ArcPlan {
 
   // Coefficients of the point at angle θ scaled by `radial`, plus `tangential` times the
   // tangent there (both in units of ρ).
-  void add(double theta, double radial, double tangential) {
-    const double co = std::cos(theta), si = std::sin(theta);
+  // On Slope arguments also their derivatives da, db: ∂a/∂θ = −b, ∂b/∂θ = a.
+  template <class Theta, class Radial, class Tangential>
+  void add(Theta theta, Radial radial_s, Tangential tangential_s) {
+    const double radial = value(radial_s), tangential = value(tangential_s);
+    const double co = std::cos(value(theta)), si = std::sin(value(theta));
     a[count] = radial * co - tangential * si;
     b[count] = radial * si + tangential * co;
+    if constexpr (!std::is_same_v<Theta, double> || !std::is_same_v<Radial, double> || !std::is_same_v<Tangential, double>) {
+      da[count] = slope(radial_s) * co - slope(tangential_s) * si - slope(theta) * b[count];
+      db[count] = slope(radial_s) * si + slope(tangential_s) * co + slope(theta) * a[count];
+    } else {
+      da[count] = db[count] = 0.0;  // the cycle's plan: no slopes
+    }
     ++count;
     flops += 8;
   }
@@ -130,13 +163,16 @@ struct ArcPlan {
 namespace {
 
 using detail::ArcPlan;
+using detail::Slope;
 
 // Shared planner: trivial cases, sub-arc split and capacity fallback. `arc(plan, θ0, ψ)`
 // adds the SSCH points of the sub-arc [θ0, θ0 + 2ψ] (ψ <= π/2); `radius(ψ)` is its radius
-// in units of ρ (the same for every sub-arc).
+// in units of ρ (the same for every sub-arc). Both take double, or Slope when `slopes`:
+// then the plan also holds the coefficients' derivatives in the width.
 // `radius_flops`: what `radius` costs.
 template <class ArcFn, class RadiusFn>
-void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, double radius_flops, ArcPlan& plan) {
+void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, double radius_flops, ArcPlan& plan,
+              bool slopes = false) {
   double lo = std::min(q.lo, q.hi);
   const double width = std::max(q.lo, q.hi) - lo;
   plan.flops = 1;
@@ -158,16 +194,25 @@ void plan_arc(int max_subarcs, const Interval& q, ArcFn arc, RadiusFn radius, do
   }
   plan.kind = ArcPlan::Kind::Arc;
   const double psi = std::min(width, kTwoPi) / (2.0 * k);
-  for (int j = 0; j < k; ++j) arc(plan, lo + 2.0 * psi * j, psi);
-  plan.factor = radius(psi);
+  if (slopes) {
+    // ψ grows with the width up to the full circle; θ0 = lo + 2ψj with it.
+    const double dpsi = width < kTwoPi ? 1.0 / (2.0 * k) : 0.0;
+    for (int j = 0; j < k; ++j) arc(plan, Slope{lo + 2.0 * psi * j, 2.0 * dpsi * j}, Slope{psi, dpsi});
+    const Slope f = radius(Slope{psi, dpsi});
+    plan.factor = f.v;
+    plan.dfactor = f.d;
+  } else {
+    for (int j = 0; j < k; ++j) arc(plan, lo + 2.0 * psi * j, psi);
+    plan.factor = radius(psi);
+  }
   plan.flops += 2 + 3.0 * k + radius_flops;  // ψ; θ0 per sub-arc
 }
 
 // plan_arc, then the maps of the points for `axis` (and X_parent_joint when given).
 template <class ArcFn, class RadiusFn>
 void plan_arc(const Vec3& axis, const Isometry* X_parent_joint, int max_subarcs, const Interval& q, ArcFn arc,
-              RadiusFn radius, double radius_flops, ArcPlan& plan) {
-  plan_arc(max_subarcs, q, arc, radius, radius_flops, plan);
+              RadiusFn radius, double radius_flops, ArcPlan& plan, bool slopes) {
+  plan_arc(max_subarcs, q, arc, radius, radius_flops, plan, slopes);
   plan.bind(axis, X_parent_joint);
 }
 
@@ -184,14 +229,19 @@ int revolute_subarcs(double width) {
 Circ1::Circ1(const Vec3& axis_joint, int max_subarcs)
     : axis_(checked_unit_axis(axis_joint, "circ1")), max_subarcs_(checked_subarcs(max_subarcs, "circ1")) {}
 
-void Circ1::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
+void Circ1::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint, bool slopes) const {
   plan_arc(
       axis_, X_parent_joint, max_subarcs_, q,
-      [](ArcPlan& pl, double theta0, double psi) {
-        pl.add(theta0 + psi, std::cos(psi), 0.0);  // chord midpoint
+      [](ArcPlan& pl, auto theta0, auto psi) {
+        using std::cos;
+        pl.add(theta0 + psi, cos(psi), 0.0);  // chord midpoint
         pl.flops += 2;
       },
-      [](double psi) { return std::sin(psi); }, 1, plan);
+      [](auto psi) {
+        using std::sin;
+        return sin(psi);
+      },
+      1, plan, slopes);
 }
 
 // ---- Circ2 -------------------------------------------------------------------------
@@ -201,21 +251,23 @@ Circ2::Circ2(const Vec3& axis_joint, int max_subarcs)
       max_subarcs_(checked_subarcs(max_subarcs, "circ2")),
       one_point_(std::make_shared<Circ1>(axis_, 1)) {}
 
-void Circ2::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
+void Circ2::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint, bool slopes) const {
   plan_arc(
       axis_, X_parent_joint, max_subarcs_, q,
-      [](ArcPlan& pl, double theta0, double psi) {
-        const double h = std::cos(0.5 * psi);
-        const double t = std::sin(psi);
+      [](ArcPlan& pl, auto theta0, auto psi) {
+        using std::cos, std::sin;
+        const auto h = cos(0.5 * psi);
+        const auto t = sin(psi);
         pl.add(theta0 + psi, h * h, -t);
         pl.add(theta0 + psi, h * h, t);
         pl.flops += 7;
       },
-      [](double psi) {
-        const double s = std::sin(0.5 * psi);
+      [](auto psi) {
+        using std::sin;
+        const auto s = sin(0.5 * psi);
         return s * s;
       },
-      3, plan);
+      3, plan, slopes);
 }
 
 // ---- CircN -------------------------------------------------------------------------
@@ -230,29 +282,31 @@ CircN::CircN(const Vec3& axis_joint, int n, int max_subarcs)
 
 std::string CircN::name() const { return "circn:" + std::to_string(n_); }
 
-void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint) const {
+void CircN::plan(const Interval& q, ArcPlan& plan, const Isometry* X_parent_joint, bool slopes) const {
   const int n = n_;
   const double pieces = n - 1;
   plan_arc(
       axis_, X_parent_joint, max_subarcs_, q,
-      [n, pieces](ArcPlan& pl, double theta0, double psi) {
-        const double chi = psi / pieces;  // half-angle of one piece
-        const double h = std::cos(0.5 * chi);
-        const double t = std::sin(chi);
+      [n, pieces](ArcPlan& pl, auto theta0, auto psi) {
+        using std::cos, std::sin;
+        const auto chi = psi / pieces;  // half-angle of one piece
+        const auto h = cos(0.5 * chi);
+        const auto t = sin(chi);
         // End vertices: outer ends of the Circ2 segments of the first and last piece.
         // Interior vertices: where the Circ2 lines of neighbouring pieces meet. n >= 3
         // implies chi <= π/4, so cos chi >= 1/√2.
-        const double radial = h * h / std::cos(chi);
+        const auto radial = h * h / cos(chi);
         pl.add(theta0 + chi, h * h, -t);
         for (int i = 1; i + 1 < n; ++i) pl.add(theta0 + 2.0 * chi * i, radial, 0.0);
         pl.add(theta0 + 2.0 * psi - chi, h * h, t);
         pl.flops += 13 + 3.0 * (n - 2);  // χ, h, t, radial 7; the angles and h² 6; 3 per interior vertex
       },
-      [pieces](double psi) {
-        const double s = std::sin(0.5 * psi / pieces);
+      [pieces](auto psi) {
+        using std::sin;
+        const auto s = sin(0.5 * psi / pieces);
         return s * s;
       },
-      4, plan);
+      4, plan, slopes);
 }
 
 // ---- the sweep of the three revolute operations -----------------------------------
@@ -276,7 +330,64 @@ double planned_flops(PlanInto plan_into, const Vec3& axis, std::span<const Vec3>
   return plan.flops + plan.apply_flops(axis, in);
 }
 
+// The points of every p of `in` under `plan` (planned with slopes, bound with X when
+// given), as arc_points() writes them, and their derivatives: a point R·(c + A·e1 + B·e2)
+// + t moves by R·(−B·e1 + A·e2) per radian of lo at a fixed width and by R·(A'·e1 +
+// B'·e2) per radian of width; the radius factor·ρ by factor'·ρ, and by factor·e1/ρ per
+// unit of p.
+SweepDerivative differentiate_planned(const ArcPlan& plan, const Interval& q, const Vec3& axis,
+                                      std::span<const Vec3> in, SweepDerivativeSink& sink) {
+  const Mat3 outer = axis * axis.transpose(), centre_map = plan.R * outer;
+  const bool swapped = q.lo > q.hi;  // planned from [hi, lo]: the ends' roles swap
+  const double d_radius_width = swapped ? -plan.dfactor : plan.dfactor;
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const Vec3& p = in[k];
+    const Vec3 c = axis.dot(p) * axis;
+    const Vec3 e1 = p - c, e2 = axis.cross(p);
+    const double rho2 = e1.squaredNorm(), rho = std::sqrt(rho2);
+    const Vec3 d_rho = rho > 0.0 ? Vec3(e1 / rho) : Vec3::Zero();
+    if (plan.ball(c, rho2)) {
+      // The centre, with radius ρ: the interval does not enter.
+      sink.point(k, plan.R * c + plan.t, centre_map, Vec3::Zero(), Vec3::Zero());
+      sink.radius(k, rho, d_rho, 0.0, 0.0, rho > 0.0);
+      continue;
+    }
+    const Vec3 R_e1 = plan.R * e1, R_e2 = plan.R * e2;
+    for (int i = 0; i < plan.count; ++i) {
+      const Vec3 d_width = plan.da[i] * R_e1 + plan.db[i] * R_e2;
+      const Vec3 d_lo = -plan.b[i] * R_e1 + plan.a[i] * R_e2 - d_width;
+      sink.point(k, plan.m[i] * p + plan.t, plan.m[i], swapped ? d_width : d_lo, swapped ? d_lo : d_width);
+    }
+    sink.radius(k, plan.factor * rho, plan.factor * d_rho, -d_radius_width * rho, d_radius_width * rho, rho > 0.0);
+  }
+  // A zero width grows into an arc on one side only; at π and 2π the sub-arcs change.
+  const double width = std::abs(q.hi - q.lo);
+  if (plan.kind == ArcPlan::Kind::Point || width == kPi || width == kTwoPi) return SweepDerivative::Kink;
+  return SweepDerivative::Defined;
+}
+
+template <class PlanInto>
+SweepDerivative differentiate_all(PlanInto plan_into, const Interval& q, const Vec3& axis, std::span<const Vec3> in,
+                                  SweepDerivativeSink& sink) {
+  ArcPlan plan;
+  plan_into(plan);
+  return differentiate_planned(plan, q, axis, in, sink);
+}
+
 }  // namespace
+
+SweepDerivative Circ1::differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                     SweepDerivativeSink& sink) const {
+  return differentiate_all([&](ArcPlan& pl) { plan(motion.q, pl, X_parent_joint, true); }, motion.q, axis_, in, sink);
+}
+SweepDerivative Circ2::differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                     SweepDerivativeSink& sink) const {
+  return differentiate_all([&](ArcPlan& pl) { plan(motion.q, pl, X_parent_joint, true); }, motion.q, axis_, in, sink);
+}
+SweepDerivative CircN::differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                     SweepDerivativeSink& sink) const {
+  return differentiate_all([&](ArcPlan& pl) { plan(motion.q, pl, X_parent_joint, true); }, motion.q, axis_, in, sink);
+}
 
 void Circ1::sweep_batch(const JointMotion& motion, const Isometry* X_parent_joint, std::span<SweepTask> tasks) const {
   sweep_planned([&](ArcPlan& p) { plan(motion.q, p, X_parent_joint); }, axis_, tasks);

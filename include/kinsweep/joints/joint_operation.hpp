@@ -27,6 +27,33 @@ struct SweepTask {
   PointSweep result;
 };
 
+/// Receives what JointOperation::differentiate() finds for a block of input points, for
+/// the swept-distance Jacobians (docs/jacobians.md#swept-distances): every point written
+/// with its derivatives in its input point p (child frame) and in the motion's interval
+/// ends q.lo, q.hi, and every input point's radius with the same derivatives. Points and
+/// derivatives are in the parent frame when X_parent_joint is given.
+class SweepDerivativeSink {
+ public:
+  /// Output `x` of input point `input` (written in sweep_batch()'s order): ∂x/∂p, ∂x/∂q.lo
+  /// and ∂x/∂q.hi.
+  virtual void point(std::size_t input, const Vec3& x, const Mat3& d_p, const Vec3& d_lo, const Vec3& d_hi) = 0;
+  /// Input point `input`'s radius r with ∂r/∂p, ∂r/∂q.lo, ∂r/∂q.hi. `smooth_in_p` false: r has
+  /// a kink in p there (a point on a revolute axis, whose distance ρ from it is not
+  /// differentiable at 0), so ∂r/∂p holds only for a p that does not move.
+  virtual void radius(std::size_t input, double r, const Vec3& d_p, double d_lo, double d_hi, bool smooth_in_p) = 0;
+
+ protected:
+  ~SweepDerivativeSink() = default;
+};
+
+/// Whether JointOperation::differentiate() gave the derivatives.
+enum class SweepDerivative {
+  Defined,     ///< every output is differentiable at the motion
+  Kink,        ///< the motion is on a boundary between two forms of the output (a zero-width
+               ///< interval, a change in the number of sub-arcs): one-sided derivatives only
+  Unsupported  ///< the operation gives no derivatives (the default)
+};
+
 /// Applies `one(p, out)` (-> PointSweep) to every point of `in`, the outputs of each
 /// point written after those of the previous one: the batch loop shared by every
 /// apply_all(). Returns the total count and the largest radius.
@@ -128,6 +155,17 @@ class JointOperation {
                                       std::span<const Vec3> in) const {
     (void)motion, (void)X_parent_joint, (void)in;
     return std::nullopt;
+  }
+
+  /// The points sweep_batch() writes for the points `in` (in its order, mapped by
+  /// X_parent_joint when given, equal to it up to rounding), with their derivatives and
+  /// the radii's, given to `sink`. For the swept-distance Jacobians, not the cycle.
+  /// Operations whose motion is not JointMotion::q return Unsupported (the default) and
+  /// give nothing.
+  virtual SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint,
+                                        std::span<const Vec3> in, SweepDerivativeSink& sink) const {
+    (void)motion, (void)X_parent_joint, (void)in, (void)sink;
+    return SweepDerivative::Unsupported;
   }
 
   /// One point: sweep_batch() of one task of one point, in the joint frame.

@@ -32,6 +32,8 @@ class Trans1 final : public JointOperation {
   std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                               std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                SweepDerivativeSink& sink) const override;
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
   const Vec3& axis() const { return axis_; }
@@ -56,6 +58,8 @@ class Trans2 final : public JointOperation {
   std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                               std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                SweepDerivativeSink& sink) const override;
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::Translation3d(q * axis_)); }
 
   const Vec3& axis() const { return axis_; }

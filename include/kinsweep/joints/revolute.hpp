@@ -52,10 +52,13 @@ class Circ1 final : public JointOperation {
   std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                               std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                SweepDerivativeSink& sink) const override;
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr,
+            bool slopes = false) const;
 
  public:
 
@@ -86,11 +89,14 @@ class Circ2 final : public JointOperation {
   std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                               std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                SweepDerivativeSink& sink) const override;
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr,
+            bool slopes = false) const;
 
  public:
 
@@ -127,11 +133,14 @@ class CircN final : public JointOperation {
   std::optional<double> flops(const JointMotion& motion, const Isometry* X_parent_joint,
                               std::span<const Vec3> in) const override;
   bool invert(JointMotion& m) const override { m = inverse_axis_motion(m); return true; }
+  SweepDerivative differentiate(const JointMotion& motion, const Isometry* X_parent_joint, std::span<const Vec3> in,
+                                SweepDerivativeSink& sink) const override;
   std::optional<Isometry> transform_at(double q) const override { return Isometry(Eigen::AngleAxisd(q, axis_)); }
   const JointOperation* one_point_variant() const override { return one_point_.get(); }
 
  private:
-  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr) const;
+  void plan(const Interval& q, detail::ArcPlan& plan, const Isometry* X_parent_joint = nullptr,
+            bool slopes = false) const;
 
  public:
 
