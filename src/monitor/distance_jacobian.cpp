@@ -8,6 +8,7 @@
 
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/monitor/batch.hpp"
+#include "witness_geometry.hpp"
 
 namespace kinsweep {
 namespace {
@@ -80,9 +81,7 @@ Feature find_feature(std::span<const Vec3> points, const Vec3& n, double tol, st
 }
 
 Vec3 closest_on_segment(const Vec3& p, const Vec3& s0, const Vec3& s1) {
-  const Vec3 e = s1 - s0;
-  const double t = std::clamp((p - s0).dot(e) / e.squaredNorm(), 0.0, 1.0);
-  return s0 + t * e;
+  return s0 + detail::segment_parameter(p, s0, s1) * (s1 - s0);
 }
 
 // Exact closest points of two witness features, or false when they are not unique.
@@ -106,16 +105,10 @@ bool feature_witnesses(const Feature& fa, const Feature& fb, Vec3& a, Vec3& b) {
   }
   if (fa.dim != 1 || fb.dim != 1) return false;
   // Two segments: unique unless parallel (Ericson, Real-Time Collision Detection 5.1.9).
-  const Vec3 d1 = fa.p1 - fa.p0, d2 = fb.p1 - fb.p0, r = fa.p0 - fb.p0;
-  const double aa = d1.squaredNorm(), ee = d2.squaredNorm(), f = d2.dot(r), c = d1.dot(r), bb = d1.dot(d2);
-  const double denom = aa * ee - bb * bb;
-  if (denom <= 1e-18 * aa * ee) return false;  // |sin| below 1e-9
-  double s = std::clamp((bb * f - c * ee) / denom, 0.0, 1.0);
-  double t = (bb * s + f) / ee;
-  if (t < 0.0) t = 0.0, s = std::clamp(-c / aa, 0.0, 1.0);
-  else if (t > 1.0) t = 1.0, s = std::clamp((bb - c) / aa, 0.0, 1.0);
-  a = fa.p0 + s * d1;
-  b = fb.p0 + t * d2;
+  double s = 0.0, t = 0.0;
+  if (!detail::segment_segment_parameters(fa.p0, fa.p1, fb.p0, fb.p1, s, t)) return false;
+  a = fa.p0 + s * (fa.p1 - fa.p0);
+  b = fb.p0 + t * (fb.p1 - fb.p0);
   return true;
 }
 
@@ -144,6 +137,8 @@ const char* to_string(JacobianStatus status) {
     case JacobianStatus::NotUnique: return "not_unique";
     case JacobianStatus::NotConverged: return "not_converged";
     case JacobianStatus::NotComputed: return "not_computed";
+    case JacobianStatus::Kink: return "kink";
+    case JacobianStatus::Unsupported: return "unsupported";
   }
   return "unknown";
 }

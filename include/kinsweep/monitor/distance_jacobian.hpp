@@ -24,7 +24,11 @@ enum class JacobianStatus {
   NotUnique,     ///< the closest points are not unique (parallel edges, an edge or a face
                  ///< on a face): d has a kink there in general
   NotConverged,  ///< GJK stopped at its iteration limit: no exact witness
-  NotComputed    ///< left out (JacobianOptions::refined_in, refine_below) or a bad configuration
+  NotComputed,   ///< left out (JacobianOptions::refined_in, refine_below) or a bad configuration
+  Kink,          ///< swept distances: the motion is where an operation, a radius or a braking
+                 ///< interval changes form (docs/jacobians.md#where-the-swept-gradient-is-not-defined)
+  Unsupported    ///< swept distances: an operation on the path gives no derivatives, a
+                 ///< volume was reduced, or an input is not given by position and velocity
 };
 
 const char* to_string(JacobianStatus status);
