@@ -1,14 +1,17 @@
-// Cost of the static distance Jacobians (docs/jacobians.md) beside the cycle on the
-// Fig. 8 model: models/justin_like/justin_like.yaml in the Fig. 8 state
-// (bench/justin_like_state.json, the Jacobians at its interval midpoints and base pose).
-// Medians of the cycle alone and of the Jacobians alone, measured interleaved in one
-// run, with every pair exact and with the verdict cycle (exact distances only below
-// the safety distance), the Jacobians for the pairs the cycle refined.
+// Cost of the static and swept distance Jacobians (docs/jacobians.md) beside the cycle
+// on the Fig. 8 model: models/justin_like/justin_like.yaml in the Fig. 8 state
+// (bench/justin_like_state.json, the static Jacobians at its interval midpoints and base
+// pose). Medians of the cycle alone and of the Jacobians alone, measured interleaved in
+// one run, with every pair exact and with the verdict cycle (exact distances only below
+// the safety distance), the Jacobians for the pairs the cycle refined. The swept
+// Jacobians need positions and velocities: each joint of the Fig. 8 state starts at its
+// interval's low end with the velocity whose braking reach is the interval's width.
 //
 //   kinsweep_jacobians [--reps N]     (run from the source tree)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,7 +19,10 @@
 #include "kinsweep/core/error.hpp"
 #include "kinsweep/io/load_model.hpp"
 #include "kinsweep/io/state_file.hpp"
+#include <cmath>
+
 #include "kinsweep/monitor/distance_jacobian.hpp"
+#include "kinsweep/monitor/swept_jacobian.hpp"
 
 using namespace kinsweep;
 
@@ -66,6 +72,45 @@ int main(int argc, char** argv) {
     }
     std::printf("\nadded = Jacobians / cycle; exact = pairs the cycle refined; defined / undef = pairs with a\n"
                 "gradient / flagged (penetration, witness not unique); the rest were not computed.\n");
+
+    // Swept: the Fig. 8 intervals as braking from a position and a velocity.
+    State moving = state;
+    for (std::size_t i = 0; i < model.inputs().size(); ++i) {
+      InputState& s = moving.inputs[i];
+      const Input& input = model.inputs()[i];
+      if (input.kind != InputKind::OneDof || s.mode != InputState::Mode::Interval) continue;
+      const double a = input.braking.deceleration / input.braking.safety_factor;
+      const Interval x = s.interval;
+      s = InputState{};
+      s.mode = InputState::Mode::PositionVelocity;
+      s.position = x.lo;
+      s.velocity = std::sqrt(2.0 * a * x.width());
+    }
+    SweptJacobianWorkspace sjws(model, ws);
+    std::printf("\nswept Jacobians (positions and velocities) of the pairs the cycle refines, those within `below`\n"
+                "(CycleOptions::refine_below; the verdict cycle's is the safety distance):\n");
+    std::printf("%-8s %8s %10s %10s %8s %8s %8s %8s\n", "cycle", "below m", "cycle us", "jac us", "added", "defined",
+                "undef", "skipped");
+    for (const double below : {model.safety_distance(), 0.1, 1e9}) {
+      CycleOptions cycle;
+      cycle.refine_below = below > 1.0 ? std::numeric_limits<double>::infinity() : below;  // the cycle refines them
+      SweptJacobianOptions options;
+      options.refine_below = below;
+      CycleResult c;
+      SweptJacobianResult j;
+      for (int k = 0; k < 50; ++k) c = run_cycle(model, moving, ws, cycle), j = swept_distance_jacobians(model, moving, ws, sjws, options);
+      std::vector<double> cycle_us, jac_us;
+      for (int k = 0; k < reps; ++k) {
+        cycle_us.push_back(time_us([&] { c = run_cycle(model, moving, ws, cycle); }));
+        jac_us.push_back(time_us([&] { j = swept_distance_jacobians(model, moving, ws, sjws, options); }));
+      }
+      if (c.error != StateError::None) throw Error("the moving Fig. 8 state is invalid");
+      const double mc = median(cycle_us), mj = median(jac_us);
+      std::printf("%-8s %8.3g %10.1f %10.1f %7.1f%% %8d %8d %8d\n", below > 1.0 ? "exact" : "below", below, mc, mj,
+                  100.0 * mj / mc, j.pairs_defined, j.pairs_undefined, j.pairs_skipped);
+    }
+    std::printf("\nundef: flagged (penetration, witness not unique, kink) or unsupported (a vehicle operation on\n"
+                "the path: every pair of the robot with the environment); skipped: beyond `below`, or not exact.\n");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinsweep_jacobians: %s\n", e.what());
     return 2;
