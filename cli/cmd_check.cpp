@@ -190,6 +190,9 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
         return kInputError;
       }
       add_jacobians_to_json(doc, model, jws);
+      SweptJacobianWorkspace sjws(model, ws);
+      swept_distance_jacobians(model, state, ws, sjws);
+      add_swept_jacobians_to_json(doc, model, sjws);
     }
     if (scaled)
       doc["speed_scale"] = {{"scale", scaled->scale},
@@ -280,7 +283,7 @@ std::pair<CLI::App*, CommandRunner> add_check(CLI::App& app, bool sweep) {
   if (sweep) {
     sub->add_flag("--json", command->json, "Print the JSON contract (docs/cli.md)");
     sub->add_flag("--jacobians", command->jacobians,
-                  "With --json: every refined pair's static distance and its gradient over the joints (docs/jacobians.md)");
+                  "With --json: every refined pair's static distance and its gradient over the joints, and its swept distance's gradient in the positions and velocities (docs/jacobians.md)");
   }
   add_cycle_options(*sub, command->cycle);
   add_speed_scale_options(*sub, command->speed, command->speed_options);

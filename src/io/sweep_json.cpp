@@ -83,6 +83,36 @@ void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const Jacobi
   }
 }
 
+void add_swept_jacobians_to_json(nlohmann::json& doc, const Model& model, const SweptJacobianWorkspace& sjws) {
+  using json = nlohmann::json;
+  json& pairs = doc.at("pairs");
+  std::vector<char> on_path(model.inputs().size());
+  for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
+    const SweptPairJacobian& r = sjws.pairs()[p];
+    json& entry = pairs.at(p);
+    entry["swept_jacobian_status"] = to_string(r.status);
+    entry["swept_distance_is_cycle"] = r.is_cycle_distance;
+    if (r.status != JacobianStatus::Defined) {
+      entry["swept_jacobian"] = nullptr;
+      continue;
+    }
+    const BodyPair& pair = model.pairs()[p];
+    std::fill(on_path.begin(), on_path.end(), 0);
+    for (const BodyIndex body : {pair.a, pair.b})
+      for (int l = 0; l < model.path_level(body, pair.frame); ++l) {
+        const Joint& joint = model.joint(model.path_joint(body, l));
+        if (joint.op && joint.input.is_valid()) on_path[static_cast<std::size_t>(joint.input.index())] = 1;
+      }
+    json position = json::object(), velocity = json::object();
+    for (std::size_t i = 0; i < on_path.size(); ++i)
+      if (on_path[i] && model.inputs()[i].kind == InputKind::OneDof) {
+        position[model.inputs()[i].name] = sjws.d_position(p)[i];
+        velocity[model.inputs()[i].name] = sjws.d_velocity(p)[i];
+      }
+    entry["swept_jacobian"] = {{"position", std::move(position)}, {"velocity", std::move(velocity)}};
+  }
+}
+
 nlohmann::json environment_to_json(const Model& model, const SensedWorld& world, const SensedWorkspace& sws,
                                    int sensor) {
   using json = nlohmann::json;

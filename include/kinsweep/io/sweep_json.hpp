@@ -4,6 +4,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "kinsweep/monitor/distance_jacobian.hpp"
+#include "kinsweep/monitor/swept_jacobian.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
 
@@ -24,6 +25,15 @@ nlohmann::json sweep_to_json(const Model& model, const Workspace& volumes, const
 /// {coordinate name (configuration_names): ∂d/∂q} over the coordinates of the joints
 /// between the pair's bodies and its common frame, or null unless "defined".
 void add_jacobians_to_json(nlohmann::json& doc, const Model& model, const JacobianWorkspace& jws);
+
+/// Adds to every entry of doc["pairs"] the pair's swept-distance gradient after
+/// swept_distance_jacobians (docs/jacobians.md#swept-distances): "swept_jacobian_status"
+/// (as "jacobian_status", and "kink", "unsupported") and "swept_jacobian":
+/// {"position": {input: ∂d/∂position}, "velocity": {input: ∂d/∂velocity}} over the 1-DOF
+/// inputs that move a joint between the pair's bodies and its common frame, or null
+/// unless "defined"; "swept_distance_is_cycle": whether the gradient is of the distance
+/// the cycle reported.
+void add_swept_jacobians_to_json(nlohmann::json& doc, const Model& model, const SweptJacobianWorkspace& sjws);
 
 /// The "environment" section of one sensor after a sensed cycle (docs/cli.md):
 /// {"sensor", "frame" (attached), "check_frame", "points_in", "points_used", "non_finite",
