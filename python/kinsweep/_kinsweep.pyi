@@ -155,6 +155,7 @@ class Monitor:
         refined: bool = False,
         refine_below: float = ...,
     ) -> dict[str, Any]: ...
+    def swept_distance_jacobians(self, *, refine_below: float = ...) -> dict[str, Any]: ...
     def set_point_cloud(
         self,
         points: npt.NDArray[np.float64],

@@ -16,6 +16,7 @@
 #include "kinsweep/io/sweep_json.hpp"
 #include "kinsweep/monitor/batch.hpp"
 #include "kinsweep/monitor/distance_jacobian.hpp"
+#include "kinsweep/monitor/swept_jacobian.hpp"
 #include "kinsweep/monitor/monitor.hpp"
 #include "kinsweep/monitor/sensed_world.hpp"
 #include "kinsweep/monitor/speed_scaling.hpp"
@@ -459,6 +460,53 @@ class Monitor {
     return out;
   }
 
+  // Swept distances and their gradients in the inputs' positions and velocities
+  // (docs/jacobians.md#swept-distances), for the last cycle's volumes.
+  py::dict swept_distance_jacobians(double refine_below) {
+    const std::string where = "Monitor.swept_distance_jacobians";
+    py::array_t<double> d_position, d_velocity, distances;
+    py::array_t<bool> defined, is_cycle;
+    py::list status, inputs;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      require_volumes(where);
+      if (!sjws_) sjws_ = std::make_unique<SweptJacobianWorkspace>(*model_, ws_);
+      SweptJacobianOptions options;
+      options.refine_below = refine_below;
+      {
+        py::gil_scoped_release release;
+        kinsweep::swept_distance_jacobians(*model_, state_, ws_, *sjws_, options);
+      }
+      const auto pairs = static_cast<py::ssize_t>(model_->pairs().size());
+      const auto n = static_cast<py::ssize_t>(sjws_->inputs());
+      d_position = py::array_t<double>({pairs, n});
+      d_velocity = py::array_t<double>({pairs, n});
+      distances = py::array_t<double>(pairs);
+      defined = py::array_t<bool>(pairs);
+      is_cycle = py::array_t<bool>(pairs);
+      for (py::ssize_t p = 0; p < pairs; ++p) {
+        const PairIndex pair(static_cast<int>(p));
+        const SweptPairJacobian& pj = sjws_->pairs()[static_cast<std::size_t>(p)];
+        std::copy_n(sjws_->d_position(pair).data(), n, d_position.mutable_data(p, 0));
+        std::copy_n(sjws_->d_velocity(pair).data(), n, d_velocity.mutable_data(p, 0));
+        distances.mutable_at(p) = pj.distance;
+        defined.mutable_at(p) = pj.status == JacobianStatus::Defined;
+        is_cycle.mutable_at(p) = pj.is_cycle_distance;
+        status.append(to_string(pj.status));
+      }
+      for (const Input& input : model_->inputs()) inputs.append(input.name);
+    }
+    py::dict out;
+    out["inputs"] = inputs;
+    out["d_position"] = d_position;
+    out["d_velocity"] = d_velocity;
+    out["distances"] = distances;
+    out["defined"] = defined;
+    out["is_cycle_distance"] = is_cycle;
+    out["status"] = status;
+    return out;
+  }
+
   py::object sweep_json() {
     std::lock_guard<std::mutex> lock(mutex_);
     require_volumes("Monitor.sweep_json");
@@ -580,6 +628,7 @@ class Monitor {
   State state_;
   SpeedScalingWorkspace scaler_;  // speed_scale's scratch state and warm start
   std::unique_ptr<JacobianWorkspace> jws_;  // distance_jacobians, made on first use
+  std::unique_ptr<SweptJacobianWorkspace> sjws_;  // swept_distance_jacobians, made on first use
   std::string state_error_;  // non-empty: the last set_state/set_arrays failed
   CycleResult last_;
   std::string last_error_;
@@ -944,6 +993,32 @@ Keywords:
     refine_below: only pairs whose bounding spheres come this near [m].
 Raises kinsweep.Error naming the joint for a NaN or infinite coordinate, for q of the
 wrong shape, and for a model with custom joints.
+)doc")
+      .def("swept_distance_jacobians", &Monitor::swept_distance_jacobians, py::kw_only(),
+           py::arg("refine_below") = std::numeric_limits<double>::infinity(),
+           R"doc(Every pair's swept distance (its two bodies' volumes until standstill, in the
+pair's common frame) and its derivative in every input's position and velocity
+(docs/jacobians.md#swept-distances), for the volumes of the last cycle(). The state's
+1-DOF inputs on a pair's path must be given by position and velocity. The GIL is
+released while it runs.
+
+Returns a dict of numpy arrays, rows in Model.pairs order:
+    inputs: the input names, the columns of d_position and d_velocity.
+    d_position: (pairs, inputs) ∂d/∂position [m/rad, m/m].
+    d_velocity: (pairs, inputs) ∂d/∂velocity [m/(rad/s), s]; -d_velocity·δv is the
+        clearance that slowing by δv buys, to first order. Rows are NaN where the
+        gradient is not defined, 0 for inputs off the pair's path.
+    distances: (pairs,) the swept distances [m] (NaN where not computed).
+    is_cycle_distance: (pairs,) bool, True where the cycle reported this distance (not
+        lifted, not subdivided).
+    defined: (pairs,) bool.
+    status: per pair 'defined', 'penetration', 'not_unique', 'not_converged', 'kink' (an
+        interval, a radius or a braking reach at a change of form), 'unsupported' (a
+        vehicle, location or orientation joint on the path, a reduced volume, or an
+        input given as an interval) or 'not_computed'.
+Keywords:
+    refine_below: only pairs whose cycle distance is at most this [m].
+Raises kinsweep.Error when no valid cycle has run.
 )doc")
       .def("sweep_json", &Monitor::sweep_json, R"doc(The document `kinsweep sweep --json` prints for the last cycle, as a dict:
 {'root', 'safety_distance', 'bodies': [{'name', 'link', 'volumes': [{'frame',

@@ -102,7 +102,8 @@ def test_cli_reports_the_same_gradients(monitor, tmp_path):
     # The rest of the document is plain sweep --json's.
     rest = json.loads(out.stdout)
     for entry in rest["pairs"]:
-        for key in ("static_distance", "jacobian_status", "jacobian"):
+        for key in ("static_distance", "jacobian_status", "jacobian", "swept_jacobian_status",
+                    "swept_distance_is_cycle", "swept_jacobian"):
             del entry[key]
     assert rest == json.loads(plain.stdout)
     monitor.cycle(state)
@@ -115,3 +116,53 @@ def test_cli_reports_the_same_gradients(monitor, tmp_path):
         assert entry["static_distance"] == pytest.approx(r["distances"][k], abs=1e-12)
         for name, value in entry["jacobian"].items():
             assert value == pytest.approx(r["jacobian"][k, names.index(name)], abs=1e-12)
+    # The swept gradients, of a state in which every joint moves: the same as the binding's.
+    moving = moving_panda_state(np.linspace(-0.3, 0.3, 7))
+    path.write_text(json.dumps(moving))
+    out = subprocess.run(args + ["--jacobians"], capture_output=True, text=True)
+    assert out.returncode in (0, 3), out.stderr
+    doc = json.loads(out.stdout)
+    monitor.cycle(moving)
+    swept = monitor.swept_distance_jacobians()
+    defined = 0
+    for k, entry in enumerate(doc["pairs"]):
+        assert entry["swept_jacobian_status"] == swept["status"][k]
+        if entry["swept_jacobian"] is None:
+            continue
+        defined += 1
+        for part, key in (("position", "d_position"), ("velocity", "d_velocity")):
+            for name, value in entry["swept_jacobian"][part].items():
+                assert value == pytest.approx(swept[key][k, swept["inputs"].index(name)], abs=1e-12)
+    assert defined >= 5  # 8: the pairs the CLI's cycle refines that have a gradient
+
+
+def moving_panda_state(velocities):
+    joints = {name: {"position": q, "velocity": v} for (name, q), v in zip(PANDA_READY.items(), velocities)}
+    joints["panda_finger_joint1"] = {"position": 0.02, "velocity": 0.01}
+    return {"joints": joints}
+
+
+def test_swept_jacobians_match_differences_of_the_cycle(monitor, panda):
+    rng = np.random.default_rng(5)
+    v0 = rng.uniform(-0.4, 0.4, 7)
+    monitor.cycle(moving_panda_state(v0))
+    r = monitor.swept_distance_jacobians()
+    pairs, n = len(panda.pairs), len(r["inputs"])
+    assert r["d_position"].shape == r["d_velocity"].shape == (pairs, n)
+    assert r["inputs"][:7] == list(PANDA_READY)
+    assert len(r["status"]) == pairs and r["defined"].sum() > pairs // 2
+    for k in range(pairs):
+        assert np.all(np.isfinite(r["d_velocity"][k])) == bool(r["defined"][k])
+    # ∂d/∂v of joint 4 against central differences of the cycle's swept distances.
+    h = 1e-5
+    d = []
+    for sign in (1, -1):
+        v = v0.copy()
+        v[3] += sign * h
+        monitor.cycle(moving_panda_state(v))
+        d.append(monitor.swept_distance_jacobians()["distances"])
+    fd = (d[0] - d[1]) / (2 * h)
+    rows = r["defined"] & r["is_cycle_distance"]
+    assert rows.sum() > 10
+    np.testing.assert_allclose(r["d_velocity"][rows, 3], fd[rows], rtol=1e-5, atol=1e-8)
+    assert np.any(np.abs(fd[rows]) > 1e-4)  # the joint moves some of them
