@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/tree/chain_sweep.hpp"
 #include "witness_geometry.hpp"
 
@@ -82,6 +81,8 @@ SweptJacobianWorkspace::SweptJacobianWorkspace(const Model& model, const Workspa
       hi_b_(model.joints().size()),
       d_lo_(model.inputs().size()),
       d_hi_(model.inputs().size()),
+      braking_(model.inputs().size()),
+      braking_kink_(model.inputs().size()),
       pairs_(model.pairs().size()),
       d_position_(model.pairs().size() * model.inputs().size(), kNaN),
       d_velocity_(model.pairs().size() * model.inputs().size(), kNaN),
@@ -229,6 +230,12 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     sjws.driven_[j] = i.is_valid() && inputs[static_cast<std::size_t>(i.index())].kind == InputKind::OneDof &&
                       state.inputs[static_cast<std::size_t>(i.index())].mode == InputState::Mode::PositionVelocity;
   }
+  for (std::size_t i = 0; i < n_inputs; ++i) {
+    const InputState& is = state.inputs[i];
+    if (inputs[i].kind == InputKind::OneDof && is.mode == InputState::Mode::PositionVelocity)
+      sjws.braking_kink_[i] = !braking_interval_derivative(is.position, is.velocity, inputs[i].braking, inputs[i].limits,
+                                                           sjws.braking_[i]);
+  }
   std::fill(sjws.lo_.begin(), sjws.lo_.end(), 0.0);
   std::fill(sjws.hi_.begin(), sjws.hi_.end(), 0.0);
   std::fill(sjws.lo_a_.begin(), sjws.lo_a_.end(), 0.0);
@@ -313,15 +320,10 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     }
     // Kinks of the operations and radii, and of the braking intervals.
     bool kink = A.kink[L0] || B.kink[L1];
-    for (const int j : sjws.touched_) {
-      if (!sjws.driven_[static_cast<std::size_t>(j)]) continue;
-      const InputIndex i = joints[static_cast<std::size_t>(j)].input;
-      const InputState& is = state.inputs[static_cast<std::size_t>(i.index())];
-      BrakingIntervalDerivative bd;
-      if (!braking_interval_derivative(is.position, is.velocity, inputs[static_cast<std::size_t>(i.index())].braking,
-                                       inputs[static_cast<std::size_t>(i.index())].limits, bd))
+    for (const int j : sjws.touched_)
+      if (sjws.driven_[static_cast<std::size_t>(j)] &&
+          sjws.braking_kink_[static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].input.index())])
         kink = true;
-    }
     const auto clear = [&](std::vector<double>& lo, std::vector<double>& hi) {
       for (const int j : sjws.touched_) lo[static_cast<std::size_t>(j)] = hi[static_cast<std::size_t>(j)] = 0.0;
     };
@@ -462,9 +464,7 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     for (const int j : sjws.touched_) {
       const auto i = static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].input.index());
       if (sjws.d_lo_[i] == 0.0 && sjws.d_hi_[i] == 0.0) continue;
-      const InputState& is = state.inputs[i];
-      BrakingIntervalDerivative bd;
-      braking_interval_derivative(is.position, is.velocity, inputs[i].braking, inputs[i].limits, bd);
+      const BrakingIntervalDerivative& bd = sjws.braking_[i];
       d_position[i] = sjws.d_lo_[i] * bd.lo_q + sjws.d_hi_[i] * bd.hi_q;
       d_velocity[i] = sjws.d_lo_[i] * bd.lo_v + sjws.d_hi_[i] * bd.hi_v;
       sjws.d_lo_[i] = sjws.d_hi_[i] = 0.0;  // a mimic's input is met once per joint: set once

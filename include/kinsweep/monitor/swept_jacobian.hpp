@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinsweep/distance/ssch_distance.hpp"
+#include "kinsweep/joints/braking.hpp"
 #include "kinsweep/joints/joint_operation.hpp"
 #include "kinsweep/monitor/distance_jacobian.hpp"
 #include "kinsweep/monitor/state.hpp"
@@ -112,7 +113,7 @@ class SweptJacobianWorkspace {
   std::size_t inputs_ = 0;
   std::size_t capacity_ = 0;  // points per level
   int depth_ = 0;             // most levels of a path
-  static constexpr int kSides = 4;
+  static constexpr int kSides = 8;
   Side sides_[kSides];
   long calls_ = 0;
   std::vector<int> first_unsupported_;      // per body: the first level whose joint gives no derivatives
@@ -122,6 +123,8 @@ class SweptJacobianWorkspace {
   std::vector<int> touched_;                // joints whose entries above are set
   std::vector<int> feature_[2];             // witness feature point indices
   std::vector<double> d_lo_, d_hi_;         // per input: ∂d/∂x.lo, ∂d/∂x.hi of its interval
+  std::vector<BrakingIntervalDerivative> braking_;  // per input: its interval's derivatives this call
+  std::vector<char> braking_kink_;                  // per input: ... which have a kink
   std::vector<SweptPairJacobian> pairs_;
   std::vector<double> d_position_, d_velocity_;
   std::vector<int> written_;  // the pairs the last call computed (reset on the next)
