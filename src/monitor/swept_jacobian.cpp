@@ -102,8 +102,11 @@ SweptJacobianWorkspace::SweptJacobianWorkspace(const Model& model, const Workspa
     for (int level = 0; level <= l; ++level) volume = std::max(volume, ws.volume_capacity(body, level));
   }
   capacity_ = volume;
+  // Lifted volumes are reduced to the cap: they fit as well (a larger one, without a cap,
+  // is reported Unsupported).
   const auto levels = static_cast<std::size_t>(depth_) + 1;
-  for (Side& s : sides_) {
+  for (int k = 0; k <= kSides; ++k) {
+    Side& s = k < kSides ? sides_[k] : held_;
     s.offset.resize(levels + 1);
     for (std::size_t l = 0; l <= levels; ++l) s.offset[l] = l * capacity_;
     s.count.resize(levels);
@@ -253,25 +256,42 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     }
     ++result.pairs_undefined;  // until the gradient below is set
     sjws.written_[sjws.written_count_++] = static_cast<int>(p);
-    const int level[2] = {ws.pair_level_a(p), ws.pair_level_b(p)};
+    // A lifted pair checked below its lifted joints (pair_frame): the fixed body's lifted
+    // volume moves with the base only, which is held; the moving body is swept down to that
+    // frame. Otherwise both are swept down to the common frame.
+    const bool lifted = ws.pair_lifted(p) && !cycle.in_common_frame;
+    const int held = !lifted ? -1 : ws.pair_lifted_body(p) == pair.a ? 0 : 1;
+    const BodyIndex body[2] = {pair.a, pair.b};
+    int level[2] = {ws.pair_level_a(p), ws.pair_level_b(p)};
+    if (lifted) level[held] = 0, level[1 - held] = model.path_level(body[1 - held], ws.pair_frame(p));
     // A joint without derivatives on a path (a vehicle's, say): known before any sweep.
-    if (level[0] > sjws.first_unsupported_[static_cast<std::size_t>(pair.a.index())] ||
-        level[1] > sjws.first_unsupported_[static_cast<std::size_t>(pair.b.index())]) {
+    bool unsupported = false;
+    for (int s = 0; s < 2; ++s)
+      unsupported = unsupported || (s != held && level[s] > sjws.first_unsupported_[static_cast<std::size_t>(body[s].index())]);
+    if (unsupported) {
       out.status = JacobianStatus::Unsupported;
       continue;
     }
-    // The cycle's distance is of the same volumes where the pair is checked in its common
-    // frame whole: at 0 there is no gradient, and nothing to sweep.
-    const bool cycles_volumes = (!ws.pair_lifted(p) || cycle.in_common_frame) && cycle.subdivision_boxes == 0 &&
-                                cycle.lifted_pieces == 0;
+    // The cycle's distance is of the same volumes where the pair is checked whole (not as
+    // pieces or boxes): at 0 there is no gradient, and nothing to sweep.
+    const bool cycles_volumes = cycle.subdivision_boxes == 0 && cycle.lifted_pieces == 0;
     if (cycles_volumes && !(cycle.distance.distance > 0.0)) {
       out.status = JacobianStatus::Penetration;
       out.distance = cycle.distance.distance;
       out.is_cycle_distance = true;
       continue;
     }
-    const Ws::Side& A = sjws.side(model, ws, pair.a, level[0], nullptr);
-    const Ws::Side& B = sjws.side(model, ws, pair.b, level[1], &A);
+    if (lifted) {
+      // The lifted volume, as the cycle left it: no joint below it is differentiated.
+      const SschView v = held == 0 ? ws.pair_volume_a(p) : ws.pair_volume_b(p);
+      Ws::Side& h = sjws.held_;
+      h.swept = 0;
+      h.count[0] = v.points.size() <= sjws.capacity_ ? v.points.size() : 0;
+      h.radius[0] = v.radius;
+      std::copy_n(v.points.begin(), h.count[0], h.points.begin());
+    }
+    const Ws::Side& A = held == 0 ? sjws.held_ : sjws.side(model, ws, pair.a, level[0], nullptr);
+    const Ws::Side& B = held == 1 ? sjws.held_ : sjws.side(model, ws, pair.b, level[1], &A);
     const Ws::Side* side[2] = {&A, &B};
     // The joints on the two paths; an input on them given as an interval has no
     // position or velocity.
@@ -298,16 +318,20 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     // else GJK on them.
     out.is_cycle_distance = cycles_volumes;
     DistanceResult d = cycle.distance;
-    const auto separation = [&](const Vec3& n_ab) {
-      double top_a = -std::numeric_limits<double>::infinity(), top_b = top_a;
-      for (const Vec3& x : points[0]) top_a = std::max(top_a, n_ab.dot(x));
-      for (const Vec3& x : points[1]) top_b = std::max(top_b, -n_ab.dot(x));
-      return -top_b - top_a;
+    // Each hull's support along the direction, towards the other: the separation along it
+    // must be the cycle's core distance.
+    double top[2];
+    const auto supports = [&](const Vec3& n_ab) {
+      top[0] = top[1] = -std::numeric_limits<double>::infinity();
+      for (const Vec3& x : points[0]) top[0] = std::max(top[0], n_ab.dot(x));
+      for (const Vec3& x : points[1]) top[1] = std::max(top[1], -n_ab.dot(x));
+      return -top[1] - top[0];
     };
     if (!out.is_cycle_distance || d.status != DistanceStatus::Converged ||
-        !(std::abs(separation(d.direction) - d.core_distance) <= 1e-9 * (1.0 + d.core_distance))) {
+        !(std::abs(supports(d.direction) - d.core_distance) <= 1e-9 * (1.0 + d.core_distance))) {
       d = ssch_distance({points[0], radius[0]}, {points[1], radius[1]}, options.distance);
       out.is_cycle_distance = out.is_cycle_distance && std::abs(d.distance - cycle.distance.distance) <= 1e-9 * (1.0 + d.distance);
+      supports(d.direction);
     }
     out.distance = d.distance;
     if (d.status == DistanceStatus::Overlap || !(d.core_distance > radii)) {
@@ -370,17 +394,14 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
 
     // The witness features: each hull's points within tol of its supporting plane.
     const Vec3 n_ab = d.direction, n_ba = -d.direction;
-    double extent = 0.0;
-    for (const Vec3& x : points[0]) extent = std::max(extent, (x - points[0][0]).cwiseAbs().maxCoeff());
-    for (const Vec3& x : points[1]) extent = std::max(extent, (x - points[1][0]).cwiseAbs().maxCoeff());
+    // The pair's size: its volumes' bounding spheres (the cycle's, of the same volumes).
+    const double extent = ws.pair_bounds_a(p).radius + ws.pair_bounds_b(p).radius;
     const double tol = options.feature_tolerance * (1.0 + extent + d.core_distance);
     std::size_t size[2] = {0, 0};
     for (int s = 0; s < 2; ++s) {
       const Vec3 normal = s == 0 ? n_ab : n_ba;  // outward, towards the other hull
-      double top = -std::numeric_limits<double>::infinity();
-      for (const Vec3& x : points[s]) top = std::max(top, normal.dot(x));
       for (std::size_t k = 0; k < points[s].size(); ++k)
-        if (normal.dot(points[s][k]) >= top - tol) sjws.feature_[s][size[s]++] = static_cast<int>(k);
+        if (normal.dot(points[s][k]) >= top[s] - tol) sjws.feature_[s][size[s]++] = static_cast<int>(k);
     }
     const auto feature_point = [&](int s, std::size_t f) { return points[s][static_cast<std::size_t>(sjws.feature_[s][f])]; };
     // Per side: whether its feature points all move alike along n (then any witness on
@@ -446,8 +467,8 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     // The joints' interval ends onto their inputs' (mimic multipliers: an end of the
     // joint's interval is an end of the input's, the other one for a negative multiplier),
     // then the braking intervals' derivatives.
-    std::fill(sjws.d_lo_.begin(), sjws.d_lo_.end(), 0.0);
-    std::fill(sjws.d_hi_.begin(), sjws.d_hi_.end(), 0.0);
+    // d_lo_ and d_hi_ are 0 here: set below only for the inputs of touched joints, and
+    // reset once read.
     for (const int j : sjws.touched_) {
       const auto J = static_cast<std::size_t>(j);
       const Joint& joint = joints[J];
@@ -461,6 +482,16 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
     double* d_velocity = sjws.d_velocity_.data() + static_cast<std::size_t>(p) * n_inputs;
     std::fill_n(d_position, n_inputs, 0.0);
     std::fill_n(d_velocity, n_inputs, 0.0);
+    // The base a lifted pair is checked below is held: its inputs (a pose, a vehicle's
+    // velocities) move the pair but have no derivative here.
+    if (lifted)
+      for (int l = level[1 - held]; l < ws.levels(body[1 - held]) - 1; ++l) {
+        const FrameIndex f = model.body_path(body[1 - held])[static_cast<std::size_t>(l)];
+        if (f == pair.frame) break;
+        const Joint& joint = model.joint(model.path_joint(body[1 - held], l));
+        if (joint.input.is_valid())
+          d_position[joint.input.index()] = d_velocity[joint.input.index()] = kNaN;
+      }
     for (const int j : sjws.touched_) {
       const auto i = static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].input.index());
       if (sjws.d_lo_[i] == 0.0 && sjws.d_hi_[i] == 0.0) continue;

@@ -37,7 +37,7 @@ State random_braking_state(Rng& rng, const Model& model, double speed) {
 }
 
 struct FdStats {
-  long candidates = 0, checked = 0, skipped = 0, other_bound = 0;
+  long candidates = 0, checked = 0, skipped = 0, other_bound = 0, lifted = 0;
   long penetration = 0, not_unique = 0, kink = 0, unsupported = 0;
   long entries = 0;
   double worst = 0.0;
@@ -107,8 +107,15 @@ void check_against_cycle(const Model& model, const State& state, Workspace& ws, 
       continue;
     }
     ++stats.checked;
+    stats.lifted += ws.pair_lifted(p);
     for (std::size_t i = 0; i < n; ++i)
       for (int q = 0; q < 2; ++q) {
+        if (model.inputs()[i].kind != InputKind::OneDof) {
+          // The base is held: NaN where it moves the pair (a lifted pair), else 0.
+          const double g = (q == 0 ? sjws.d_position(p) : sjws.d_velocity(p))[i];
+          EXPECT_TRUE(ws.pair_lifted(p) ? std::isnan(g) : g == 0.0) << model.inputs()[i].name;
+          continue;
+        }
         const double g = (q == 0 ? sjws.d_position(p) : sjws.d_velocity(p))[i], fd = diff[1][q][p * n + i];
         const double err = std::abs(g - fd) / std::max({std::abs(g), std::abs(fd), floor});
         stats.worst = std::max(stats.worst, err);
@@ -144,39 +151,53 @@ TEST(SweptJacobian, MatchesCentralDifferencesOfTheCycle) {
     FdStats stats;
     for (int k = 0; k < robot.states; ++k)
       check_against_cycle(model, random_braking_state(rng, model, 0.4), ws, fd_ws, sjws, stats);
-    std::printf("%-12s %5ld defined: %5ld checked, %3ld skipped (not smooth within the step), %ld another bound; "
-                "flagged: %4ld penetration, %3ld not unique, %3ld kink, %4ld unsupported; %6ld entries, worst "
+    std::printf("%-12s %5ld defined: %5ld checked (%ld lifted), %3ld skipped (not smooth within the step), %ld another "
+                "bound; flagged: %4ld penetration, %3ld not unique, %3ld kink, %4ld unsupported; %6ld entries, worst "
                 "relative error %.1e\n",
-                robot.name, stats.candidates, stats.checked, stats.skipped, stats.other_bound, stats.penetration,
+                robot.name, stats.candidates, stats.checked, stats.lifted, stats.skipped, stats.other_bound, stats.penetration,
                 stats.not_unique, stats.kink, stats.unsupported, stats.entries, stats.worst);
     EXPECT_GE(stats.checked, robot.min_checked) << robot.name;
     EXPECT_GE(stats.checked, 0.9 * static_cast<double>(stats.candidates)) << robot.name << ": too many skipped";
   }
 }
 
-// The vehicle's operations give no derivatives, and an input given as an interval has no
-// position or velocity.
+// A pair of the robot with the environment is checked below the base (lifted): the arm's
+// gradient is given, the base held (NaN). Checked in the world frame instead, the
+// vehicle's operation is on its path, which gives no derivatives. An input given as an
+// interval has no position or velocity.
 TEST(SweptJacobian, FlagsWhatItDoesNotDifferentiate) {
   const Model model = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
-  Workspace ws(model);
-  SweptJacobianWorkspace sjws(model, ws);
+  WorkspaceOptions unlifted;
+  unlifted.lift_fixed_bodies = false;
+  Workspace ws(model), ws_world(model, unlifted);
+  SweptJacobianWorkspace sjws(model, ws), sjws_world(model, ws_world);
   Rng rng(16);
   State state = random_braking_state(rng, model, 0.4);
   run_cycle(model, state, ws);
+  run_cycle(model, state, ws_world);
   SweptJacobianResult r = swept_distance_jacobians(model, state, ws, sjws);
-  long unsupported = 0, defined = 0;
+  swept_distance_jacobians(model, state, ws_world, sjws_world);
+  std::size_t vehicle = 0;
+  while (model.inputs()[vehicle].kind == InputKind::OneDof) ++vehicle;
+  long lifted_defined = 0, world_unsupported = 0, defined = 0;
   for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
-    const bool vehicle_below = model.moves_in_root(model.pairs()[p].a) != model.moves_in_root(model.pairs()[p].b);
-    if (sjws.pairs()[p].status == JacobianStatus::Unsupported) ++unsupported;
+    const bool environment = model.moves_in_root(model.pairs()[p].a) != model.moves_in_root(model.pairs()[p].b);
     if (sjws.pairs()[p].status == JacobianStatus::Defined) {
       ++defined;
-      EXPECT_FALSE(vehicle_below) << "an environment pair has the vehicle on its path";
+      EXPECT_EQ(std::isnan(sjws.d_velocity(p)[vehicle]), environment);
+      lifted_defined += environment;
+    }
+    if (environment) {
+      const JacobianStatus s = sjws_world.pairs()[p].status;
+      EXPECT_TRUE(s == JacobianStatus::Unsupported || s == JacobianStatus::Penetration || s == JacobianStatus::NotComputed);
+      world_unsupported += s == JacobianStatus::Unsupported;
     }
   }
-  EXPECT_GT(unsupported, 0);
-  EXPECT_GT(defined, 0);
+  EXPECT_GT(lifted_defined, 50);
+  EXPECT_GT(world_unsupported, 50);
   EXPECT_EQ(r.pairs_defined, defined);
-  // Every 1-DOF input given as an interval instead: no pair has a gradient.
+  // Every 1-DOF input given as an interval instead: only the pairs that no 1-DOF joint
+  // moves (the base against the environment, below it) keep a gradient, which is 0.
   for (std::size_t i = 0; i < model.inputs().size(); ++i)
     if (model.inputs()[i].kind == InputKind::OneDof) {
       const double q = state.inputs[i].position;
@@ -184,11 +205,19 @@ TEST(SweptJacobian, FlagsWhatItDoesNotDifferentiate) {
       state.inputs[i].interval = {q - 0.01, q + 0.01};
     }
   run_cycle(model, state, ws);
-  r = swept_distance_jacobians(model, state, ws, sjws);
-  EXPECT_EQ(r.pairs_defined, 0);
-  for (const PairIndex p : indices<PairIndex>(model.pairs().size()))
-    if (const JacobianStatus s = sjws.pairs()[p].status; s != JacobianStatus::NotComputed && s != JacobianStatus::Penetration)
-      EXPECT_EQ(s, JacobianStatus::Unsupported);
+  swept_distance_jacobians(model, state, ws, sjws);
+  long unsupported = 0;
+  for (const PairIndex p : indices<PairIndex>(model.pairs().size())) {
+    const JacobianStatus s = sjws.pairs()[p].status;
+    unsupported += s == JacobianStatus::Unsupported;
+    if (s != JacobianStatus::Defined) continue;
+    for (std::size_t i = 0; i < vehicle; ++i) EXPECT_EQ(sjws.d_velocity(p)[i], 0.0);
+    const BodyPair& pair = model.pairs()[p];
+    for (const BodyIndex body : {pair.a, pair.b})
+      for (int l = 0; l < model.path_level(body, pair.frame); ++l)
+        EXPECT_NE(model.joint(model.path_joint(body, l)).kind, JointKind::Revolute) << model.bodies()[body].name;
+  }
+  EXPECT_GT(unsupported, 100);
 }
 
 // A joint at rest with no velocity uncertainty: its interval is a point, which grows on

@@ -22,11 +22,12 @@ namespace kinsweep {
 struct SweptPairJacobian {
   /// Defined, Penetration, NotUnique, NotConverged, Kink, Unsupported or NotComputed.
   JacobianStatus status = JacobianStatus::NotComputed;
-  /// The pair's one-shot swept distance in its common frame [m]: both bodies' SSCHs swept
-  /// from their own frames down to it, as the cycle sweeps them. NaN when not computed.
+  /// The pair's one-shot swept distance [m] in the frame the cycle checked it in: both
+  /// bodies' SSCHs swept down to the common frame as the cycle sweeps them, or for a lifted
+  /// pair the moving body's against the cycle's lifted volume. NaN when not computed.
   double distance = std::numeric_limits<double>::quiet_NaN();
-  /// Whether the cycle reported this distance for the pair (exact, checked in its common
-  /// frame, not subdivided). A lifted or subdivided pair's reported distance is another,
+  /// Whether the cycle reported this distance for the pair (exact, not as pieces or
+  /// boxes). A pair checked as lifted pieces or subdivided was reported with another,
   /// tighter bound, whose derivative this is not.
   bool is_cycle_distance = false;
   /// Unit direction from b's witness towards a's (Defined only), common frame.
@@ -60,8 +61,9 @@ class SweptJacobianWorkspace {
   std::size_t inputs() const { return inputs_; }
   std::span<const SweptPairJacobian> pairs() const { return pairs_; }
   /// ∂d/∂position [m/rad, m/m] and ∂d/∂velocity [m/(rad/s), m/(m/s) = s] of pair `pair`'s
-  /// swept distance, per input. 0 for an input that moves no joint between the bodies and
-  /// the common frame (planar and floating inputs included); NaN unless Defined.
+  /// swept distance, per input: the 1-DOF inputs. 0 for an input that moves no joint
+  /// between the bodies and the common frame; NaN for a planar or floating input that does
+  /// (the base of a lifted pair, held), and for every input unless Defined.
   std::span<const double> d_position(PairIndex pair) const { return row(d_position_, pair); }
   std::span<const double> d_velocity(PairIndex pair) const { return row(d_velocity_, pair); }
 
@@ -115,6 +117,7 @@ class SweptJacobianWorkspace {
   int depth_ = 0;             // most levels of a path
   static constexpr int kSides = 8;
   Side sides_[kSides];
+  Side held_;  // a lifted pair's lifted volume, held (level 0 only)
   long calls_ = 0;
   std::vector<int> first_unsupported_;      // per body: the first level whose joint gives no derivatives
   std::vector<char> driven_;                // per joint: its interval has derivatives this call
@@ -134,7 +137,7 @@ class SweptJacobianWorkspace {
 /// Every pair's swept distance and its gradient in the inputs' positions and velocities,
 /// at `state`, for the volumes the last run_cycle(model, state, ws, ...) swept (ws's
 /// motions). Only pairs the cycle computed exactly (is_exact) and within
-/// options.refine_below are computed. Each is swept again with its derivatives: through
+/// options.refine_below are computed. A lifted pair holds its base (the lifted volume). Each is swept again with its derivatives: through
 /// the revolute and prismatic operations (JointOperation::differentiate), the braking
 /// intervals (braking_interval_derivative) and the witness features (the envelope
 /// theorem, as for static distances), back from the witnesses only. A body's sweep is
