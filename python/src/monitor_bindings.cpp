@@ -1007,7 +1007,8 @@ Returns a dict of numpy arrays, rows in Model.pairs order:
     d_position: (pairs, inputs) ∂d/∂position [m/rad, m/m].
     d_velocity: (pairs, inputs) ∂d/∂velocity [m/(rad/s), s]; -d_velocity·δv is the
         clearance that slowing by δv buys, to first order. Rows are NaN where the
-        gradient is not defined, 0 for inputs off the pair's path.
+        gradient is not defined, 0 for inputs off the pair's path; a lifted pair's
+        base (a planar or floating input) is held, NaN.
     distances: (pairs,) the swept distances [m] (NaN where not computed).
     is_cycle_distance: (pairs,) bool, True where the cycle reported this distance (not
         lifted, not subdivided).
