@@ -191,7 +191,10 @@ int run_check(const ModelOptions& options, const std::string& state_path, bool j
       }
       add_jacobians_to_json(doc, model, jws);
       SweptJacobianWorkspace sjws(model, ws);
-      swept_distance_jacobians(model, state, ws, sjws);
+      if (const SweptJacobianResult sr = swept_distance_jacobians(model, state, ws, sjws); sr.error != StateError::None) {
+        std::cerr << "kinsweep: error: " << describe_error(model, sr) << "\nverdict: STOP\n";
+        return kInputError;
+      }
       add_swept_jacobians_to_json(doc, model, sjws);
     }
     if (scaled)

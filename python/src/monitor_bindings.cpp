@@ -473,10 +473,12 @@ class Monitor {
       if (!sjws_) sjws_ = std::make_unique<SweptJacobianWorkspace>(*model_, ws_);
       SweptJacobianOptions options;
       options.refine_below = refine_below;
+      SweptJacobianResult r;
       {
         py::gil_scoped_release release;
-        kinsweep::swept_distance_jacobians(*model_, state_, ws_, *sjws_, options);
+        r = kinsweep::swept_distance_jacobians(*model_, state_, ws_, *sjws_, options);
       }
+      require(r.error == StateError::None, where + ": " + describe_error(*model_, r));
       const auto pairs = static_cast<py::ssize_t>(model_->pairs().size());
       const auto n = static_cast<py::ssize_t>(sjws_->inputs());
       d_position = py::array_t<double>({pairs, n});

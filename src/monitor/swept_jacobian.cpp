@@ -70,6 +70,13 @@ class SideSink final : public SweepDerivativeSink {
 
 }  // namespace
 
+std::string describe_error(const Model& model, const SweptJacobianResult& result) {
+  CycleResult c;
+  c.error = result.error;
+  c.error_input = result.error_input;
+  return describe_error(model, c);
+}
+
 SweptJacobianWorkspace::SweptJacobianWorkspace(const Model& model, const Workspace& ws)
     : inputs_(model.inputs().size()),
       driven_(model.joints().size()),
@@ -222,9 +229,20 @@ SweptJacobianResult swept_distance_jacobians(const Model& model, const State& st
   }
   sjws.written_count_ = 0;
   for (Ws::Side& s : sjws.sides_) s.swept = -1;  // the motions may have changed
-  if (state.inputs.size() != n_inputs || ws.pairs().size() != model.pairs().size()) {
+  if (state.inputs.size() != n_inputs || ws.pairs().size() != model.pairs().size() ||
+      sjws.pairs_.size() != model.pairs().size() || sjws.inputs_ != n_inputs) {
+    result.error = StateError::WrongSize;
     result.pairs_skipped = static_cast<int>(model.pairs().size());
     return result;
+  }
+  for (std::size_t i = 0; i < n_inputs; ++i) {
+    const InputState& is = state.inputs[i];
+    if (is.mode == InputState::Mode::PositionVelocity && !(std::isfinite(is.position) && std::isfinite(is.velocity))) {
+      result.error = StateError::NonFinite;
+      result.error_input = InputIndex(static_cast<int>(i));
+      result.pairs_skipped = static_cast<int>(model.pairs().size());
+      return result;
+    }
   }
   // Which joints' intervals have derivatives: those of 1-DOF inputs given by position
   // and velocity. An interval given as such, or a pose, is held.

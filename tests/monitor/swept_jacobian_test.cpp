@@ -237,6 +237,25 @@ TEST(SweptJacobian, FlagsAJointAtRestWithoutUncertainty) {
   EXPECT_GT(kinks, 0);
 }
 
+TEST(SweptJacobian, NonFiniteStateNamesTheInput) {
+  const Model model = load_model(std::string(KINSWEEP_TEST_DATA) + "/panda/panda.fitted.yaml");
+  Workspace ws(model);
+  SweptJacobianWorkspace sjws(model, ws);
+  Rng rng(19);
+  State state = random_braking_state(rng, model, 0.4);
+  run_cycle(model, state, ws);
+  EXPECT_GT(swept_distance_jacobians(model, state, ws, sjws).pairs_defined, 0);
+  state.inputs[2].velocity = std::nan("");
+  const SweptJacobianResult r = swept_distance_jacobians(model, state, ws, sjws);
+  EXPECT_EQ(r.error, StateError::NonFinite);
+  EXPECT_EQ(r.pairs_defined, 0);
+  EXPECT_EQ(describe_error(model, r), "joint 'panda_joint3': NaN or infinite value");
+  for (const SweptPairJacobian& p : sjws.pairs()) EXPECT_EQ(p.status, JacobianStatus::NotComputed);
+  State wrong = state;
+  wrong.inputs.pop_back();
+  EXPECT_EQ(swept_distance_jacobians(model, wrong, ws, sjws).error, StateError::WrongSize);
+}
+
 TEST(SweptJacobian, DoesNotAllocate) {
   const Model model = load_model(std::string(KINSWEEP_SOURCE_DIR) + "/models/justin_like/justin_like.yaml");
   Workspace ws(model);

@@ -45,10 +45,18 @@ struct SweptJacobianOptions {
 };
 
 struct SweptJacobianResult {
+  /// WrongSize (the state's, or a workspace of another model), or NonFinite naming the
+  /// input (a NaN or infinite position or velocity): no pair is computed. A state the
+  /// cycle refused gives no gradients either: call this only after a cycle without error.
+  StateError error = StateError::None;
+  InputIndex error_input;   ///< the input the error names
   int pairs_defined = 0;    ///< status Defined
   int pairs_undefined = 0;  ///< Penetration, NotUnique, NotConverged, Kink or Unsupported
   int pairs_skipped = 0;    ///< NotComputed
 };
+
+/// "joint 'x': NaN or infinite value", as describe_error(Model, CycleResult).
+std::string describe_error(const Model& model, const SweptJacobianResult& result);
 
 /// Preallocated scratch and results of swept_distance_jacobians() for one model and the
 /// workspace its cycle runs on: a few bodies' sweeps with how each point came from the
