@@ -64,22 +64,19 @@ void require_safety_factor(double x, const char* function) {
 
 // Largest displacement in the direction of +u over the whole motion, for a true
 // start velocity of at most u: max(0, P + max(0, V)²/(2a)) with P, V as above.
-double max_displacement(double u, double latency, double latency_acceleration, double a) {
-  const double p = u * latency + 0.5 * latency_acceleration * latency * latency;
-  const double v = u + latency_acceleration * latency;
-  const double v_pos = std::max(0.0, v);
-  return std::max(0.0, p + v_pos * v_pos / (2.0 * a));
-}
-
-// max_displacement()'s derivative in u; false at the kink where the reach leaves 0.
-bool max_displacement_slope(double u, double latency, double latency_acceleration, double a, double& slope) {
+// With `slope`: also the derivative in u, and false at the kink where the reach leaves 0.
+double max_displacement(double u, double latency, double latency_acceleration, double a, double* slope = nullptr,
+                        bool* smooth = nullptr) {
   const double p = u * latency + 0.5 * latency_acceleration * latency * latency;
   const double v = u + latency_acceleration * latency;
   const double v_pos = std::max(0.0, v);
   const double inner = p + v_pos * v_pos / (2.0 * a);
-  const double grows = latency + v_pos / a;  // the inner term's slope
-  slope = inner > 0.0 ? grows : 0.0;
-  return inner != 0.0 || grows == 0.0;
+  if (slope) {
+    const double grows = latency + v_pos / a;  // the inner term's slope
+    *slope = inner > 0.0 ? grows : 0.0;
+    *smooth = inner != 0.0 || grows == 0.0;
+  }
+  return std::max(0.0, inner);
 }
 
 void require_valid(const VehicleBraking& braking, const char* fn) {
@@ -174,10 +171,10 @@ bool braking_interval_derivative(double q, double v, const JointBraking& braking
   const double dq = braking.position_uncertainty;
   const double u_hi = v + braking.velocity_uncertainty, u_lo = v - braking.velocity_uncertainty;
   double s_hi = 0.0, s_lo = 0.0;
-  bool smooth = max_displacement_slope(u_hi, braking.latency, braking.latency_acceleration, a, s_hi);
-  smooth = max_displacement_slope(-u_lo, braking.latency, braking.latency_acceleration, a, s_lo) && smooth;
-  const double d_hi = max_displacement(u_hi, braking.latency, braking.latency_acceleration, a);
-  const double d_lo = max_displacement(-u_lo, braking.latency, braking.latency_acceleration, a);
+  bool smooth_hi = true, smooth_lo = true;
+  const double d_hi = max_displacement(u_hi, braking.latency, braking.latency_acceleration, a, &s_hi, &smooth_hi);
+  const double d_lo = max_displacement(-u_lo, braking.latency, braking.latency_acceleration, a, &s_lo, &smooth_lo);
+  bool smooth = smooth_hi && smooth_lo;
   const double sign_q = q > 0.0 ? 1.0 : q < 0.0 ? -1.0 : 0.0;
   const double m_hi = dq + d_hi > 0.0 ? kRoundingMargin : 0.0, m_lo = dq + d_lo > 0.0 ? kRoundingMargin : 0.0;
   out.hi_q = 1.0 + m_hi * sign_q;

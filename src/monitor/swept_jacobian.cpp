@@ -163,9 +163,10 @@ void SweptJacobianWorkspace::sweep_side(const Model& model, const Workspace& ws,
       const JointOperation& op = swept_operation(*joint.op, in.size(), cap);
       const bool drives = driven_[static_cast<std::size_t>(j.index())] != 0;
       SideSink sink(side, l, capacity_, moved);
-      const SweepDerivative d = joint.kind == JointKind::Revolute || joint.kind == JointKind::Prismatic
-                                    ? op.differentiate(motions[static_cast<std::size_t>(j.index())], &joint.X_parent_joint, in, sink)
-                                    : SweepDerivative::Unsupported;
+      // Only revolute and prismatic joints are reached (first_unsupported_); an operation
+      // on them without derivatives (a user's) answers Unsupported.
+      const SweepDerivative d =
+          op.differentiate(motions[static_cast<std::size_t>(j.index())], &joint.X_parent_joint, in, sink);
       // Unsupported; more points than the buffers hold; or more than the cap: the cycle
       // reduces this volume, which has no derivative here.
       if (d == SweepDerivative::Unsupported || sink.overflow() || (cap != 0 && sink.count() > cap)) {
